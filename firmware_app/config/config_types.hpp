@@ -1,0 +1,121 @@
+#pragma once
+// The service configuration as plain typed structs. It is read from YAML once at start-up
+// (config_loader.hpp), validated completely, and then frozen: the running loop only ever sees a
+// `const ServiceConfig&`. Every default below is the value used when the YAML omits the key; keys
+// marked "required" have no default and must be given.
+#include <array>
+#include <string>
+#include <vector>
+
+namespace deckloc::app {
+
+enum class BackendKind { kReplay, kSim, kHardware };
+enum class LoopMode { kLockStep, kRealTime };
+
+// A rigid transform as written in config: translation in metres, roll/pitch/yaw in degrees
+// (applied as R = Rz(yaw) * Ry(pitch) * Rx(roll)). Degrees only in config (DESIGN.md).
+struct TransformConfig {
+  std::array<double, 3> xyz_m{0.0, 0.0, 0.0};
+  std::array<double, 3> rpy_deg{0.0, 0.0, 0.0};
+};
+
+struct CameraConfig {
+  bool enabled = true;
+  double rate_hz = 30.0;       // (0, 240]; nominal frame rate, used for deadlines
+  int max_width = 1920;        // [16, 8192]; image pools are sized for this
+  int max_height = 1080;       // [16, 8192]
+  // Intrinsics: taken from the backend (KITTI calib.txt, the simulator) when it provides them;
+  // these values are used only when it does not. 0 = not given.
+  double fx = 0, fy = 0, cx = 0, cy = 0, baseline_m = 0;
+  TransformConfig T_body_camera;  // camera optical frame in the body frame
+};
+
+struct LidarConfig {
+  bool enabled = true;
+  double rate_hz = 10.0;        // (0, 100]
+  int beams = 32;               // [0, 256]; 0 = unknown, rings recovered from elevation
+  int max_points = 140000;      // [1000, 2000000]; scan pools are sized for this
+  double min_range_m = 0.3;     // [0, 10]
+  double max_range_m = 130.0;   // (min_range_m, 1000]
+  TransformConfig T_body_lidar;
+};
+
+struct ImuConfig {
+  bool enabled = true;
+  double rate_hz = 100.0;  // (0, 2000]
+};
+
+struct SensorsConfig {
+  CameraConfig camera;
+  LidarConfig lidar;
+  ImuConfig imu;
+};
+
+struct ReplayConfig {
+  std::string sequence_dir;         // required when backend = replay; a KITTI odometry sequence
+  std::string ground_truth_file;    // optional; default: the sequence's poses/NN.txt if present
+  double playback_speed = 1.0;      // (0, 100]; real-time mode only: 2 = twice as fast
+};
+
+struct SimConfig {
+  std::string scenario_name = "nominal";  // the simulator issue fills the rest
+  int seed = 1;                           // [0, 2^31-1]
+  double duration_s = 0;                  // [0, 3600]; 0 = the scenario's own duration
+};
+
+struct LoopConfig {
+  LoopMode mode = LoopMode::kLockStep;
+  double max_duration_s = 0;  // [0, 86400]; 0 = until the input ends or a signal arrives
+  bool lock_memory = true;    // mlockall when permitted; a warning when not
+};
+
+// Capacities of every queue and pool; allocated once at start-up, never grown. When a queue is
+// full its oldest entry is dropped and counted.
+struct CapacityConfig {
+  int stereo_frame_pool = 6;   // [2, 64]
+  int lidar_scan_pool = 6;     // [2, 64]
+  int camera_queue = 4;        // [1, 1024]
+  int lidar_queue = 4;         // [1, 1024]
+  int imu_queue = 256;         // [1, 65536]
+  int odometry_queue = 64;     // [1, 65536]
+  int output_queue = 1024;     // [1, 65536]
+};
+
+enum class TaskTrigger { kSensor, kQueue, kPeriodic };
+
+// One row of the static thread table.
+struct ThreadConfig {
+  std::string name;         // one of the service's tasks (see task_names())
+  int cpu = -1;             // [-1, 255]; -1 = no pinning
+  int priority = 0;         // [0, 99]; SCHED_FIFO priority, 0 = normal scheduling
+  TaskTrigger trigger = TaskTrigger::kQueue;
+  double period_ms = 0;     // periodic tasks: (0, 10000]; others: must be 0
+  double deadline_ms = 0;   // [0, 10000]; 0 = the period, or the input's sample period
+};
+
+struct OutputConfig {
+  double pose_rate_hz = 50.0;    // (0, 1000]; rate of the forward-predicted pose output
+  bool write_groundtruth = true;
+  bool write_report = true;
+};
+
+struct ServiceConfig {
+  std::string source_file;  // the YAML file this came from (for messages)
+  BackendKind backend = BackendKind::kReplay;  // required
+  LoopConfig loop;
+  SensorsConfig sensors;
+  ReplayConfig replay;
+  SimConfig sim;
+  CapacityConfig capacity;
+  std::vector<ThreadConfig> threads;  // required: every task exactly once
+  OutputConfig output;
+};
+
+// The tasks of the service, in the order of the data flow. The thread table must name each once.
+inline const std::vector<std::string>& task_names() {
+  static const std::vector<std::string> names = {"acquisition", "visual_odometry", "lidar_odometry",
+                                                 "fusion",      "calibration",     "output"};
+  return names;
+}
+
+}  // namespace deckloc::app

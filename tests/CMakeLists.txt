@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# All unit tests build into one executable (one link instead of dozens on a 2-core machine);
+# ctest sees every TEST() separately, labelled "unit".
+file(GLOB DECKLOC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(deckloc_unit_tests ${DECKLOC_UNIT_TEST_SOURCES})
+target_link_libraries(deckloc_unit_tests PRIVATE deckloc_app GTest::gtest GTest::gtest_main deckloc_warnings)
+target_compile_definitions(deckloc_unit_tests PRIVATE
+  DECKLOC_BINARY="$<TARGET_FILE:deckloc>")
+add_dependencies(deckloc_unit_tests deckloc)
+gtest_discover_tests(deckloc_unit_tests
+  PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 60)
+
+if(DECKLOC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
