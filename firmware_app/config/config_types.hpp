@@ -14,9 +14,11 @@ enum class LoopMode { kLockStep, kRealTime };
 
 // A rigid transform as written in config: translation in metres, roll/pitch/yaw in degrees
 // (applied as R = Rz(yaw) * Ry(pitch) * Rx(roll)). Degrees only in config (DESIGN.md).
+// YAML: {xyz_m: [x, y, z], rpy_deg: [roll, pitch, yaw]}, each exactly 3 numbers; either key may be
+// omitted (zeros).
 struct TransformConfig {
-  std::array<double, 3> xyz_m{0.0, 0.0, 0.0};
-  std::array<double, 3> rpy_deg{0.0, 0.0, 0.0};
+  std::array<double, 3> xyz_m{0.0, 0.0, 0.0};    // each [-100, 100]: a mount on the airframe
+  std::array<double, 3> rpy_deg{0.0, 0.0, 0.0};  // roll, yaw [-180, 180]; pitch [-90, 90]
 };
 
 struct CameraConfig {
@@ -26,6 +28,7 @@ struct CameraConfig {
   int max_height = 1080;       // [16, 8192]
   // Intrinsics: taken from the backend (KITTI calib.txt, the simulator) when it provides them;
   // these values are used only when it does not. 0 = not given.
+  // fx, fy [0, 100000] px; cx, cy [0, 8192] px; baseline_m [0, 10].
   double fx = 0, fy = 0, cx = 0, cy = 0, baseline_m = 0;
   TransformConfig T_body_camera;  // camera optical frame in the body frame
 };
@@ -37,6 +40,7 @@ struct LidarConfig {
   int max_points = 140000;      // [1000, 2000000]; scan pools are sized for this
   double min_range_m = 0.3;     // [0, 10]
   double max_range_m = 130.0;   // (min_range_m, 1000]
+  // Replay: calib.txt's Tr (velodyne -> cam0), when the sequence has one, takes precedence.
   TransformConfig T_body_lidar;
 };
 
@@ -52,19 +56,22 @@ struct SensorsConfig {
 };
 
 struct ReplayConfig {
-  std::string sequence_dir;         // required when backend = replay; a KITTI odometry sequence
+  // Required when backend = replay (--set replay.sequence_dir=PATH); a KITTI odometry sequence.
+  // A relative path is relative to the current working directory, not to the config file.
+  std::string sequence_dir;
   std::string ground_truth_file;    // optional; default: the sequence's poses/NN.txt if present
   double playback_speed = 1.0;      // (0, 100]; real-time mode only: 2 = twice as fast
 };
 
 struct SimConfig {
-  std::string scenario_name = "nominal";  // the simulator issue fills the rest
+  // Non-empty when backend = sim; the simulator issue fills the rest of this section.
+  std::string scenario_name = "nominal";
   int seed = 1;                           // [0, 2^31-1]
   double duration_s = 0;                  // [0, 3600]; 0 = the scenario's own duration
 };
 
 struct LoopConfig {
-  LoopMode mode = LoopMode::kLockStep;
+  LoopMode mode = LoopMode::kLockStep;  // lockstep|realtime
   double max_duration_s = 0;  // [0, 86400]; 0 = until the input ends or a signal arrives
   bool lock_memory = true;    // mlockall when permitted; a warning when not
 };
@@ -83,9 +90,12 @@ struct CapacityConfig {
 
 enum class TaskTrigger { kSensor, kQueue, kPeriodic };
 
-// One row of the static thread table.
+// One row of the static thread table. YAML: a sequence of {name, cpu, priority, trigger,
+// period_ms, deadline_ms}; name and trigger are required; trigger: sensor|queue|periodic.
+// cpu is not checked against this machine's core count: validation does not look at the machine,
+// so one config file serves the target and a development machine alike.
 struct ThreadConfig {
-  std::string name;         // one of the service's tasks (see task_names())
+  std::string name;         // one of the service's tasks (see task_names()), each exactly once
   int cpu = -1;             // [-1, 255]; -1 = no pinning
   int priority = 0;         // [0, 99]; SCHED_FIFO priority, 0 = normal scheduling
   TaskTrigger trigger = TaskTrigger::kQueue;
@@ -99,9 +109,11 @@ struct OutputConfig {
   bool write_report = true;
 };
 
+// Top-level YAML keys: include (config_include.hpp), backend, loop, sensors, replay, sim, capacity,
+// threads, output. At least one of the camera and the lidar must be enabled.
 struct ServiceConfig {
-  std::string source_file;  // the YAML file this came from (for messages)
-  BackendKind backend = BackendKind::kReplay;  // required
+  std::string source_file;  // the YAML file this came from (for messages); not a YAML key
+  BackendKind backend = BackendKind::kReplay;  // required: replay|sim|hardware
   LoopConfig loop;
   SensorsConfig sensors;
   ReplayConfig replay;

@@ -1,0 +1,184 @@
+#include "firmware_app/config/config_schema.hpp"
+
+#include "firmware_app/config/config_include.hpp"
+#include "firmware_app/config/thread_table_reader.hpp"
+#include "firmware_app/config/yaml_field_reader.hpp"
+
+namespace deckloc::app {
+
+namespace {
+
+// The allowed ranges. config_types.hpp documents the same ranges beside each field; keep the two
+// in step.
+constexpr NumberRange kCameraRateHz = NumberRange::above(0, 240);
+constexpr NumberRange kImageSidePx = NumberRange::closed(16, 8192);
+constexpr NumberRange kFocalLengthPx = NumberRange::closed(0, 100000);
+constexpr NumberRange kPrincipalPointPx = NumberRange::closed(0, 8192);
+constexpr NumberRange kStereoBaselineM = NumberRange::closed(0, 10);
+constexpr NumberRange kLidarRateHz = NumberRange::above(0, 100);
+constexpr NumberRange kLidarBeams = NumberRange::closed(0, 256);
+constexpr NumberRange kLidarMaxPoints = NumberRange::closed(1000, 2000000);
+constexpr NumberRange kLidarMinRangeM = NumberRange::closed(0, 10);
+constexpr double kLidarFarthestRangeM = 1000;
+constexpr NumberRange kImuRateHz = NumberRange::above(0, 2000);
+constexpr NumberRange kPlaybackSpeed = NumberRange::above(0, 100);
+constexpr NumberRange kSimSeed = NumberRange::closed(0, 2147483647);  // 2^31 - 1: any int >= 0
+constexpr NumberRange kSimDurationS = NumberRange::closed(0, 3600);
+constexpr NumberRange kLoopMaxDurationS = NumberRange::closed(0, 86400);  // one day
+constexpr NumberRange kPoolSize = NumberRange::closed(2, 64);
+constexpr NumberRange kSensorQueueSize = NumberRange::closed(1, 1024);
+constexpr NumberRange kMessageQueueSize = NumberRange::closed(1, 65536);
+constexpr NumberRange kPoseRateHz = NumberRange::above(0, 1000);
+// A sensor mount lies on the airframe: within 100 m of the body origin. Pitch stays within
+// +-90 degrees so that every rotation has one spelling (the one rpy_from_rotation returns).
+constexpr NumberRange kMountOffsetM = NumberRange::closed(-100, 100);
+constexpr NumberRange kRollYawDeg = NumberRange::closed(-180, 180);
+constexpr NumberRange kPitchDeg = NumberRange::closed(-90, 90);
+constexpr std::array<NumberRange, 3> kTranslationRanges = {kMountOffsetM, kMountOffsetM,
+                                                           kMountOffsetM};
+constexpr std::array<NumberRange, 3> kRpyRanges = {kRollYawDeg, kPitchDeg, kRollYawDeg};
+
+void read_transform(FieldReader& parent, const std::string& key, TransformConfig& transform) {
+  FieldReader reader = parent.section(key);
+  reader.read_triple("xyz_m", transform.xyz_m, kTranslationRanges);
+  reader.read_triple("rpy_deg", transform.rpy_deg, kRpyRanges);
+  reader.finish();
+}
+
+void read_camera(FieldReader& sensors, CameraConfig& camera) {
+  FieldReader reader = sensors.section("camera");
+  reader.read_flag("enabled", camera.enabled);
+  reader.read_number("rate_hz", camera.rate_hz, kCameraRateHz);
+  reader.read_whole_number("max_width", camera.max_width, kImageSidePx);
+  reader.read_whole_number("max_height", camera.max_height, kImageSidePx);
+  reader.read_number("fx", camera.fx, kFocalLengthPx);
+  reader.read_number("fy", camera.fy, kFocalLengthPx);
+  reader.read_number("cx", camera.cx, kPrincipalPointPx);
+  reader.read_number("cy", camera.cy, kPrincipalPointPx);
+  reader.read_number("baseline_m", camera.baseline_m, kStereoBaselineM);
+  read_transform(reader, "T_body_camera", camera.T_body_camera);
+  reader.finish();
+}
+
+void check_lidar_ranges(const FieldReader& reader, const LidarConfig& lidar) {
+  const NumberRange allowed = NumberRange::above(lidar.min_range_m, kLidarFarthestRangeM);
+  if (!allowed.contains(lidar.max_range_m)) {
+    reader.fail(reader.path_of("max_range_m"), "must be above min_range_m and at most 1000",
+                format_number(lidar.max_range_m), allowed.describe());
+  }
+}
+
+void read_lidar(FieldReader& sensors, LidarConfig& lidar) {
+  FieldReader reader = sensors.section("lidar");
+  reader.read_flag("enabled", lidar.enabled);
+  reader.read_number("rate_hz", lidar.rate_hz, kLidarRateHz);
+  reader.read_whole_number("beams", lidar.beams, kLidarBeams);
+  reader.read_whole_number("max_points", lidar.max_points, kLidarMaxPoints);
+  reader.read_number("min_range_m", lidar.min_range_m, kLidarMinRangeM);
+  // The lower end depends on min_range_m; check_lidar_ranges checks it once both are read.
+  reader.read_number("max_range_m", lidar.max_range_m,
+                     NumberRange::closed(0, kLidarFarthestRangeM));
+  read_transform(reader, "T_body_lidar", lidar.T_body_lidar);
+  reader.finish();
+  check_lidar_ranges(reader, lidar);
+}
+
+void read_imu(FieldReader& sensors, ImuConfig& imu) {
+  FieldReader reader = sensors.section("imu");
+  reader.read_flag("enabled", imu.enabled);
+  reader.read_number("rate_hz", imu.rate_hz, kImuRateHz);
+  reader.finish();
+}
+
+void read_sensors(FieldReader& top, SensorsConfig& sensors) {
+  FieldReader reader = top.section("sensors");
+  read_camera(reader, sensors.camera);
+  read_lidar(reader, sensors.lidar);
+  read_imu(reader, sensors.imu);
+  reader.finish();
+  // Odometry needs a camera or a lidar; the IMU alone cannot localise.
+  if (!sensors.camera.enabled && !sensors.lidar.enabled) {
+    reader.fail("sensors", "no camera or lidar enabled", "camera and lidar disabled",
+                "at least one of sensors.camera.enabled and sensors.lidar.enabled true");
+  }
+}
+
+void read_loop(FieldReader& top, LoopConfig& loop) {
+  FieldReader reader = top.section("loop");
+  reader.read_choice("mode", loop.mode, loop_mode_choices());
+  reader.read_number("max_duration_s", loop.max_duration_s, kLoopMaxDurationS);
+  reader.read_flag("lock_memory", loop.lock_memory);
+  reader.finish();
+}
+
+void read_replay(FieldReader& top, ReplayConfig& replay) {
+  FieldReader reader = top.section("replay");
+  reader.read_text("sequence_dir", replay.sequence_dir);
+  reader.read_text("ground_truth_file", replay.ground_truth_file);
+  reader.read_number("playback_speed", replay.playback_speed, kPlaybackSpeed);
+  reader.finish();
+}
+
+void read_sim(FieldReader& top, SimConfig& sim) {
+  FieldReader reader = top.section("sim");
+  reader.read_text("scenario_name", sim.scenario_name);
+  reader.read_whole_number("seed", sim.seed, kSimSeed);
+  reader.read_number("duration_s", sim.duration_s, kSimDurationS);
+  reader.finish();
+}
+
+void read_capacity(FieldReader& top, CapacityConfig& capacity) {
+  FieldReader reader = top.section("capacity");
+  reader.read_whole_number("stereo_frame_pool", capacity.stereo_frame_pool, kPoolSize);
+  reader.read_whole_number("lidar_scan_pool", capacity.lidar_scan_pool, kPoolSize);
+  reader.read_whole_number("camera_queue", capacity.camera_queue, kSensorQueueSize);
+  reader.read_whole_number("lidar_queue", capacity.lidar_queue, kSensorQueueSize);
+  reader.read_whole_number("imu_queue", capacity.imu_queue, kMessageQueueSize);
+  reader.read_whole_number("odometry_queue", capacity.odometry_queue, kMessageQueueSize);
+  reader.read_whole_number("output_queue", capacity.output_queue, kMessageQueueSize);
+  reader.finish();
+}
+
+void read_output(FieldReader& top, OutputConfig& output) {
+  FieldReader reader = top.section("output");
+  reader.read_number("pose_rate_hz", output.pose_rate_hz, kPoseRateHz);
+  reader.read_flag("write_groundtruth", output.write_groundtruth);
+  reader.read_flag("write_report", output.write_report);
+  reader.finish();
+}
+
+// What each backend needs beyond its defaults.
+void check_backend_inputs(const FieldReader& top, const ServiceConfig& config) {
+  if (config.backend == BackendKind::kReplay && config.replay.sequence_dir.empty()) {
+    top.fail("replay.sequence_dir",
+             "required when backend is replay: pass --set replay.sequence_dir=PATH", std::nullopt,
+             "a KITTI odometry sequence directory");
+  }
+  if (config.backend == BackendKind::kSim && config.sim.scenario_name.empty()) {
+    top.fail("sim.scenario_name", "required when backend is sim", "", "a scenario name");
+  }
+}
+
+}  // namespace
+
+ServiceConfig read_service_config(const ConfigTree& tree, const std::string& source_file) {
+  ServiceConfig config;
+  config.source_file = source_file;
+  FieldReader top(tree, tree.root, "");
+  top.allow(kIncludeKey);  // already merged away, but a key every file may have
+  top.read_choice("backend", config.backend, backend_choices(), Need::kRequired);
+  read_loop(top, config.loop);
+  read_sensors(top, config.sensors);
+  read_replay(top, config.replay);
+  read_sim(top, config.sim);
+  read_capacity(top, config.capacity);
+  const std::optional<YAML::Node> threads = top.take(
+      "threads", Need::kRequired, "a sequence with one entry per task: " + describe_task_names());
+  read_output(top, config.output);
+  top.finish();
+  config.threads = read_thread_table(tree, *threads, "threads");
+  check_backend_inputs(top, config);
+  return config;
+}
+
+}  // namespace deckloc::app

@@ -1,0 +1,162 @@
+// to_yaml (declared in config_loader.hpp): the effective configuration as YAML, every field
+// written, in the order of config_types.hpp. Numbers use their shortest exact text and text values
+// are always quoted, so reading the output back gives exactly the same values.
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <string>
+
+#include "firmware_app/config/config_choices.hpp"
+#include "firmware_app/config/config_loader.hpp"
+#include "firmware_app/config/config_numbers.hpp"
+
+namespace deckloc::app {
+
+namespace {
+
+void put_number(YAML::Emitter& out, const char* key, double value) {
+  out << YAML::Key << key << YAML::Value << format_number(value);
+}
+
+void put_flag(YAML::Emitter& out, const char* key, bool value) {
+  out << YAML::Key << key << YAML::Value << value;
+}
+
+// Quoted, so that text like "123", "true" or "~" stays text when read back.
+void put_text(YAML::Emitter& out, const char* key, const std::string& value) {
+  out << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << value;
+}
+
+void put_triple(YAML::Emitter& out, const char* key, const std::array<double, 3>& values) {
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const double value : values) out << format_number(value);
+  out << YAML::EndSeq;
+}
+
+void put_transform(YAML::Emitter& out, const char* key, const TransformConfig& transform) {
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
+  put_triple(out, "xyz_m", transform.xyz_m);
+  put_triple(out, "rpy_deg", transform.rpy_deg);
+  out << YAML::EndMap;
+}
+
+void put_loop(YAML::Emitter& out, const LoopConfig& loop) {
+  out << YAML::Key << "loop" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "mode" << YAML::Value << choice_name(loop_mode_choices(), loop.mode);
+  put_number(out, "max_duration_s", loop.max_duration_s);
+  put_flag(out, "lock_memory", loop.lock_memory);
+  out << YAML::EndMap;
+}
+
+void put_camera(YAML::Emitter& out, const CameraConfig& camera) {
+  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
+  put_flag(out, "enabled", camera.enabled);
+  put_number(out, "rate_hz", camera.rate_hz);
+  put_number(out, "max_width", camera.max_width);
+  put_number(out, "max_height", camera.max_height);
+  put_number(out, "fx", camera.fx);
+  put_number(out, "fy", camera.fy);
+  put_number(out, "cx", camera.cx);
+  put_number(out, "cy", camera.cy);
+  put_number(out, "baseline_m", camera.baseline_m);
+  put_transform(out, "T_body_camera", camera.T_body_camera);
+  out << YAML::EndMap;
+}
+
+void put_lidar(YAML::Emitter& out, const LidarConfig& lidar) {
+  out << YAML::Key << "lidar" << YAML::Value << YAML::BeginMap;
+  put_flag(out, "enabled", lidar.enabled);
+  put_number(out, "rate_hz", lidar.rate_hz);
+  put_number(out, "beams", lidar.beams);
+  put_number(out, "max_points", lidar.max_points);
+  put_number(out, "min_range_m", lidar.min_range_m);
+  put_number(out, "max_range_m", lidar.max_range_m);
+  put_transform(out, "T_body_lidar", lidar.T_body_lidar);
+  out << YAML::EndMap;
+}
+
+void put_sensors(YAML::Emitter& out, const SensorsConfig& sensors) {
+  out << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
+  put_camera(out, sensors.camera);
+  put_lidar(out, sensors.lidar);
+  out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
+  put_flag(out, "enabled", sensors.imu.enabled);
+  put_number(out, "rate_hz", sensors.imu.rate_hz);
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+}
+
+void put_replay(YAML::Emitter& out, const ReplayConfig& replay) {
+  out << YAML::Key << "replay" << YAML::Value << YAML::BeginMap;
+  put_text(out, "sequence_dir", replay.sequence_dir);
+  put_text(out, "ground_truth_file", replay.ground_truth_file);
+  put_number(out, "playback_speed", replay.playback_speed);
+  out << YAML::EndMap;
+}
+
+void put_sim(YAML::Emitter& out, const SimConfig& sim) {
+  out << YAML::Key << "sim" << YAML::Value << YAML::BeginMap;
+  put_text(out, "scenario_name", sim.scenario_name);
+  put_number(out, "seed", sim.seed);
+  put_number(out, "duration_s", sim.duration_s);
+  out << YAML::EndMap;
+}
+
+void put_capacity(YAML::Emitter& out, const CapacityConfig& capacity) {
+  out << YAML::Key << "capacity" << YAML::Value << YAML::BeginMap;
+  put_number(out, "stereo_frame_pool", capacity.stereo_frame_pool);
+  put_number(out, "lidar_scan_pool", capacity.lidar_scan_pool);
+  put_number(out, "camera_queue", capacity.camera_queue);
+  put_number(out, "lidar_queue", capacity.lidar_queue);
+  put_number(out, "imu_queue", capacity.imu_queue);
+  put_number(out, "odometry_queue", capacity.odometry_queue);
+  put_number(out, "output_queue", capacity.output_queue);
+  out << YAML::EndMap;
+}
+
+// One flow map per thread, so the table reads as a table.
+void put_threads(YAML::Emitter& out, const std::vector<ThreadConfig>& threads) {
+  out << YAML::Key << "threads" << YAML::Value << YAML::BeginSeq;
+  for (const ThreadConfig& thread : threads) {
+    out << YAML::Flow << YAML::BeginMap;
+    put_text(out, "name", thread.name);
+    put_number(out, "cpu", thread.cpu);
+    put_number(out, "priority", thread.priority);
+    out << YAML::Key << "trigger" << YAML::Value << choice_name(trigger_choices(), thread.trigger);
+    put_number(out, "period_ms", thread.period_ms);
+    put_number(out, "deadline_ms", thread.deadline_ms);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+}
+
+void put_output(YAML::Emitter& out, const OutputConfig& output) {
+  out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
+  put_number(out, "pose_rate_hz", output.pose_rate_hz);
+  put_flag(out, "write_groundtruth", output.write_groundtruth);
+  put_flag(out, "write_report", output.write_report);
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string to_yaml(const ServiceConfig& cfg) {
+  YAML::Emitter out;
+  out << YAML::Comment(
+             "The effective deckloc configuration, validated; loading it gives the same "
+             "values.")
+      << YAML::Newline << YAML::Comment("Read from: " + cfg.source_file) << YAML::Newline;
+  out << YAML::BeginMap;
+  out << YAML::Key << "backend" << YAML::Value << choice_name(backend_choices(), cfg.backend);
+  put_loop(out, cfg.loop);
+  put_sensors(out, cfg.sensors);
+  put_replay(out, cfg.replay);
+  put_sim(out, cfg.sim);
+  put_capacity(out, cfg.capacity);
+  put_threads(out, cfg.threads);
+  put_output(out, cfg.output);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace deckloc::app
