@@ -1,0 +1,75 @@
+#pragma once
+// The albedo of the synthetic ground and boxes: multi-scale value noise plus painted stripes.
+//
+// Rendering takes one ray per pixel, so a texture with detail finer than a pixel's footprint on
+// the surface would alias (shimmering, false features that a VO front end would track). The
+// texture is therefore evaluated band-limited: each noise octave fades to its mean as its
+// lattice approaches the Nyquist limit of the footprint, and the stripes are box-filtered
+// analytically over the footprint's extent across them. The lidar samples the same texture with
+// its own (beam) footprint.
+#include <cstdint>
+#include <vector>
+
+namespace deckloc::sim {
+
+struct TextureOptions {
+  double mean_albedo = 0.45;      // [0, 1]; the texture's mean reflectance
+  double noise_amplitude = 0.40;  // largest albedo swing of the noise around the mean
+  // Value noise: random values on a square lattice, smoothly interpolated; features are about one
+  // lattice cell across. Each octave halves the cell: 2 m ... 6.25 cm by default.
+  double coarsest_cell_m = 2.0;
+  int octaves = 6;
+  // Amplitude ratio of each octave to the previous one; near 1 keeps fine detail strong, which
+  // gives a feature tracker corners on the near ground.
+  double persistence = 0.85;
+  // Painted lines, two families at right angles (period along u, then along v). 0 = none.
+  double stripe_period_u_m = 6.0;
+  double stripe_period_v_m = 10.0;
+  double stripe_width_m = 0.25;
+  double stripe_albedo = 0.9;
+};
+
+// The patch of surface one sample stands for. A pixel seen at a slant covers a long thin patch:
+// the noise, which has no direction, is filtered by the patch's longest extent (never aliasing),
+// while each stripe family is filtered by the patch's extent across it, so a line seen end-on
+// stays sharp instead of smearing.
+struct TextureFootprint {
+  double isotropic_m = 0.0;  // largest extent
+  double along_u_m = 0.0;    // extent along the u axis
+  double along_v_m = 0.0;    // extent along the v axis
+
+  static TextureFootprint round(double diameter_m) { return {diameter_m, diameter_m, diameter_m}; }
+};
+
+class ProceduralTexture {
+ public:
+  ProceduralTexture(const TextureOptions& options, std::uint64_t seed);
+
+  // Mean albedo in [0, 1] over the footprint around (u, v) (metres on the surface).
+  double albedo(double u, double v, const TextureFootprint& footprint) const;
+
+ private:
+  struct Octave {
+    double cell_m;     // lattice spacing
+    double amplitude;  // normalised so the amplitudes sum to 1
+    // Lattice coordinates = [a -b; b a] (u, v) + offset: a rotation (so octaves share no lattice
+    // axes) scaled by 1 / cell_m, and a shift that decorrelates the octaves.
+    double a, b;
+    double offset_u, offset_v;
+  };
+  struct StripeFamily {
+    double period, inv_period, width;  // period 0: no stripes
+    static StripeFamily make(double period, double width);
+    double coverage(double x, double filter_width) const;
+  };
+  double value_noise(const Octave& octave, double u, double v) const;
+  double noise(double u, double v, double footprint_m) const;
+  double stripe_coverage(double u, double v, const TextureFootprint& footprint) const;
+
+  TextureOptions options_;
+  StripeFamily stripes_u_, stripes_v_;
+  std::vector<Octave> octaves_;
+  std::vector<double> lattice_;  // kLatticeSize^2 values in [0, 1], tiled
+};
+
+}  // namespace deckloc::sim
