@@ -1,0 +1,77 @@
+#pragma once
+// What flows through the service's queues. Everything is fixed-size; images and scans travel as
+// handles into pools allocated at start-up.
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <variant>
+
+#include "firmware_app/runtime/fixed_pool.hpp"
+#include "hal/messages.hpp"
+
+namespace deckloc::app {
+
+using StereoFramePool = FixedPool<hal::StereoFrame>;
+using LidarScanPool = FixedPool<hal::LidarScan>;
+
+struct CameraMessage {
+  StereoFramePool::Handle frame;
+};
+
+struct LidarMessage {
+  LidarScanPool::Handle scan;
+};
+
+// A relative motion estimated by one odometry between two of its sample times, in its own sensor
+// frame, with a 6x6 covariance (translation, rotation) — the input of fusion.
+struct OdometryMessage {
+  enum class Source : std::uint8_t { kVisualFrame, kVisualKeyframe, kLidarScan, kLidarMap };
+  Source source = Source::kVisualFrame;
+  TimeNs from_stamp = 0;
+  TimeNs to_stamp = 0;
+  hal::Pose3 motion;  // T_from_to
+  std::array<double, 36> covariance{};
+};
+
+// A bounded text field: messages carry no heap strings.
+template <std::size_t N>
+struct FixedText {
+  std::array<char, N> chars{};
+  void assign(const char* s) {
+    std::strncpy(chars.data(), s, N - 1);
+    chars[N - 1] = '\0';
+  }
+  const char* c_str() const { return chars.data(); }
+};
+
+enum class TrajectoryStream : std::uint8_t { kGroundTruth, kFused, kVisual, kLidar };
+
+struct TrajectorySample {
+  TrajectoryStream stream = TrajectoryStream::kGroundTruth;
+  hal::PoseStamped pose;
+};
+
+enum class SensorId : std::uint8_t { kCamera, kLidar, kImu, kGroundTruth };
+enum class SensorState : std::uint8_t { kOk, kError, kEnded };
+
+struct HealthSample {
+  TimeNs stamp = 0;
+  SensorId sensor = SensorId::kCamera;
+  SensorState state = SensorState::kOk;
+  FixedText<160> reason;
+};
+
+struct TimingSample {
+  std::uint8_t task = 0;  // index into the thread table
+  TimeNs data_stamp = 0;  // time of the input that triggered the activation
+  TimeNs wall_ns = 0;
+  TimeNs cpu_ns = 0;
+  bool slipped = false;
+};
+
+using OutputRecord = std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample>;
+
+const char* to_string(SensorId s);
+const char* to_string(SensorState s);
+
+}  // namespace deckloc::app

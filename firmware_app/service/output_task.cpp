@@ -1,0 +1,107 @@
+#include "firmware_app/service/output_task.hpp"
+
+#include <iomanip>
+#include <stdexcept>
+
+#include "firmware_app/output/tum_trajectory_io.hpp"
+#include "firmware_app/runtime/task_stats.hpp"
+#include "sim_hal/replay/pose_conversions.hpp"
+
+namespace deckloc::app {
+namespace {
+
+std::ofstream open_csv(const std::string& path, const char* header) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  f << header << '\n';
+  return f;
+}
+
+
+}  // namespace
+
+OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
+    : p_(pipeline),
+      health_path_(out_dir + "/health.csv"),
+      timing_path_(out_dir + "/timing.csv") {
+  if (p_.config.output.write_groundtruth) {
+    groundtruth_ = std::make_unique<TumTrajectoryWriter>(
+        out_dir + "/groundtruth.tum", "ground truth T_deck_body from the input (not an estimate)");
+  }
+  health_csv_ = open_csv(health_path_, "stamp_s,sensor,state,reason");
+  timing_csv_ = open_csv(timing_path_, "task,data_stamp_s,wall_ms,cpu_ms,deadline_slip");
+  health_csv_ << std::fixed << std::setprecision(9);
+  timing_csv_ << std::fixed;
+}
+
+OutputTask::~OutputTask() = default;
+
+void OutputTask::run() {
+  TaskWakeup& wakeup = p_.wakeups[index_of(TaskId::kOutput)];
+  TaskStats& stats = p_.stats_of(TaskId::kOutput);
+  const TimeNs period = from_seconds(p_.thread_of(TaskId::kOutput).period_ms * 1e-3);
+  TimeNs next = wall_time_ns() + period;
+  for (;;) {
+    if (p_.lock_step) {
+      wakeup.wait();
+    } else {
+      wakeup.wait_until(next);
+      next += period;
+      if (next < wall_time_ns()) next = wall_time_ns() + period;
+    }
+    const TimeNs wall0 = wall_time_ns(), cpu0 = thread_cpu_time_ns();
+    drain();
+    stats.record(wall_time_ns() - wall0, thread_cpu_time_ns() - cpu0);
+    if (p_.stopping.load(std::memory_order_acquire)) {
+      drain();
+      flush();
+      return;
+    }
+  }
+}
+
+void OutputTask::drain() {
+  OutputRecord record;
+  while (p_.output_queue.pop(record)) {
+    write(record);
+    ++records_written_;
+    p_.in_flight.done();
+  }
+}
+
+void OutputTask::write(const OutputRecord& record) {
+  if (const auto* t = std::get_if<TrajectorySample>(&record)) return write_trajectory(*t);
+  if (const auto* h = std::get_if<HealthSample>(&record)) return write_health(*h);
+  if (const auto* m = std::get_if<TimingSample>(&record)) return write_timing(*m);
+}
+
+void OutputTask::write_trajectory(const TrajectorySample& s) {
+  if (s.stream == TrajectoryStream::kGroundTruth && groundtruth_) {
+    groundtruth_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
+  }
+}
+
+void OutputTask::write_health(const HealthSample& h) {
+  // Reasons are free text from drivers: keep the CSV parseable by quoting and doubling quotes.
+  std::string reason = h.reason.c_str();
+  for (std::size_t i = 0; (i = reason.find('"', i)) != std::string::npos; i += 2) reason.insert(i, 1, '"');
+  health_csv_ << to_seconds(h.stamp) << ',' << to_string(h.sensor) << ',' << to_string(h.state)
+              << ",\"" << reason << "\"\n";
+}
+
+void OutputTask::write_timing(const TimingSample& t) {
+  constexpr double kNsPerMs = 1e6;
+  timing_csv_ << task_names()[t.task] << ',' << std::setprecision(9) << to_seconds(t.data_stamp)
+              << ',' << std::setprecision(4) << static_cast<double>(t.wall_ns) / kNsPerMs << ','
+              << static_cast<double>(t.cpu_ns) / kNsPerMs << ',' << (t.slipped ? 1 : 0) << '\n';
+}
+
+void OutputTask::flush() {
+  if (groundtruth_) groundtruth_->close();
+  health_csv_.flush();
+  timing_csv_.flush();
+  if (!health_csv_) throw std::runtime_error(health_path_ + ": write failed");
+  if (!timing_csv_) throw std::runtime_error(timing_path_ + ": write failed");
+}
+
+}  // namespace deckloc::app

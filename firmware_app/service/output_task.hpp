@@ -1,0 +1,39 @@
+#pragma once
+// The output task: the only writer of the run's files. It drains the output queue (every period
+// in real time; on every record in lock-step) and writes trajectories, health and timing rows.
+// File I/O therefore never happens on an estimation thread.
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "firmware_app/service/pipeline.hpp"
+
+namespace deckloc::app {
+
+class TumTrajectoryWriter;
+
+class OutputTask {
+ public:
+  // Opens the output files in `out_dir` (which must exist); throws std::runtime_error naming the
+  // file that cannot be written.
+  OutputTask(Pipeline& pipeline, const std::string& out_dir);
+  ~OutputTask();
+  void run();
+  std::uint64_t records_written() const { return records_written_; }
+
+ private:
+  void drain();
+  void write(const OutputRecord& record);
+  void write_trajectory(const TrajectorySample& s);
+  void write_health(const HealthSample& h);
+  void write_timing(const TimingSample& t);
+  void flush();
+
+  Pipeline& p_;
+  std::unique_ptr<TumTrajectoryWriter> groundtruth_;
+  std::ofstream health_csv_, timing_csv_;
+  std::string health_path_, timing_path_;
+  std::uint64_t records_written_ = 0;
+};
+
+}  // namespace deckloc::app

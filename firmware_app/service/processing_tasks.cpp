@@ -1,0 +1,37 @@
+#include "firmware_app/service/processing_tasks.hpp"
+
+#include "firmware_app/service/task_loop.hpp"
+
+namespace deckloc::app {
+
+void run_visual_odometry_task(Pipeline& p) {
+  run_queue_task(p, TaskId::kVisualOdometry, [&p]() -> std::optional<TimeNs> {
+    CameraMessage msg;
+    if (!p.camera_queue.pop(msg)) return std::nullopt;
+    return msg.frame->stamp;  // the slot returns to the pool when msg goes out of scope
+  });
+}
+
+void run_lidar_odometry_task(Pipeline& p) {
+  run_queue_task(p, TaskId::kLidarOdometry, [&p]() -> std::optional<TimeNs> {
+    LidarMessage msg;
+    if (!p.lidar_queue.pop(msg)) return std::nullopt;
+    return msg.scan->stamp;
+  });
+}
+
+void run_fusion_task(Pipeline& p) {
+  run_queue_task(p, TaskId::kFusion, [&p]() -> std::optional<TimeNs> {
+    OdometryMessage odo;
+    if (p.odometry_queue.pop(odo)) return odo.to_stamp;
+    hal::ImuSample imu;
+    if (p.imu_queue.pop(imu)) return imu.stamp;
+    return std::nullopt;
+  });
+}
+
+void run_calibration_task(Pipeline& p) {
+  run_periodic_task(p, TaskId::kCalibration, [&p]() { return p.clock.now(); });
+}
+
+}  // namespace deckloc::app
