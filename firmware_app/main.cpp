@@ -1,1 +1,66 @@
-int main() { return 0; }
+// deckloc: the onboard localization service. One binary, one subcommand per use; see --help.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "firmware_app/commands/eval_command.hpp"
+#include "firmware_app/commands/run_command.hpp"
+#include "firmware_app/commands/synth_sequence_command.hpp"
+
+namespace {
+
+constexpr const char* kHelp = R"(deckloc - stereo camera + lidar localization on a carrier flight deck
+
+usage:
+  deckloc run [--config FILE] [--set key.path=value]... --out DIR
+      Runs the service until the input ends or SIGINT/SIGTERM, writing into DIR:
+      groundtruth.tum (when the input has it), health.csv, timing.csv, metrics.json,
+      config.yaml (the effective configuration). Without --config it runs the embedded
+      default: a replay of a small sequence it generates in DIR/synthetic_sequence.
+      fused.tum, vo.tum, lo.tum, extrinsic.csv and report.html appear as the estimators
+      land (not built yet).
+      Example (KITTI):  deckloc run --config config/kitti.yaml \
+                          --set replay.sequence_dir=PATH/sequences/00 --out out/kitti00
+  deckloc eval --gt A.tum --est B.tum [--json FILE] [--format text|json]
+      Prints ATE (unaligned and SE(3)-aligned) and RPE over 10 m segments.
+  deckloc record --config FILE --out DIR
+      Not built yet: needs the deck simulator backend.
+  deckloc calibrate --config FILE --set replay.sequence_dir=DIR --out OUT
+      Not built yet: needs the online calibration.
+  deckloc synth-sequence --out DIR [--frames N] [--seed S]
+      Writes the small synthetic KITTI-layout sequence used by the default run and the tests.
+  deckloc --help | --version
+
+Configuration: YAML read once at start-up and validated completely; see config/base.yaml.
+Exit codes: 0 success, 1 runtime failure, 2 usage or configuration error.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> all(argv + 1, argv + argc);
+  if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
+    std::cout << kHelp;
+    return all.empty() ? 2 : 0;
+  }
+  if (all[0] == "--version") {
+    std::cout << "deckloc " << DECKLOC_VERSION << "\n";
+    return 0;
+  }
+  const std::string& cmd = all[0];
+  const std::vector<std::string> rest(all.begin() + 1, all.end());
+  if (cmd == "run") return deckloc::app::run_run_command(rest, std::cout, std::cerr);
+  if (cmd == "eval") return deckloc::app::run_eval_command(rest, std::cout, std::cerr);
+  if (cmd == "synth-sequence") {
+    return deckloc::app::run_synth_sequence_command(rest, std::cout, std::cerr);
+  }
+  if (cmd == "record" || cmd == "calibrate") {
+    std::cerr << "deckloc " << cmd << ": not built yet ("
+              << (cmd == "record" ? "needs the deck simulator backend"
+                                  : "needs the online camera-lidar calibration")
+              << ")\n";
+    return 2;
+  }
+  std::cerr << "deckloc: unknown command '" << cmd << "' (see deckloc --help)\n";
+  return 2;
+}

@@ -1,0 +1,134 @@
+#include "firmware_app/commands/run_command.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+
+#include "firmware_app/commands/metrics_json.hpp"
+#include "firmware_app/commands/stop_signals.hpp"
+#include "firmware_app/config/config_loader.hpp"
+#include "firmware_app/service/backend_factory.hpp"
+#include "firmware_app/service/service.hpp"
+#include "sim_hal/synthetic/synthetic_sequence.hpp"
+
+namespace deckloc::app {
+namespace {
+
+struct RunArgs {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;
+};
+
+constexpr const char* kRunUsage =
+    "usage: deckloc run [--config FILE] [--set key.path=value]... --out DIR";
+
+// Returns an error message, or empty on success.
+std::string parse_run_args(const std::vector<std::string>& args, RunArgs& a) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    const bool has_value = i + 1 < args.size();
+    if (flag == "--config" || flag == "--set" || flag == "--out") {
+      if (!has_value) return flag + " needs a value";
+      const std::string& v = args[++i];
+      if (flag == "--config") a.config_path = v;
+      if (flag == "--set") a.overrides.push_back(v);
+      if (flag == "--out") a.out_dir = v;
+    } else {
+      return "unknown argument '" + flag + "'";
+    }
+  }
+  if (a.out_dir.empty()) return "--out DIR is required";
+  return {};
+}
+
+void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::string& backend,
+                   const RunReport& r, const std::string& out_dir) {
+  const auto& s = r.acquisition.sensors;
+  std::uint64_t errors = 0, dropped = 0;
+  for (const auto& c : s) errors += c.read_errors;
+  for (const auto& q : r.queues) dropped += q.dropped;
+  out << "deckloc run: " << backend << " ("
+      << (cfg.loop.mode == LoopMode::kLockStep ? "lock-step" : "real-time") << "), "
+      << std::fixed << std::setprecision(1)
+      << to_seconds(r.acquisition.last_stamp - r.acquisition.first_stamp) << " s of data in "
+      << r.wall_time_s << " s\n";
+  out << "  input: " << s[0].samples << " stereo frames, " << s[1].samples << " lidar scans, "
+      << s[2].samples << " imu samples, " << s[3].samples << " ground-truth poses; " << errors
+      << " read errors; " << dropped << " queue drops\n";
+  out << "  tasks (wall ms mean / p99 / slips):";
+  for (const auto& t : r.tasks) {
+    if (t.activations == 0) continue;
+    out << "\n    " << std::left << std::setw(16) << t.name << std::right << std::setprecision(3)
+        << t.wall_mean_ms << " / " << t.wall_p99_ms << " / " << t.deadline_slips;
+  }
+  out << "\n  accuracy: no estimate yet — the estimators (lidar odometry, visual odometry,\n"
+         "    calibration, fusion) are not built, so there is nothing to compare with ground truth\n";
+  for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
+  for (const auto& e : r.task_errors) out << "  error: " << e << "\n";
+  if (!r.drained) out << "  error: the pipeline did not drain; some inputs were not processed\n";
+  out << "  outputs: " << out_dir << "/ (metrics.json, health.csv, timing.csv"
+      << (cfg.output.write_groundtruth && s[3].samples > 0 ? ", groundtruth.tum" : "")
+      << ", config.yaml)\n";
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw std::runtime_error(path + ": cannot write");
+}
+
+}  // namespace
+
+std::string default_config_path() { return std::string(DECKLOC_SOURCE_DIR) + "/config/synthetic.yaml"; }
+
+int run_run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  RunArgs a;
+  if (const std::string e = parse_run_args(args, a); !e.empty()) {
+    err << "deckloc run: " << e << "\n" << kRunUsage << "\n";
+    return 2;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) {
+    err << "deckloc run: cannot create output directory " << a.out_dir << ": " << ec.message() << "\n";
+    return 1;
+  }
+  ServiceConfig cfg;
+  try {
+    std::vector<std::string> overrides = a.overrides;
+    if (a.config_path.empty()) {
+      // The embedded default: replay of a small sequence the project generates itself.
+      const std::string seq = a.out_dir + "/synthetic_sequence";
+      out << "deckloc run: no --config, using the embedded default " << default_config_path()
+          << "\n  generating its input sequence in " << seq << "\n";
+      sim::write_synthetic_sequence(sim::SyntheticSequenceOptions{}, seq);
+      overrides.insert(overrides.begin(), "replay.sequence_dir=" + seq);
+      a.config_path = default_config_path();
+    }
+    cfg = load_config(a.config_path, overrides);
+  } catch (const ConfigError& e) {
+    err << "deckloc: config error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "deckloc run: " << e.what() << "\n";
+    return 1;
+  }
+
+  try {
+    write_text_file(a.out_dir + "/config.yaml", to_yaml(cfg));
+    std::unique_ptr<hal::Backend> backend = open_backend(cfg);
+    const std::atomic<bool>& stop = install_stop_signal_handlers();
+    const RunReport report = run_service(cfg, *backend, a.out_dir, stop);
+    write_text_file(a.out_dir + "/metrics.json",
+                    run_report_to_json(cfg, backend->name(), report).dump(2) + "\n");
+    print_summary(out, cfg, backend->name(), report, a.out_dir);
+    return report.task_errors.empty() && report.drained ? 0 : 1;
+  } catch (const std::exception& e) {
+    err << "deckloc run: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace deckloc::app
