@@ -1,0 +1,89 @@
+// The deckloc binary as a user meets it: help, bad configs, bad arguments.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result run_deckloc(const std::string& args) {
+  const std::string err_file = std::filesystem::temp_directory_path() /
+                               ("deckloc_cli_err_" + std::to_string(getpid()));
+  const std::string cmd = std::string(DECKLOC_BINARY) + " " + args + " 2>" + err_file;
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream f(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(f), {});
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(Cli, HelpDocumentsEveryCommand) {
+  const Result r = run_deckloc("--help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* cmd : {"deckloc run", "deckloc record", "deckloc eval", "deckloc calibrate"}) {
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  }
+  EXPECT_NE(r.out.find("Not built yet"), std::string::npos);
+}
+
+TEST(Cli, BadConfigPrintsOneLineAndExitsNonZero) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("deckloc_cli_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cfg = dir + "/bad.yaml";
+  std::ofstream(cfg) << "include: " << DECKLOC_SOURCE_DIR << "/config/base.yaml\nbackend: replay\n"
+                     << "replay: {sequence_dir: /nowhere}\nloop: {mode: sideways}\n";
+  const Result r = run_deckloc("run --config " + cfg + " --out " + dir + "/out");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("loop.mode"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sideways"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, BadOverrideIsRejectedLikeAFileValue) {
+  const Result r = run_deckloc(std::string("run --config ") + DECKLOC_SOURCE_DIR +
+                               "/config/kitti.yaml --set replay.sequence_dir=/x --set "
+                               "capacity.camera_queue=0 --out /tmp/deckloc_cli_unused");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("capacity.camera_queue"), std::string::npos) << r.err;
+}
+
+TEST(Cli, MissingSequenceNamesTheFile) {
+  const Result r = run_deckloc(std::string("run --config ") + DECKLOC_SOURCE_DIR +
+                               "/config/kitti.yaml --set replay.sequence_dir=/nonexistent/seq "
+                               "--out /tmp/deckloc_cli_unused");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("/nonexistent/seq"), std::string::npos) << r.err;
+}
+
+TEST(Cli, UnknownCommandAndNotYetBuiltCommandsSaySo) {
+  EXPECT_EQ(run_deckloc("fly").status, 2);
+  const Result r = run_deckloc("record --config x --out y");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not built yet"), std::string::npos) << r.err;
+}
+
+}  // namespace
