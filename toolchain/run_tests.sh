@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # Quick start, command two (and what CI runs): install what is missing, build, and run the whole
-# test suite under ctest.
+# test suite under ctest; then build the unit tests with AddressSanitizer + UBSan and run them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./toolchain/bootstrap.sh
 ./toolchain/build.sh
 ctest --preset default -j"$(nproc)" --timeout 900
+
+echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer =="
+cmake --preset asan >/dev/null
+cmake --build --preset asan -j"$(nproc)" --target deckloc_unit_tests deckloc
+ctest --preset asan -j"$(nproc)" --timeout 900

@@ -118,7 +118,7 @@ TEST(ConfigRepoFiles, SyntheticLoadsWithItsOwnSequence) {
   EXPECT_EQ(cfg.sensors.lidar.beams, 16);
   EXPECT_EQ(cfg.sensors.lidar.max_points, 40000);
   EXPECT_EQ(cfg.sensors.lidar.rate_hz, 10);
-  expect_optical_frame_in_body_frame(cfg.sensors.camera.T_body_camera);
+  // Its mounts are the generator's, pitched down: ServiceDemoConfig checks them against it.
 }
 
 TEST(ConfigRoundTrip, RepoConfigsWriteBackToEqualValues) {
@@ -156,7 +156,7 @@ TEST(ConfigRoundTrip, OutputNamesItsSourceAndIsStable) {
   const std::string yaml = to_yaml(cfg);
   EXPECT_TRUE(
       contains_all(yaml, {"# Read from: " + repo_file("config/synthetic.yaml"), "backend: replay",
-                          "T_body_camera: {xyz_m: [0, 0, 0], rpy_deg: [-90, 0, -90]}",
+                          "T_body_camera: {xyz_m: [0.5, 0, 1.5], rpy_deg: [-95, 0, -90]}",
                           "- {name: \"acquisition\", cpu: 0, priority: 60, trigger: sensor"}));
   EXPECT_EQ(yaml.find("source_file"), std::string::npos);  // where it came from is no YAML key
 }
