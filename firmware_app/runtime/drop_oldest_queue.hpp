@@ -27,19 +27,19 @@ class DropOldestQueue {
 
   const std::string& name() const { return name_; }
 
-  // Returns true if an older entry had to be dropped to make room.
-  bool push(T value) {
-    bool dropped_one = false;
+  // Returns how many older entries were dropped to make room. Usually 0 or 1, but it can be more:
+  // while the consumer is in the middle of popping, its cell is not yet free, so the producer may
+  // have to drop a second entry.
+  std::size_t push(T value) {
+    std::size_t dropped_now = 0;
     while (!queue_.try_push(value)) {
       T oldest{};
-      if (queue_.try_pop(oldest)) {
-        dropped_.fetch_add(1, std::memory_order_relaxed);
-        dropped_one = true;
-      }
+      if (queue_.try_pop(oldest)) ++dropped_now;
     }
+    dropped_.fetch_add(dropped_now, std::memory_order_relaxed);
     pushed_.fetch_add(1, std::memory_order_relaxed);
     update_high_water();
-    return dropped_one;
+    return dropped_now;
   }
 
   // Pushes only if there is room (moves from `value` then); never drops. For lock-step mode,

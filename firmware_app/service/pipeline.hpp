@@ -67,8 +67,8 @@ struct Pipeline {
     in_flight.add();
     if (lock_step) {
       wait_for_room(queue, msg);
-    } else if (queue.push(std::move(msg))) {
-      in_flight.done();  // the dropped one has left the pipeline
+    } else if (const std::size_t dropped = queue.push(std::move(msg)); dropped > 0) {
+      in_flight.done(static_cast<std::int64_t>(dropped));  // dropped entries left the pipeline
     }
     // The output task is periodic in real time (it drains its queue every period); in lock-step
     // it is woken per record so that the pipeline can go idle.

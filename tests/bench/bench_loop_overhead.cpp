@@ -104,6 +104,10 @@ void BM_PipelineMessageStreaming(benchmark::State& state) {
   p.in_flight.wait_idle();
   state.counters["dropped"] = static_cast<double>(p.lidar_queue.counters().dropped);
   state.counters["pool_waits"] = static_cast<double>(waited);
+  // What the consumer side actually got through: the hand-off cost per delivered message.
+  state.counters["delivered_per_s"] = benchmark::Counter(
+      static_cast<double>(p.stats_of(TaskId::kLidarOdometry).summary().activations),
+      benchmark::Counter::kIsRate);
   p.stopping.store(true);
   for (auto& w : p.wakeups) w.post();
   consumer.join();

@@ -29,10 +29,10 @@ TEST(RuntimeQueue, KeepsTheNewestEntriesWhenFull) {
   EXPECT_EQ(q.counters().popped, 4u);
 }
 
-TEST(RuntimeQueue, PushReportsWhetherItDropped) {
+TEST(RuntimeQueue, PushReportsHowManyItDropped) {
   DropOldestQueue<int> q("test", 1);
-  EXPECT_FALSE(q.push(1));
-  EXPECT_TRUE(q.push(2));
+  EXPECT_EQ(q.push(1), 0u);
+  EXPECT_EQ(q.push(2), 1u);
   int v = 0;
   ASSERT_TRUE(q.pop(v));
   EXPECT_EQ(v, 2);
