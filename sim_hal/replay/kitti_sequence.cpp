@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "sim_hal/replay/kitti_layout.hpp"
 #include "sim_hal/replay/kitti_text.hpp"
 
 namespace deckloc::sim {
@@ -12,12 +13,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kLeftFolder = "image_0";
-constexpr const char* kRightFolder = "image_1";
-constexpr const char* kLidarFolder = "velodyne";
-constexpr const char* kImageExtension = ".png";
-constexpr const char* kScanExtension = ".bin";
-constexpr const char* kTimesName = "times.txt";
+using namespace kitti_layout;
+
 
 bool folder_exists(const fs::path& p) {
   std::error_code ec;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "sim_hal/replay/kitti_layout.hpp"
 #include "sim_hal/replay/kitti_image_io.hpp"
 #include "sim_hal/replay/kitti_scan_io.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
@@ -16,10 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kLeftFolder = "image_0";
-constexpr const char* kRightFolder = "image_1";
-constexpr const char* kLidarFolder = "velodyne";
-constexpr const char* kTimesName = "times.txt";
+using namespace kitti_layout;
+
 
 void create_folder(const fs::path& folder) {
   std::error_code ec;

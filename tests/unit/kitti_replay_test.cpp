@@ -2,6 +2,8 @@
 // (images, points, stamps, ground truth in the deck frame), and damaged frames are reported with
 // the file while the stream goes on.
 #include <gtest/gtest.h>
+
+#include "tests/unit/temp_dir.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -27,22 +29,7 @@ constexpr TimeNs kFramePeriod = 100'000'000;  // 10 Hz
 constexpr TimeNs kSweep = 100'000'000;
 constexpr std::size_t kScanCapacity = 64;
 
-class TempDir {
- public:
-  TempDir() {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    static int count = 0;  // a test may need several
-    path_ = fs::temp_directory_path() /
-            ("deckloc_" + test + "_" + std::to_string(::getpid()) + "_" + std::to_string(count++));
-    fs::remove_all(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string str() const { return path_.string(); }
-  fs::path operator/(const std::string& p) const { return path_ / p; }
-
- private:
-  fs::path path_;
-};
+using deckloc::test::TempDir;
 
 Eigen::Isometry3d make_pose(double yaw, double pitch, const Eigen::Vector3d& t) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

@@ -12,28 +12,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/unit/temp_dir.hpp"
+
 namespace deckloc::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    static int count = 0;  // a test may need several
-    path_ = fs::temp_directory_path() /
-            ("deckloc_" + test + "_" + std::to_string(::getpid()) + "_" + std::to_string(count++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using deckloc::test::TempDir;
 
 void write_file(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());

@@ -3,6 +3,8 @@
 #include "sim_hal/synthetic/synthetic_sequence.hpp"
 
 #include <gtest/gtest.h>
+
+#include "tests/unit/temp_dir.hpp"
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,22 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    static int count = 0;  // a test may need several
-    path_ = fs::temp_directory_path() /
-            ("deckloc_" + test + "_" + std::to_string(::getpid()) + "_" + std::to_string(count++));
-    fs::remove_all(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string str() const { return path_.string(); }
-  fs::path operator/(const std::string& p) const { return path_ / p; }
-
- private:
-  fs::path path_;
-};
+using deckloc::test::TempDir;
 
 // Small and quick, but the real camera model, lidar and scene.
 SyntheticSequenceOptions small_options(std::uint64_t seed) {
