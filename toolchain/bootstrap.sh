@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libopencv-dev libceres-dev libccd-dev libyaml-cpp-dev libnanoflann-dev
+  libeigen3-dev libopencv-dev libceres-dev libccd-dev libyaml-cpp-dev libnanoflann-dev libembree-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
 
