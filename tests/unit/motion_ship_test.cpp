@@ -1,0 +1,65 @@
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "sim_hal/motion/angles.hpp"
+#include "sim_hal/motion/ship_motion.hpp"
+
+namespace deckloc::sim::motion {
+namespace {
+
+double roll_of(const Eigen::Matrix3d& R) { return std::atan2(R(2, 1), R(2, 2)); }
+
+double max_abs_roll_deg(const ShipMotion& ship, double duration_s) {
+  constexpr double kSampleStep_s = 0.01;
+  double max_roll = 0.0;
+  for (double t = 0.0; t < duration_s; t += kSampleStep_s) {
+    max_roll = std::max(max_roll, std::abs(roll_of(ship.T_W_D(t).linear())));
+  }
+  return rad_to_deg(max_roll);
+}
+
+TEST(MotionShip, LevelAtTimeZeroWithZeroPhases) {
+  ShipMotionConfig config;
+  config.initial_position_W = {5.0, -3.0, 0.0};
+  const Kinematics deck = ShipMotion(config).deck_in_world(0.0);
+  EXPECT_TRUE(deck.T_a_b.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-15));
+  EXPECT_TRUE(deck.T_a_b.translation().isApprox(config.initial_position_W, 1e-15));
+}
+
+TEST(MotionShip, SailsAtForwardSpeedAlongHeading) {
+  ShipMotionConfig config;
+  config.sea = calm_sea_state();
+  config.heading_deg = 90.0;
+  const ShipMotion ship(config);
+  const Eigen::Vector3d p = ship.T_W_D(10.0).translation();
+  EXPECT_NEAR(p.x(), 0.0, 1e-12);
+  EXPECT_NEAR(p.y(), 100.0, 1e-12);  // default 10 m/s for 10 s
+  EXPECT_NEAR(ship.deck_in_world(3.0).velocity_a.y(), 10.0, 1e-12);
+}
+
+TEST(MotionShip, ModerateAndRoughRollAmplitudes) {
+  EXPECT_NEAR(max_abs_roll_deg(ShipMotion(ShipMotionConfig{}), 24.0), 1.5, 1e-3);
+  ShipMotionConfig rough;
+  rough.sea = rough_sea_state();
+  EXPECT_NEAR(max_abs_roll_deg(ShipMotion(rough), 24.0), 4.5, 1e-2);
+}
+
+TEST(MotionShip, HeaveFollowsSeaState) {
+  const ShipMotion ship(ShipMotionConfig{});
+  // Quarter of the 9 s heave period: the crest.
+  EXPECT_NEAR(ship.T_W_D(9.0 / 4.0).translation().z(), 0.4, 1e-12);
+}
+
+TEST(MotionShip, RejectsNonPositivePeriodAndNegativeSpeed) {
+  ShipMotionConfig bad_period;
+  bad_period.sea.pitch_deg.front().period_s = 0.0;
+  EXPECT_THROW(ShipMotion{bad_period}, std::invalid_argument);
+  ShipMotionConfig bad_speed;
+  bad_speed.forward_speed_mps = -1.0;
+  EXPECT_THROW(ShipMotion{bad_speed}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace deckloc::sim::motion
