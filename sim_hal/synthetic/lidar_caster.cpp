@@ -32,7 +32,7 @@ std::vector<BeamElevation> beam_elevations(const SpinningLidarModel& model) {
 // scratch space reused across beams.
 bool cast_beam(const SceneView& view, const SyntheticScene& scene, const SpinningLidarModel& model,
                const Eigen::Matrix3d& R_world_lidar, const Eigen::Vector3d& dir_lidar,
-               SplitMix64& rng, RayHit& hit, hal::LidarPoint& point) {
+               SplitMix64& rng, SyntheticRayHit& hit, hal::LidarPoint& point) {
   if (!view.intersect(R_world_lidar * dir_lidar, model.max_range_m, hit)) return false;
   const double range = hit.distance + model.range_noise_std_m * rng.gaussian();
   if (range < model.min_range_m || range > model.max_range_m) return false;
@@ -63,7 +63,7 @@ void cast_lidar_sweep(const SyntheticScene& scene, const SpinningLidarModel& mod
   out.sweep_duration = from_seconds(model.sweep_duration_s);
   const int columns = model.columns();
   const std::vector<BeamElevation> beams = beam_elevations(model);
-  RayHit hit;
+  SyntheticRayHit hit;
   for (int column = 0; column < columns; ++column) {
     // Column centres: the first is half a step clockwise of the rear, the last half a step short.
     const double fraction = (column + 0.5) / columns;

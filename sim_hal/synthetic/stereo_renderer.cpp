@@ -50,7 +50,7 @@ double shade(const Lighting& light, const Eigen::Vector3d& normal) {
 //   dP = s (dD - ray (n . dD) / (n . ray)),
 // which grows without bound at grazing incidence; n . ray is held at kMinIncidenceCos |ray|.
 // (Divisions are done once as reciprocals: this runs for every pixel.)
-TextureFootprint pixel_footprint(const RayHit& hit, const Eigen::Vector3d& ray, double ray_norm,
+TextureFootprint pixel_footprint(const SyntheticRayHit& hit, const Eigen::Vector3d& ray, double ray_norm,
                                  double inv_ray_norm, const Eigen::Vector3d& step_x,
                                  const Eigen::Vector3d& step_y) {
   const double s = hit.distance * inv_ray_norm;
@@ -91,7 +91,7 @@ void render_gray_image(const SyntheticScene& scene, const PinholeCamera& camera,
   const Eigen::Matrix3d& R = T_world_camera.linear();
   const Eigen::Vector3d step_x = R.col(0) / camera.fx;
   const Eigen::Vector3d step_y = R.col(1) / camera.fy;
-  RayHit hit;
+  SyntheticRayHit hit;
   for (int y = 0; y < camera.height; ++y) {
     std::uint8_t* row = out.row(y);
     const Eigen::Vector3d row_start =

@@ -109,7 +109,7 @@ void SceneView::restrict_to_plane(const Eigen::Vector3d& unit_normal) {
 }
 
 bool SceneView::intersect_box(const BoxSeen& seen, const Eigen::Vector3d& unit_dir,
-                              double max_distance_m, RayHit& hit) const {
+                              double max_distance_m, SyntheticRayHit& hit) const {
   const SyntheticScene::PlacedBox& box = *seen.box;
   if (misses_bounding_sphere(seen.to_center, seen.to_center_sq, box.bounding_radius_sq, unit_dir,
                              max_distance_m)) {
@@ -152,7 +152,7 @@ bool SceneView::intersect_box(const BoxSeen& seen, const Eigen::Vector3d& unit_d
 }
 
 bool SceneView::intersect(const Eigen::Vector3d& unit_dir, double max_distance_m,
-                          RayHit& hit) const {
+                          SyntheticRayHit& hit) const {
   bool found = false;
   double limit = max_distance_m;
   if (unit_dir.z() < -kParallelEpsilon) {
@@ -178,7 +178,7 @@ bool SceneView::intersect(const Eigen::Vector3d& unit_dir, double max_distance_m
   return found;
 }
 
-double SyntheticScene::albedo(const RayHit& hit, const TextureFootprint& footprint) const {
+double SyntheticScene::albedo(const SyntheticRayHit& hit, const TextureFootprint& footprint) const {
   if (hit.box < 0) return ground_texture_.albedo(hit.u, hit.v, footprint);
   const double offset = boxes_[static_cast<std::size_t>(hit.box)].albedo_offset;
   return std::clamp(box_texture_.albedo(hit.u, hit.v, footprint) + offset, 0.0, 1.0);

@@ -45,7 +45,7 @@ struct SceneOptions {
   TextureOptions box_texture = default_box_texture();
 };
 
-struct RayHit {
+struct SyntheticRayHit {
   double distance = 0.0;                              // along the unit ray direction, metres
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // world frame, unit
   double u = 0.0, v = 0.0;                            // texture coordinates on the surface, metres
@@ -68,7 +68,7 @@ class SyntheticScene {
   SceneView view_from(const Eigen::Vector3d& origin,
                       const std::optional<Eigen::Vector3d>& forward = std::nullopt) const;
   // Surface albedo in [0, 1] at a hit, averaged over the footprint (the band limit).
-  double albedo(const RayHit& hit, const TextureFootprint& footprint) const;
+  double albedo(const SyntheticRayHit& hit, const TextureFootprint& footprint) const;
 
   const std::vector<BoxObstacle>& boxes() const { return boxes_; }
   static constexpr double kGroundHeightM = 0.0;
@@ -97,7 +97,7 @@ class SceneView {
  public:
   // Finds the nearest surface the ray hits within max_distance_m and fills `hit`; false when the
   // ray escapes (sky). An out-parameter because this runs once per pixel: `hit` is reused.
-  bool intersect(const Eigen::Vector3d& unit_dir, double max_distance_m, RayHit& hit) const;
+  bool intersect(const Eigen::Vector3d& unit_dir, double max_distance_m, SyntheticRayHit& hit) const;
 
   // For a fan of rays lying in one plane through the origin (an image row, a lidar column):
   // until the next call, only boxes whose bounding sphere reaches that plane are tested. Never
@@ -114,7 +114,7 @@ class SceneView {
     Eigen::Vector3d origin_in_box;  // the origin in the box frame (centred, axes along edges)
   };
   bool intersect_box(const BoxSeen& seen, const Eigen::Vector3d& unit_dir, double max_distance_m,
-                     RayHit& hit) const;
+                     SyntheticRayHit& hit) const;
 
   Eigen::Vector3d origin_;
   std::vector<BoxSeen> boxes_;   // all boxes not behind the origin

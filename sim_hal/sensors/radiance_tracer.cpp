@@ -1,0 +1,181 @@
+#include "sim_hal/sensors/radiance_tracer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace deckloc::sim {
+
+namespace {
+// Corners whose edge vectors are this close to parallel (sin^2 of their angle) fit no plane.
+constexpr double kMinCornerSinSquared = 1e-8;
+constexpr double kSameNormalCos = 1.0 - 1e-6;
+}  // namespace
+
+void TraceStats::add(const TraceStats& o) {
+  world_casts += o.world_casts;
+  planar_blocks += o.planar_blocks;
+  sky_blocks += o.sky_blocks;
+  cast_blocks += o.cast_blocks;
+}
+
+void TraceScratch::reserve(int image_width, int block_px) {
+  const std::size_t corners = static_cast<std::size_t>(image_width / block_px + 2);
+  top.resize(corners);
+  bottom.resize(corners);
+}
+
+// The plane a block lies on and the affine map from a point on it to its surface uv.
+struct RadianceTracer::Plane {
+  Eigen::Vector3d normal;
+  double origin_distance;  // normal . (point on plane - camera origin)
+  Eigen::Matrix<double, 2, 3> uv_from_point;
+  Eigen::Vector2d uv_offset;
+  std::uint16_t material;
+};
+
+RadianceTracer::RadianceTracer(const DeckWorld& world, const SeaSurface& sea,
+                               const StereoCameraModel& camera, const Eigen::Isometry3d& T_D_camera,
+                               const MaterialTextures& textures, const SurfaceShader& shader,
+                               const RadianceTracerConfig& config)
+    : world_(world), sea_(sea), camera_(camera), textures_(textures), shader_(shader),
+      config_(config), origin_D_(T_D_camera.translation()),
+      footprint_per_range_(config.texture_filter_px / camera.fx()) {
+  // Ray through pixel (x, y): R ((x - cx) / fx, (y - cy) / fy, 1), linear in x and y.
+  const Eigen::Matrix3d R = T_D_camera.linear();
+  ray_at_origin_px_ = R * Eigen::Vector3d(-camera.cx_px / camera.fx(), -camera.cy_px / camera.fy(), 1.0);
+  ray_step_x_ = R.col(0) / camera.fx();
+  ray_step_y_ = R.col(1) / camera.fy();
+}
+
+Eigen::Vector3d RadianceTracer::ray_D(double x, double y) const {
+  return ray_at_origin_px_ + x * ray_step_x_ + y * ray_step_y_;
+}
+
+bool RadianceTracer::cast(const Eigen::Vector3d& ray, RayHit& hit) const {
+  return world_.cast(origin_D_, ray.normalized(), config_.max_range_m, sea_, hit);
+}
+
+int RadianceTracer::cast_corner_row(int y, std::vector<TraceScratch::Corner>& corners) const {
+  const int block = config_.cast_block_px;
+  const int last_x = camera_.width_px - 1;
+  const int count = (camera_.width_px + block - 1) / block + 1;
+  for (int i = 0; i < count; ++i) {
+    const int x = std::min(i * block, last_x);
+    TraceScratch::Corner& corner = corners[static_cast<std::size_t>(i)];
+    corner.hit = cast(ray_D(x, y), corner.surface);
+  }
+  return count;
+}
+
+// Radiance of a surface hit: its texture filtered over the pixel's footprint on the surface,
+// range / (f |cos incidence|), then lit and seen through the air.
+double RadianceTracer::shade_hit(const RayHit& hit, const Eigen::Vector3d& ray) const {
+  const Eigen::Vector3d dir = ray.normalized();
+  const double cos_incidence = std::max(std::abs(hit.normal_D.dot(dir)), config_.min_incidence_cos);
+  const double footprint_m = hit.range_m * footprint_per_range_ / cos_incidence;
+  const SurfaceMaterial& material = textures_.material(hit.material);
+  const double albedo = textures_.albedo(hit.material, hit.surface_uv_m, footprint_m);
+  const double radiance = shader_.surface(albedo, material.specular, hit.point_D, hit.normal_D, dir);
+  return shader_.through_air(radiance, hit.range_m, dir);
+}
+
+double RadianceTracer::shade_pixel(int x, int y, TraceStats& stats) const {
+  const Eigen::Vector3d ray = ray_D(x, y);
+  RayHit hit;
+  ++stats.world_casts;
+  if (!cast(ray, hit)) return shader_.sky(ray.normalized());
+  return shade_hit(hit, ray);
+}
+
+bool RadianceTracer::fit_plane(const TraceScratch::Corner& c00, const TraceScratch::Corner& c10,
+                               const TraceScratch::Corner& c01, const TraceScratch::Corner& c11,
+                               Plane& plane) const {
+  const RayHit& a = c00.surface;
+  for (const TraceScratch::Corner* c : {&c10, &c01, &c11}) {
+    const RayHit& h = c->surface;
+    if (h.material != a.material || h.object != a.object) return false;
+    if (h.normal_D.dot(a.normal_D) < kSameNormalCos) return false;
+    if (std::abs(a.normal_D.dot(h.point_D - a.point_D)) > config_.coplanar_tolerance_m) return false;
+  }
+  // uv = uv_a + [du1 du2] G^-1 [e1 e2]^T (p - p_a), G the Gram matrix of the edges e1, e2.
+  const Eigen::Vector3d e1 = c10.surface.point_D - a.point_D;
+  const Eigen::Vector3d e2 = c01.surface.point_D - a.point_D;
+  Eigen::Matrix2d gram;
+  gram << e1.dot(e1), e1.dot(e2), e1.dot(e2), e2.dot(e2);
+  if (gram.determinant() < kMinCornerSinSquared * gram(0, 0) * gram(1, 1)) return false;
+  Eigen::Matrix<double, 2, 3> edges;
+  edges.row(0) = e1.transpose();
+  edges.row(1) = e2.transpose();
+  Eigen::Matrix2d duv;
+  duv.col(0) = c10.surface.surface_uv_m - a.surface_uv_m;
+  duv.col(1) = c01.surface.surface_uv_m - a.surface_uv_m;
+  plane.uv_from_point = duv * gram.inverse() * edges;
+  plane.uv_offset = a.surface_uv_m - plane.uv_from_point * a.point_D;
+  const Eigen::Vector2d uv11 = plane.uv_from_point * c11.surface.point_D + plane.uv_offset;
+  if ((uv11 - c11.surface.surface_uv_m).norm() > config_.uv_tolerance_m) return false;
+  plane.normal = a.normal_D;
+  plane.origin_distance = a.normal_D.dot(a.point_D - origin_D_);
+  plane.material = a.material;
+  return true;
+}
+
+TraceStats RadianceTracer::trace_rows(int row_begin, int row_end, TraceScratch& scratch,
+                                      float* radiance) const {
+  TraceStats stats;
+  const int block = config_.cast_block_px;
+  const int width = camera_.width_px, last_x = width - 1, last_y = camera_.height_px - 1;
+  const int blocks_x = (width + block - 1) / block;
+  int top_row_cast = -1;  // the corner row currently in scratch.top
+  for (int by = row_begin; by < row_end; by += block) {
+    const int y_top = by, y_bottom = std::min(by + block, last_y);
+    const int rows = std::min(block, row_end - by);
+    if (top_row_cast != y_top) stats.world_casts += cast_corner_row(y_top, scratch.top);
+    stats.world_casts += cast_corner_row(y_bottom, scratch.bottom);
+    for (int bx = 0; bx < blocks_x; ++bx) {
+      const int x0 = bx * block, x_right = std::min(x0 + block, last_x);
+      const int cols = std::min(block, width - x0);
+      const auto i = static_cast<std::size_t>(bx);
+      const TraceScratch::Corner &c00 = scratch.top[i], &c10 = scratch.top[i + 1];
+      const TraceScratch::Corner &c01 = scratch.bottom[i], &c11 = scratch.bottom[i + 1];
+      const bool distinct_corners = x_right > x0 && y_bottom > y_top;
+      Plane plane;
+      if (distinct_corners && !c00.hit && !c10.hit && !c01.hit && !c11.hit) {
+        ++stats.sky_blocks;
+        for (int y = by; y < by + rows; ++y) {
+          float* out = radiance + static_cast<std::size_t>(y) * width;
+          for (int x = x0; x < x0 + cols; ++x) {
+            out[x] = static_cast<float>(shader_.sky(ray_D(x, y).normalized()));
+          }
+        }
+      } else if (distinct_corners && c00.hit && c10.hit && c01.hit && c11.hit &&
+                 fit_plane(c00, c10, c01, c11, plane)) {
+        ++stats.planar_blocks;
+        RayHit hit;
+        hit.material = plane.material;
+        hit.normal_D = plane.normal;
+        for (int y = by; y < by + rows; ++y) {
+          float* out = radiance + static_cast<std::size_t>(y) * width;
+          for (int x = x0; x < x0 + cols; ++x) {
+            const Eigen::Vector3d ray = ray_D(x, y);
+            const double s = plane.origin_distance / plane.normal.dot(ray);  // ray parameter
+            hit.point_D = origin_D_ + s * ray;
+            hit.range_m = s * ray.norm();
+            hit.surface_uv_m = plane.uv_from_point * hit.point_D + plane.uv_offset;
+            out[x] = static_cast<float>(shade_hit(hit, ray));
+          }
+        }
+      } else {
+        ++stats.cast_blocks;
+        for (int y = by; y < by + rows; ++y) {
+          float* out = radiance + static_cast<std::size_t>(y) * width;
+          for (int x = x0; x < x0 + cols; ++x) out[x] = static_cast<float>(shade_pixel(x, y, stats));
+        }
+      }
+    }
+    std::swap(scratch.top, scratch.bottom);
+    top_row_cast = y_bottom;
+  }
+  return stats;
+}
+
+}  // namespace deckloc::sim

@@ -1,0 +1,83 @@
+#pragma once
+// The simulated 32-beam spinning lidar of the paper (§5): beams evenly spaced from -14 to +18
+// degrees, 1 degree azimuth step, 10 Hz, returns from 0.3 to 130 m.
+//
+// Sweep convention (the one KITTI/Velodyne data and sim_hal/replay assume): the head spins
+// clockwise seen from above (azimuth atan2(y, x) decreasing), starting and ending pointing
+// backwards (azimuth +-180 degrees) and facing forward (0) at mid-sweep. Column c is fired at
+// time_offset (c + 0.5) / columns x sweep duration from the lidar pose at that instant, so a
+// moving lidar's scan is distorted exactly as a real one's; each point is in the lidar frame at
+// its own capture time. The sea is taken at the instant given (its motion within 0.1 s is
+// irrelevant to a lidar that barely sees it).
+//
+// Returns: the received power of a Lambertian target is P = reflectivity cos(incidence) (R0/r)^2.
+// A return is reported with probability 1 / (1 + (P0 / P)^k): 50 % at the detection threshold P0,
+// so water (low reflectivity, grazing, far) mostly gives nothing. Range noise is Gaussian.
+// Intensity = reflectivity cos(incidence) / (1 + (r / r_i)^2), 0..1, quantised to 8 bits.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+
+#include <Eigen/Geometry>
+
+#include "hal/messages.hpp"
+#include "sim_hal/world/deck_world.hpp"
+
+namespace deckloc::sim {
+
+struct SpinningLidarConfig {
+  int beams = 32;                    // ring 0 = lowest beam
+  double min_elevation_deg = -14.0;
+  double max_elevation_deg = 18.0;
+  double azimuth_step_deg = 1.0;     // 360 columns
+  double rate_hz = 10.0;
+  double min_range_m = 0.3;
+  double max_range_m = 130.0;
+  double range_noise_std_m = 0.02;
+  // Detection: a reflectivity-0.1 target at normal incidence is seen half the time at 100 m.
+  double detection_reference_range_m = 100.0;  // R0
+  double detection_threshold = 0.1;            // P0
+  double detection_steepness = 4.0;            // k: from 10 % to 90 % over a factor 3 in power
+  double intensity_falloff_range_m = 80.0;     // r_i: the range where intensity has halved
+  int intensity_levels = 256;                  // 8-bit intensity as a real sensor reports it
+
+  int columns() const;
+  std::size_t max_points() const { return static_cast<std::size_t>(beams) * columns(); }
+  double sweep_duration_s() const { return 1.0 / rate_hz; }
+  double beam_elevation_rad(int ring) const;
+  double column_azimuth_rad(int column) const;
+  double column_time_offset_s(int column) const;
+  void validate() const;  // throws std::invalid_argument naming the bad field
+};
+
+struct LidarScanStats {
+  std::size_t points = 0;        // pushed into the scan
+  std::size_t dropped_full = 0;  // returns lost because the scan was full
+  std::size_t no_hit = 0;        // sky, or nothing within range
+  std::size_t undetected = 0;    // a surface too weak to detect (mostly water)
+};
+
+// The lidar pose in D at absolute time t (seconds, the same base as sweep_start_s).
+using LidarPoseAt = std::function<Eigen::Isometry3d(double t_s)>;
+
+class SpinningLidar {
+ public:
+  explicit SpinningLidar(const SpinningLidarConfig& config = {});
+
+  // Casts the sweep starting at sweep_start_s into `out` (cleared first; its capacity is never
+  // grown: returns that do not fit are counted in dropped_full). Sets stamp and sweep_duration.
+  // The same seed gives the same scan.
+  LidarScanStats scan(const DeckWorld& world, const SeaSurface& sea, double sweep_start_s,
+                      const LidarPoseAt& T_D_lidar_at, std::uint64_t seed,
+                      hal::LidarScan& out) const;
+
+  const SpinningLidarConfig& config() const { return config_; }
+
+ private:
+  double detection_probability(double received_power) const;
+  float quantised_intensity(double reflectivity_cos, double range_m) const;
+
+  SpinningLidarConfig config_;
+};
+
+}  // namespace deckloc::sim

@@ -1,0 +1,65 @@
+#include "sim_hal/sensors/surface_shader.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace deckloc::sim {
+
+namespace {
+// The veil is cut at this many Gaussian widths (exp(-8) = 3e-4 of its peak).
+constexpr double kVeilCutoffWidths = 4.0;
+// The sky is seen through this much air: clear air barely dims it, fog replaces it by fog gray.
+constexpr double kSkyAirPathM = 1e4;
+}  // namespace
+
+SurfaceShader::SurfaceShader(const SceneLighting& lighting, const ShadingConfig& config)
+    : light_(resolve_illumination(lighting)), config_(config) {
+  if (light_.deck_lights_on) deck_lights_ = lighting.deck_lights;
+  veil_inv_two_width_sq_ = 0.5 / (light_.veil_width_rad * light_.veil_width_rad);
+  veil_cutoff_cos_ = std::cos(kVeilCutoffWidths * light_.veil_width_rad);
+}
+
+double SurfaceShader::surface(double albedo, float specular, const Eigen::Vector3d& point_D,
+                              const Eigen::Vector3d& normal_D, const Eigen::Vector3d& ray) const {
+  const double n_sun = normal_D.dot(light_.toward_sun_D);
+  double irradiance = light_.ambient + light_.sun * std::max(0.0, n_sun);
+  for (const DeckLight& lamp : deck_lights_) {
+    const Eigen::Vector3d to_lamp = lamp.position_D - point_D;
+    const double r2 = to_lamp.squaredNorm();
+    const double n_lamp = normal_D.dot(to_lamp);  // |to_lamp| cos: divide by r once more
+    if (n_lamp > 0.0) irradiance += lamp.intensity * n_lamp / (r2 * std::sqrt(r2));
+  }
+  double radiance = albedo * irradiance;
+  if (specular > 0.f && light_.sun > 0.0 && n_sun > 0.0) {
+    const Eigen::Vector3d half = (light_.toward_sun_D - ray).normalized();
+    const double n_half = normal_D.dot(half);
+    if (n_half > 0.0) {
+      radiance += light_.specular_gain * specular * light_.sun *
+                  std::pow(n_half, config_.specular_exponent);
+    }
+  }
+  return radiance;
+}
+
+double SurfaceShader::veil(const Eigen::Vector3d& ray) const {
+  const double c = ray.dot(light_.toward_sun_D);
+  if (light_.veil <= 0.0 || c < veil_cutoff_cos_) return 0.0;
+  // angle^2 ~ 2 (1 - cos angle) for the small angles the veil spans.
+  return light_.veil * std::exp(-2.0 * (1.0 - c) * veil_inv_two_width_sq_);
+}
+
+double SurfaceShader::through_air(double radiance, double range_m,
+                                  const Eigen::Vector3d& ray) const {
+  const double t = std::exp(-light_.extinction_per_m * range_m);
+  return radiance * t + light_.fog_radiance * (1.0 - t) + veil(ray);
+}
+
+double SurfaceShader::sky(const Eigen::Vector3d& ray) const {
+  const double up = std::clamp(ray.z(), 0.0, 1.0);
+  const double clear = light_.sky_horizon + (light_.sky_zenith - light_.sky_horizon) * up;
+  // Fog hides the sky gradient as it hides everything else at long range.
+  const double t_fog = std::exp(-light_.extinction_per_m * kSkyAirPathM);
+  return clear * t_fog + light_.fog_radiance * (1.0 - t_fog) + veil(ray);
+}
+
+}  // namespace deckloc::sim

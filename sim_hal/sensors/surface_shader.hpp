@@ -1,0 +1,42 @@
+#pragma once
+// Radiance seen along one camera ray: Lambertian surfaces under sun, sky and deck lights, a
+// Blinn-Phong highlight for specular materials, the sky gradient, fog/haze and lens glare.
+//
+//   surface = albedo (ambient + sun max(0, n.l) + sum_k I_k max(0, n.l_k) / r_k^2)
+//           + specular_gain specular sun max(0, n.h)^exponent
+//   seen    = surface t + fog (1 - t) + veil(angle to sun),   t = exp(-extinction range)
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim_hal/sensors/scene_lighting.hpp"
+
+namespace deckloc::sim {
+
+struct ShadingConfig {
+  double specular_exponent = 60.0;  // Blinn-Phong: a wet deck's highlight spans a few degrees
+};
+
+class SurfaceShader {
+ public:
+  SurfaceShader(const SceneLighting& lighting, const ShadingConfig& config);
+
+  // Radiance leaving a surface point toward the camera; `ray` is the unit ray from the camera.
+  double surface(double albedo, float specular, const Eigen::Vector3d& point_D,
+                 const Eigen::Vector3d& normal_D, const Eigen::Vector3d& ray) const;
+  // What the camera sees of `radiance` at `range` along `ray`, after air and lens.
+  double through_air(double radiance, double range_m, const Eigen::Vector3d& ray) const;
+  // A ray that hits nothing.
+  double sky(const Eigen::Vector3d& ray) const;
+
+ private:
+  double veil(const Eigen::Vector3d& ray) const;
+
+  Illumination light_;
+  std::vector<DeckLight> deck_lights_;
+  ShadingConfig config_;
+  double veil_inv_two_width_sq_;  // 1 / (2 w^2)
+  double veil_cutoff_cos_;        // beyond this angle the veil is negligible
+};
+
+}  // namespace deckloc::sim
