@@ -39,6 +39,20 @@ inline const ChoiceTable<TaskTrigger>& trigger_choices() {
   return choices;
 }
 
+inline const ChoiceTable<SeaStateKind>& sea_state_choices() {
+  static const ChoiceTable<SeaStateKind> choices = {{"calm", SeaStateKind::kCalm},
+                                                    {"moderate", SeaStateKind::kModerate},
+                                                    {"rough", SeaStateKind::kRough}};
+  return choices;
+}
+
+inline const ChoiceTable<LightingKind>& lighting_choices() {
+  static const ChoiceTable<LightingKind> choices = {
+      {"day", LightingKind::kDay},   {"dusk", LightingKind::kDusk}, {"night", LightingKind::kNight},
+      {"fog", LightingKind::kFog},   {"glare", LightingKind::kGlare}};
+  return choices;
+}
+
 template <typename Enum>
 std::optional<Enum> find_choice(const ChoiceTable<Enum>& choices, std::string_view name) {
   for (const Choice<Enum>& choice : choices) {

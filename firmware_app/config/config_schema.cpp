@@ -24,6 +24,11 @@ constexpr NumberRange kImuRateHz = NumberRange::above(0, 2000);
 constexpr NumberRange kPlaybackSpeed = NumberRange::above(0, 100);
 constexpr NumberRange kSimSeed = NumberRange::closed(0, 2147483647);  // 2^31 - 1: any int >= 0
 constexpr NumberRange kSimDurationS = NumberRange::closed(0, 3600);
+constexpr NumberRange kShakeScale = NumberRange::closed(0, 10);
+constexpr NumberRange kCameraScale = NumberRange::above(0, 1);
+constexpr std::array<NumberRange, 3> kRouteRanges = {
+    NumberRange::closed(-170, 170), NumberRange::closed(-50, 50), NumberRange::closed(0, 5)};
+constexpr std::size_t kMinRouteWaypoints = 2;
 constexpr NumberRange kLoopMaxDurationS = NumberRange::closed(0, 86400);  // one day
 constexpr NumberRange kPoolSize = NumberRange::closed(2, 64);
 constexpr NumberRange kSensorQueueSize = NumberRange::closed(1, 1024);
@@ -124,6 +129,12 @@ void read_sim(FieldReader& top, SimConfig& sim) {
   reader.read_text("scenario_name", sim.scenario_name);
   reader.read_whole_number("seed", sim.seed, kSimSeed);
   reader.read_number("duration_s", sim.duration_s, kSimDurationS);
+  reader.read_text("scene_file", sim.scene_file);
+  reader.read_choice("sea_state", sim.sea_state, sea_state_choices());
+  reader.read_number("shake_scale", sim.shake_scale, kShakeScale);
+  reader.read_choice("lighting", sim.lighting, lighting_choices());
+  reader.read_number("camera_scale", sim.camera_scale, kCameraScale);
+  reader.read_triple_list("route", sim.route, kRouteRanges, kMinRouteWaypoints);
   reader.finish();
 }
 

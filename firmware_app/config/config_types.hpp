@@ -63,11 +63,26 @@ struct ReplayConfig {
   double playback_speed = 1.0;      // (0, 100]; real-time mode only: 2 = twice as fast
 };
 
+enum class SeaStateKind { kCalm, kModerate, kRough };
+enum class LightingKind { kDay, kDusk, kNight, kFog, kGlare };
+
 struct SimConfig {
-  // Non-empty when backend = sim; the simulator issue fills the rest of this section.
-  std::string scenario_name = "nominal";
+  std::string scenario_name = "nominal";  // required when backend = sim; names the run
   int seed = 1;                           // [0, 2^31-1]
-  double duration_s = 0;                  // [0, 3600]; 0 = the scenario's own duration
+  double duration_s = 0;                  // [0, 3600]; 0 = the taxi path's own duration
+  // The deck scene (config/scenes/*.yaml). A relative path is relative to the directory of the
+  // config file given with --config; empty = the installation's config/scenes/carrier_deck.yaml.
+  std::string scene_file;
+  SeaStateKind sea_state = SeaStateKind::kModerate;  // calm | moderate | rough
+  double shake_scale = 1.0;     // [0, 10]; airframe shake relative to the default amplitudes
+  LightingKind lighting = LightingKind::kDay;        // day | dusk | night | fog | glare
+  // (0, 1]: renders at this fraction of the paper's 1920x1080, keeping the field of view (the
+  // focal length in pixels and the principal point scale with it). For fast tests.
+  double camera_scale = 1.0;
+  // The taxi route on the deck: [x_m, y_m, speed_to_next_mps] in the deck frame, at least two;
+  // empty = the simulator's default route. x within the deck's +-170 m, y within +-50 m, speed
+  // [0, 5] m/s (the last waypoint's speed is unused: the aircraft stops there).
+  std::vector<std::array<double, 3>> route;
 };
 
 struct LoopConfig {

@@ -99,6 +99,20 @@ void put_sim(YAML::Emitter& out, const SimConfig& sim) {
   put_text(out, "scenario_name", sim.scenario_name);
   put_number(out, "seed", sim.seed);
   put_number(out, "duration_s", sim.duration_s);
+  put_text(out, "scene_file", sim.scene_file);
+  out << YAML::Key << "sea_state" << YAML::Value << choice_name(sea_state_choices(), sim.sea_state);
+  put_number(out, "shake_scale", sim.shake_scale);
+  out << YAML::Key << "lighting" << YAML::Value << choice_name(lighting_choices(), sim.lighting);
+  put_number(out, "camera_scale", sim.camera_scale);
+  if (!sim.route.empty()) {
+    out << YAML::Key << "route" << YAML::Value << YAML::BeginSeq;
+    for (const auto& w : sim.route) {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (const double v : w) out << format_number(v);
+      out << YAML::EndSeq;
+    }
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap;
 }
 

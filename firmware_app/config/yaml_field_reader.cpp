@@ -71,6 +71,34 @@ void FieldReader::read_triple(const std::string& key, std::array<double, 3>& fie
   }
 }
 
+void FieldReader::read_triple_list(const std::string& key,
+                                   std::vector<std::array<double, 3>>& field,
+                                   const std::array<NumberRange, 3>& ranges, std::size_t min_count) {
+  const std::string allowed = "at least " + std::to_string(min_count) + " entries [a, b, c] in " +
+                              ranges[0].describe() + ", " + ranges[1].describe() + ", " +
+                              ranges[2].describe();
+  const std::optional<YAML::Node> node = find(key, Need::kOptional, allowed);
+  if (!node) return;
+  if (!node->IsSequence() || node->size() < min_count) {
+    fail(path_of(key), "expected a sequence of at least " + std::to_string(min_count) + " triples",
+         describe_value(*node), allowed);
+  }
+  std::vector<std::array<double, 3>> triples;
+  for (std::size_t e = 0; e < node->size(); ++e) {
+    const std::string entry_path = element_key_path(path_of(key), e);
+    const YAML::Node entry = (*node)[e];
+    if (!entry.IsSequence() || entry.size() != kTripleSize) {
+      fail(entry_path, "expected a sequence of exactly 3 numbers", describe_value(entry), allowed);
+    }
+    std::array<double, 3> t{};
+    for (std::size_t i = 0; i < kTripleSize; ++i) {
+      t[i] = number_at(element_key_path(entry_path, i), entry[i], ranges[i], NumberKind::kReal);
+    }
+    triples.push_back(t);
+  }
+  field = std::move(triples);
+}
+
 FieldReader FieldReader::section(const std::string& key) {
   const std::optional<YAML::Node> node = find(key, Need::kOptional, "");
   return FieldReader(tree_, node ? *node : YAML::Node(YAML::NodeType::Null), path_of(key));

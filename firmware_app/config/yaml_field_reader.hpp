@@ -36,6 +36,11 @@ class FieldReader {
   void read_triple(const std::string& key, std::array<double, 3>& field,
                    const std::array<NumberRange, 3>& ranges);
 
+  // A sequence of [a, b, c] triples (e.g. waypoints), each number in its range; at least
+  // `min_count` of them when the key is given.
+  void read_triple_list(const std::string& key, std::vector<std::array<double, 3>>& field,
+                        const std::array<NumberRange, 3>& ranges, std::size_t min_count);
+
   template <typename Enum>
   void read_choice(const std::string& key, Enum& field, const ChoiceTable<Enum>& choices,
                    Need need = Need::kOptional) {

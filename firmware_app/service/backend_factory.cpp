@@ -1,11 +1,80 @@
 #include "firmware_app/service/backend_factory.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "firmware_app/config/transform_config.hpp"
 #include "sim_hal/replay/kitti_replay_backend.hpp"
+#include "sim_hal/replay/pose_conversions.hpp"
+#include "sim_hal/sim_backend/sim_backend.hpp"
 
 namespace deckloc::app {
+namespace {
+
+std::string resolve_against_config(const std::string& path, const std::string& config_file) {
+  if (path.empty()) return std::string(DECKLOC_SOURCE_DIR) + "/config/scenes/carrier_deck.yaml";
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || config_file.empty()) return path;
+  return (std::filesystem::path(config_file).parent_path() / p).lexically_normal().string();
+}
+
+sim::motion::SeaState sea_state_of(SeaStateKind k) {
+  switch (k) {
+    case SeaStateKind::kCalm: return sim::motion::calm_sea_state();
+    case SeaStateKind::kModerate: return sim::motion::moderate_sea_state();
+    case SeaStateKind::kRough: return sim::motion::rough_sea_state();
+  }
+  return sim::motion::moderate_sea_state();
+}
+
+sim::LightingCondition lighting_of(LightingKind k) {
+  switch (k) {
+    case LightingKind::kDay: return sim::LightingCondition::kDay;
+    case LightingKind::kDusk: return sim::LightingCondition::kDusk;
+    case LightingKind::kNight: return sim::LightingCondition::kNight;
+    case LightingKind::kFog: return sim::LightingCondition::kFog;
+    case LightingKind::kGlare: return sim::LightingCondition::kGlare;
+  }
+  return sim::LightingCondition::kDay;
+}
+
+// The config's sim section and sensor mounts as a simulator scenario. The mounts in the config
+// are the installation's nominal ones; the simulator adds vibration and shifts on top.
+sim::SimScenario sim_scenario_of(const ServiceConfig& cfg) {
+  sim::SimScenario s =
+      sim::default_sim_scenario(resolve_against_config(cfg.sim.scene_file, cfg.source_file));
+  s.name = cfg.sim.scenario_name;
+  s.seed = static_cast<std::uint64_t>(cfg.sim.seed);
+  s.duration_s = cfg.sim.duration_s;
+  s.trajectory.ship.sea = sea_state_of(cfg.sim.sea_state);
+  s.trajectory.shake.shake_scale = cfg.sim.shake_scale;
+  s.trajectory.shake.seed = s.seed;
+  s.lighting.condition = lighting_of(cfg.sim.lighting);
+  if (!cfg.sim.route.empty()) {
+    s.trajectory.taxi.waypoints.clear();
+    for (const auto& w : cfg.sim.route) {
+      s.trajectory.taxi.waypoints.push_back({Eigen::Vector2d(w[0], w[1]), w[2]});
+    }
+  }
+  const double k = cfg.sim.camera_scale;
+  s.camera.width_px = static_cast<int>(std::lround(s.camera.width_px * k));
+  s.camera.height_px = static_cast<int>(std::lround(s.camera.height_px * k));
+  s.camera.cx_px *= k;
+  s.camera.cy_px *= k;
+  s.camera.pixel_pitch_um /= k;  // same field of view in fewer, larger pixels
+  s.camera.rate_hz = cfg.sensors.camera.rate_hz;
+  s.lidar.rate_hz = cfg.sensors.lidar.rate_hz;
+  s.lidar.min_range_m = cfg.sensors.lidar.min_range_m;
+  s.lidar.max_range_m = cfg.sensors.lidar.max_range_m;
+  s.imu.rate_hz = cfg.sensors.imu.rate_hz;
+  s.imu.seed = s.seed;
+  s.camera_mount.T_B_S_nominal = sim::isometry_from_pose(to_pose(cfg.sensors.camera.T_body_camera));
+  s.lidar_mount.T_B_S_nominal = sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
+  return s;
+}
+
+}  // namespace
 
 std::unique_ptr<hal::Backend> open_backend(const ServiceConfig& cfg) {
   switch (cfg.backend) {
@@ -20,8 +89,7 @@ std::unique_ptr<hal::Backend> open_backend(const ServiceConfig& cfg) {
       return sim::KittiReplayBackend::open(o);
     }
     case BackendKind::kSim:
-      throw std::runtime_error(
-          "backend 'sim': the deck simulator is not built yet; use backend: replay (config/kitti.yaml)");
+      return sim::SimBackend::open(sim_scenario_of(cfg));
     case BackendKind::kHardware:
       throw std::runtime_error(
           "backend 'hardware': the camera and lidar drivers are not built yet; use backend: replay");

@@ -132,7 +132,10 @@ inline bool same_values(const ServiceConfig& a, const ServiceConfig& b) {
          a.replay.ground_truth_file == b.replay.ground_truth_file &&
          a.replay.playback_speed == b.replay.playback_speed &&
          a.sim.scenario_name == b.sim.scenario_name && a.sim.seed == b.sim.seed &&
-         a.sim.duration_s == b.sim.duration_s &&
+         a.sim.duration_s == b.sim.duration_s && a.sim.scene_file == b.sim.scene_file &&
+         a.sim.sea_state == b.sim.sea_state && a.sim.shake_scale == b.sim.shake_scale &&
+         a.sim.lighting == b.sim.lighting && a.sim.camera_scale == b.sim.camera_scale &&
+         a.sim.route == b.sim.route &&
          std::tie(ca.stereo_frame_pool, ca.lidar_scan_pool, ca.camera_queue, ca.lidar_queue,
                   ca.imu_queue, ca.odometry_queue, ca.output_queue) ==
              std::tie(cb.stereo_frame_pool, cb.lidar_scan_pool, cb.camera_queue, cb.lidar_queue,
