@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "firmware_app/commands/eval_command.hpp"
+#include "firmware_app/commands/record_command.hpp"
 #include "firmware_app/commands/run_command.hpp"
 #include "firmware_app/commands/synth_sequence_command.hpp"
 
@@ -23,8 +24,10 @@ usage:
                           --set replay.sequence_dir=PATH/sequences/00 --out out/kitti00
   deckloc eval --gt A.tum --est B.tum [--json FILE] [--format text|json]
       Prints ATE (unaligned and SE(3)-aligned) and RPE over 10 m segments.
-  deckloc record --config FILE --out DIR
-      Not built yet: needs the deck simulator backend.
+  deckloc record --config FILE [--set key.path=value]... --out DIR
+      Writes the input's sensor stream as a KITTI-layout dataset (plus imu.csv and, from the
+      simulator, extrinsic_truth.csv) that backend: replay reads. Example:
+        deckloc record --config config/scenarios/nominal.yaml --out out/nominal_dataset
   deckloc calibrate --config FILE --set replay.sequence_dir=DIR --out OUT
       Not built yet: needs the online calibration.
   deckloc synth-sequence --out DIR [--frames N] [--seed S]
@@ -54,11 +57,9 @@ int main(int argc, char** argv) {
   if (cmd == "synth-sequence") {
     return deckloc::app::run_synth_sequence_command(rest, std::cout, std::cerr);
   }
-  if (cmd == "record" || cmd == "calibrate") {
-    std::cerr << "deckloc " << cmd << ": not built yet ("
-              << (cmd == "record" ? "needs the deck simulator backend"
-                                  : "needs the online camera-lidar calibration")
-              << ")\n";
+  if (cmd == "record") return deckloc::app::run_record_command(rest, std::cout, std::cerr);
+  if (cmd == "calibrate") {
+    std::cerr << "deckloc calibrate: not built yet (needs the online camera-lidar calibration)\n";
     return 2;
   }
   std::cerr << "deckloc: unknown command '" << cmd << "' (see deckloc --help)\n";

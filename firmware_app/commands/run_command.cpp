@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "firmware_app/commands/metrics_json.hpp"
+#include "firmware_app/commands/run_arguments.hpp"
 #include "firmware_app/commands/stop_signals.hpp"
 #include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/service/backend_factory.hpp"
@@ -15,33 +16,8 @@
 namespace deckloc::app {
 namespace {
 
-struct RunArgs {
-  std::string config_path;
-  std::vector<std::string> overrides;
-  std::string out_dir;
-};
-
 constexpr const char* kRunUsage =
     "usage: deckloc run [--config FILE] [--set key.path=value]... --out DIR";
-
-// Returns an error message, or empty on success.
-std::string parse_run_args(const std::vector<std::string>& args, RunArgs& a) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (flag == "--config" || flag == "--set" || flag == "--out") {
-      if (!has_value) return flag + " needs a value";
-      const std::string& v = args[++i];
-      if (flag == "--config") a.config_path = v;
-      if (flag == "--set") a.overrides.push_back(v);
-      if (flag == "--out") a.out_dir = v;
-    } else {
-      return "unknown argument '" + flag + "'";
-    }
-  }
-  if (a.out_dir.empty()) return "--out DIR is required";
-  return {};
-}
 
 void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::string& backend,
                    const RunReport& r, const std::string& out_dir) {
@@ -84,8 +60,8 @@ void write_text_file(const std::string& path, const std::string& text) {
 std::string default_config_path() { return std::string(DECKLOC_SOURCE_DIR) + "/config/synthetic.yaml"; }
 
 int run_run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  RunArgs a;
-  if (const std::string e = parse_run_args(args, a); !e.empty()) {
+  RunArguments a;
+  if (const std::string e = parse_run_arguments(args, a); !e.empty()) {
     err << "deckloc run: " << e << "\n" << kRunUsage << "\n";
     return 2;
   }
