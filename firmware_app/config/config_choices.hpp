@@ -53,6 +53,20 @@ inline const ChoiceTable<LightingKind>& lighting_choices() {
   return choices;
 }
 
+inline const ChoiceTable<SimFaultKindConfig>& sim_fault_choices() {
+  static const ChoiceTable<SimFaultKindConfig> choices = {
+      {"lidar_dropout", SimFaultKindConfig::kLidarDropout},
+      {"camera_freeze", SimFaultKindConfig::kCameraFreeze},
+      {"lighting", SimFaultKindConfig::kLighting}};
+  return choices;
+}
+
+inline const ChoiceTable<MountedSensor>& mounted_sensor_choices() {
+  static const ChoiceTable<MountedSensor> choices = {{"camera", MountedSensor::kCamera},
+                                                     {"lidar", MountedSensor::kLidar}};
+  return choices;
+}
+
 template <typename Enum>
 std::optional<Enum> find_choice(const ChoiceTable<Enum>& choices, std::string_view name) {
   for (const Choice<Enum>& choice : choices) {

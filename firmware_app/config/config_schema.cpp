@@ -1,6 +1,7 @@
 #include "firmware_app/config/config_schema.hpp"
 
 #include "firmware_app/config/config_include.hpp"
+#include "firmware_app/config/sim_events_reader.hpp"
 #include "firmware_app/config/thread_table_reader.hpp"
 #include "firmware_app/config/yaml_field_reader.hpp"
 
@@ -124,7 +125,7 @@ void read_replay(FieldReader& top, ReplayConfig& replay) {
   reader.finish();
 }
 
-void read_sim(FieldReader& top, SimConfig& sim) {
+void read_sim(const ConfigTree& tree, FieldReader& top, SimConfig& sim) {
   FieldReader reader = top.section("sim");
   reader.read_text("scenario_name", sim.scenario_name);
   reader.read_whole_number("seed", sim.seed, kSimSeed);
@@ -135,6 +136,12 @@ void read_sim(FieldReader& top, SimConfig& sim) {
   reader.read_choice("lighting", sim.lighting, lighting_choices());
   reader.read_number("camera_scale", sim.camera_scale, kCameraScale);
   reader.read_triple_list("route", sim.route, kRouteRanges, kMinRouteWaypoints);
+  if (const auto faults = reader.take("faults", Need::kOptional, "a sequence of faults")) {
+    sim.faults = read_sim_faults(tree, *faults, reader.path_of("faults"));
+  }
+  if (const auto shifts = reader.take("mount_shifts", Need::kOptional, "a sequence of shifts")) {
+    sim.mount_shifts = read_mount_shifts(tree, *shifts, reader.path_of("mount_shifts"));
+  }
   reader.finish();
 }
 
@@ -181,7 +188,7 @@ ServiceConfig read_service_config(const ConfigTree& tree, const std::string& sou
   read_loop(top, config.loop);
   read_sensors(top, config.sensors);
   read_replay(top, config.replay);
-  read_sim(top, config.sim);
+  read_sim(tree, top, config.sim);
   read_capacity(top, config.capacity);
   const std::optional<YAML::Node> threads = top.take(
       "threads", Need::kRequired, "a sequence with one entry per task: " + describe_task_names());

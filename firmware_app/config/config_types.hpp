@@ -65,6 +65,26 @@ struct ReplayConfig {
 
 enum class SeaStateKind { kCalm, kModerate, kRough };
 enum class LightingKind { kDay, kDusk, kNight, kFog, kGlare };
+enum class SimFaultKindConfig { kLidarDropout, kCameraFreeze, kLighting };
+enum class MountedSensor { kCamera, kLidar };
+
+// A fault the simulator injects: no lidar scans, a frozen camera (the last image repeated with
+// new timestamps), or a change of lighting (night, fog, glare) for the interval.
+struct SimFaultConfig {
+  SimFaultKindConfig kind = SimFaultKindConfig::kLidarDropout;  // lidar_dropout|camera_freeze|lighting
+  double start_s = 0;     // [0, 3600]
+  double duration_s = 0;  // (0, 3600]
+  LightingKind lighting = LightingKind::kNight;  // kind lighting only
+};
+
+// A step of a sensor's mount (the online calibration must follow it): applied in the sensor's
+// own axes, blended in over ramp_s.
+struct MountShiftConfig {
+  MountedSensor sensor = MountedSensor::kCamera;  // camera | lidar
+  double start_s = 0;   // [0, 3600]
+  double ramp_s = 0.2;  // (0, 10]
+  TransformConfig step; // xyz_m within +-1 m, rpy_deg within +-10 deg
+};
 
 struct SimConfig {
   std::string scenario_name = "nominal";  // required when backend = sim; names the run
@@ -83,6 +103,8 @@ struct SimConfig {
   // empty = the simulator's default route. x within the deck's +-170 m, y within +-50 m, speed
   // [0, 5] m/s (the last waypoint's speed is unused: the aircraft stops there).
   std::vector<std::array<double, 3>> route;
+  std::vector<SimFaultConfig> faults;
+  std::vector<MountShiftConfig> mount_shifts;
 };
 
 struct LoopConfig {

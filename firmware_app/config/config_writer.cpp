@@ -113,6 +113,31 @@ void put_sim(YAML::Emitter& out, const SimConfig& sim) {
     }
     out << YAML::EndSeq;
   }
+  if (!sim.faults.empty()) {
+    out << YAML::Key << "faults" << YAML::Value << YAML::BeginSeq;
+    for (const SimFaultConfig& f : sim.faults) {
+      out << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "kind" << YAML::Value << choice_name(sim_fault_choices(), f.kind);
+      put_number(out, "start_s", f.start_s);
+      put_number(out, "duration_s", f.duration_s);
+      out << YAML::Key << "lighting" << YAML::Value << choice_name(lighting_choices(), f.lighting);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  if (!sim.mount_shifts.empty()) {
+    out << YAML::Key << "mount_shifts" << YAML::Value << YAML::BeginSeq;
+    for (const MountShiftConfig& m : sim.mount_shifts) {
+      out << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "sensor" << YAML::Value << choice_name(mounted_sensor_choices(), m.sensor);
+      put_number(out, "start_s", m.start_s);
+      put_number(out, "ramp_s", m.ramp_s);
+      put_triple(out, "xyz_m", m.step.xyz_m);
+      put_triple(out, "rpy_deg", m.step.rpy_deg);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap;
 }
 

@@ -69,6 +69,24 @@ sim::SimScenario sim_scenario_of(const ServiceConfig& cfg) {
   s.lidar.max_range_m = cfg.sensors.lidar.max_range_m;
   s.imu.rate_hz = cfg.sensors.imu.rate_hz;
   s.imu.seed = s.seed;
+  for (const SimFaultConfig& f : cfg.sim.faults) {
+    sim::SimFault fault;
+    fault.kind = f.kind == SimFaultKindConfig::kLidarDropout   ? sim::SimFaultKind::kLidarDropout
+                 : f.kind == SimFaultKindConfig::kCameraFreeze ? sim::SimFaultKind::kCameraFreeze
+                                                               : sim::SimFaultKind::kLightingChange;
+    fault.start_s = f.start_s;
+    fault.duration_s = f.duration_s;
+    fault.lighting = lighting_of(f.lighting);
+    s.faults.push_back(fault);
+  }
+  for (const MountShiftConfig& m : cfg.sim.mount_shifts) {
+    sim::motion::MountShift shift;
+    shift.start_time_s = m.start_s;
+    shift.ramp_duration_s = m.ramp_s;
+    shift.translation_m = Eigen::Vector3d(m.step.xyz_m[0], m.step.xyz_m[1], m.step.xyz_m[2]);
+    shift.rotation_deg = Eigen::Vector3d(m.step.rpy_deg[0], m.step.rpy_deg[1], m.step.rpy_deg[2]);
+    (m.sensor == MountedSensor::kCamera ? s.camera_mount : s.lidar_mount).shifts.push_back(shift);
+  }
   s.camera_mount.T_B_S_nominal = sim::isometry_from_pose(to_pose(cfg.sensors.camera.T_body_camera));
   s.lidar_mount.T_B_S_nominal = sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
   return s;

@@ -114,6 +114,21 @@ inline auto fields_of(const ThreadConfig& t) {
 }
 
 // Every field except source_file, which names where a config was read from, not what it says.
+inline bool same_events(const SimConfig& a, const SimConfig& b) {
+  if (a.faults.size() != b.faults.size() || a.mount_shifts.size() != b.mount_shifts.size()) return false;
+  for (std::size_t i = 0; i < a.faults.size(); ++i) {
+    const auto &fa = a.faults[i], &fb = b.faults[i];
+    if (std::tie(fa.kind, fa.start_s, fa.duration_s, fa.lighting) !=
+        std::tie(fb.kind, fb.start_s, fb.duration_s, fb.lighting)) return false;
+  }
+  for (std::size_t i = 0; i < a.mount_shifts.size(); ++i) {
+    const auto &ma = a.mount_shifts[i], &mb = b.mount_shifts[i];
+    if (std::tie(ma.sensor, ma.start_s, ma.ramp_s, ma.step.xyz_m, ma.step.rpy_deg) !=
+        std::tie(mb.sensor, mb.start_s, mb.ramp_s, mb.step.xyz_m, mb.step.rpy_deg)) return false;
+  }
+  return true;
+}
+
 inline bool same_values(const ServiceConfig& a, const ServiceConfig& b) {
   if (a.threads.size() != b.threads.size()) return false;
   for (std::size_t i = 0; i < a.threads.size(); ++i) {
@@ -135,7 +150,7 @@ inline bool same_values(const ServiceConfig& a, const ServiceConfig& b) {
          a.sim.duration_s == b.sim.duration_s && a.sim.scene_file == b.sim.scene_file &&
          a.sim.sea_state == b.sim.sea_state && a.sim.shake_scale == b.sim.shake_scale &&
          a.sim.lighting == b.sim.lighting && a.sim.camera_scale == b.sim.camera_scale &&
-         a.sim.route == b.sim.route &&
+         a.sim.route == b.sim.route && same_events(a.sim, b.sim) &&
          std::tie(ca.stereo_frame_pool, ca.lidar_scan_pool, ca.camera_queue, ca.lidar_queue,
                   ca.imu_queue, ca.odometry_queue, ca.output_queue) ==
              std::tie(cb.stereo_frame_pool, cb.lidar_scan_pool, cb.camera_queue, cb.lidar_queue,
