@@ -7,7 +7,8 @@ file(GLOB DECKLOC_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(deckloc_unit_tests ${DECKLOC_UNIT_TEST_SOURCES})
 target_link_libraries(deckloc_unit_tests PRIVATE deckloc_app GTest::gtest GTest::gtest_main deckloc_warnings)
 target_compile_definitions(deckloc_unit_tests PRIVATE
-  DECKLOC_BINARY="$<TARGET_FILE:deckloc>")
+  DECKLOC_BINARY="$<TARGET_FILE:deckloc>"
+  DECKLOC_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")
 add_dependencies(deckloc_unit_tests deckloc)
 gtest_discover_tests(deckloc_unit_tests
   PROPERTIES LABELS unit
