@@ -57,12 +57,7 @@ sim::SimScenario sim_scenario_of(const ServiceConfig& cfg) {
       s.trajectory.taxi.waypoints.push_back({Eigen::Vector2d(w[0], w[1]), w[2]});
     }
   }
-  const double k = cfg.sim.camera_scale;
-  s.camera.width_px = static_cast<int>(std::lround(s.camera.width_px * k));
-  s.camera.height_px = static_cast<int>(std::lround(s.camera.height_px * k));
-  s.camera.cx_px *= k;
-  s.camera.cy_px *= k;
-  s.camera.pixel_pitch_um /= k;  // same field of view in fewer, larger pixels
+  s.camera = s.camera.scaled(cfg.sim.camera_scale);
   s.camera.rate_hz = cfg.sensors.camera.rate_hz;
   s.lidar.rate_hz = cfg.sensors.lidar.rate_hz;
   s.lidar.min_range_m = cfg.sensors.lidar.min_range_m;

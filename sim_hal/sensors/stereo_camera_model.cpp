@@ -1,5 +1,6 @@
 #include "sim_hal/sensors/stereo_camera_model.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -30,6 +31,16 @@ void StereoCameraModel::validate() const {
   require(baseline_m > 0.0, "baseline_m");
   require(focal_length_mm > 0.0, "focal_length_mm");
   require(pixel_pitch_um > 0.0, "pixel_pitch_um");
+}
+
+StereoCameraModel StereoCameraModel::scaled(double k) const {
+  StereoCameraModel c = *this;
+  c.width_px = static_cast<int>(std::lround(width_px * k));
+  c.height_px = static_cast<int>(std::lround(height_px * k));
+  c.cx_px = cx_px * k;
+  c.cy_px = cy_px * k;
+  c.pixel_pitch_um = pixel_pitch_um / k;  // fewer, larger pixels behind the same lens
+  return c;
 }
 
 }  // namespace deckloc::sim

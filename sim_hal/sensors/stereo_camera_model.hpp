@@ -32,6 +32,9 @@ struct StereoCameraModel {
   Eigen::Vector2d project_right(const Eigen::Vector3d& p_left) const;
   // Disparity u_l - u_r of a point at depth Z: fx b / Z.
   double disparity_px(double depth_m) const { return fx() * baseline_m / depth_m; }
+  // The same camera with `k` times the pixels per side and the same field of view (the focal
+  // length in pixels and the principal point scale with it): for quick runs and tests.
+  StereoCameraModel scaled(double k) const;
   // Validates the fields; throws std::invalid_argument naming the bad one.
   void validate() const;
 };

@@ -16,11 +16,7 @@ SimScenario small_scenario() {
   SimScenario s = default_sim_scenario(std::string(DECKLOC_SOURCE_DIR) + "/config/scenes/carrier_deck.yaml");
   s.trajectory.taxi.waypoints = {{Eigen::Vector2d(-120, 0), 2.0}, {Eigen::Vector2d(-100, 0), 0.0}};
   s.duration_s = 1.0;
-  s.camera.width_px = 192;
-  s.camera.height_px = 108;
-  s.camera.cx_px *= kScale;
-  s.camera.cy_px *= kScale;
-  s.camera.pixel_pitch_um /= kScale;
+  s.camera = s.camera.scaled(kScale);
   return s;
 }
 

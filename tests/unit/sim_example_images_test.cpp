@@ -21,11 +21,7 @@ SimScenario example_scenario(const std::string& scene, LightingCondition lightin
   s.trajectory.taxi.waypoints = {{Eigen::Vector2d(-120, 0), 2.0}, {Eigen::Vector2d(-100, 0), 0.0}};
   s.duration_s = 0.5;
   s.lighting.condition = lighting;
-  s.camera.width_px = static_cast<int>(1920 * kScale);
-  s.camera.height_px = static_cast<int>(1080 * kScale);
-  s.camera.cx_px *= kScale;
-  s.camera.cy_px *= kScale;
-  s.camera.pixel_pitch_um /= kScale;
+  s.camera = s.camera.scaled(kScale);
   return s;
 }
 
