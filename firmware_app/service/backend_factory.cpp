@@ -1,6 +1,5 @@
 #include "firmware_app/service/backend_factory.hpp"
 
-#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
