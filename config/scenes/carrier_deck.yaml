@@ -30,7 +30,7 @@
 #       a box in the solid's frame, whose origin sits on the deck top at `at`
 
 materials:
-  non_skid:       {kind: deck, albedo: 0.15, reflectivity: 0.10, texture_contrast: 0.25, texture_scale_m: 0.5, specular: 0.05}
+  non_skid:       {kind: deck, albedo: 0.22, reflectivity: 0.10, texture_contrast: 0.40, texture_scale_m: 0.5, specular: 0.05}
   deck_edge:      {kind: structure, albedo: 0.30, reflectivity: 0.25, texture_contrast: 0.10, texture_scale_m: 2.0, specular: 0.10}
   paint_white:    {kind: paint, albedo: 0.75, reflectivity: 0.60, texture_contrast: 0.05, texture_scale_m: 0.3, specular: 0.10}
   paint_yellow:   {kind: paint, albedo: 0.55, reflectivity: 0.50, texture_contrast: 0.05, texture_scale_m: 0.3, specular: 0.10}

@@ -19,10 +19,14 @@ ImageSensor::ImageSensor(const ImageSensorConfig& config) : config_(config) {
   for (float& v : normal_table_) v = static_cast<float>(rng.gaussian());
 }
 
-double ImageSensor::gain(const ExposureConfig& exposure, double mean_radiance) {
+double ImageSensor::gain(const ExposureConfig& exposure, double mean_radiance,
+                        double highlight_radiance) {
   if (exposure.mode == ExposureMode::kFixed) return exposure.fixed_gain;
-  const double wanted =
+  double wanted =
       exposure.target_mean_gray / (kFullScaleGray * std::max(mean_radiance, kMinMeanRadiance));
+  if (highlight_radiance > kMinMeanRadiance) {
+    wanted = std::min(wanted, exposure.highlight_gray / (kFullScaleGray * highlight_radiance));
+  }
   return std::clamp(wanted, exposure.min_gain, exposure.max_gain);
 }
 

@@ -22,8 +22,10 @@ class ImageSensor {
  public:
   explicit ImageSensor(const ImageSensorConfig& config);
 
-  // The gain that the exposure settings choose for a frame whose mean radiance is given.
-  static double gain(const ExposureConfig& exposure, double mean_radiance);
+  // The gain that the exposure settings choose for a frame whose metered mean radiance is given.
+  // highlight_radiance: the radiance that highlight_fraction of the pixels exceed (0: no cap).
+  static double gain(const ExposureConfig& exposure, double mean_radiance,
+                     double highlight_radiance = 0.0);
 
   // Converts one row of radiance to gray. The noise depends only on row_seed, so rows can be
   // exposed by any thread in any order and a frame is the same for the same seed.

@@ -8,6 +8,13 @@ namespace deckloc::sim {
 
 namespace {
 
+// Largest swing of the noise per unit of (relative) texture_contrast; see the header.
+constexpr double kContrastToSwing = 2.5;
+constexpr double kBrightestDeckPerAlbedo = 1.6;  // the deck's albedo is capped at this x mean
+constexpr double kTyreStretch = 8.0;  // tyre marks are this much longer along x than across
+constexpr std::uint64_t kStainStream = 0x57A1u, kTyreStream = 0x7F2Eu,
+                        kGrainStream = 0x62A1u;
+
 bool same_optics(const SurfaceMaterial& a, const SurfaceMaterial& b) {
   return a.kind == b.kind && a.albedo == b.albedo && a.texture_contrast == b.texture_contrast &&
          a.texture_scale_m == b.texture_scale_m && a.specular == b.specular &&
@@ -17,13 +24,35 @@ bool same_optics(const SurfaceMaterial& a, const SurfaceMaterial& b) {
 TextureOptions texture_options(const SurfaceMaterial& m, const MaterialTextureConfig& config) {
   TextureOptions options;
   options.mean_albedo = m.albedo;
-  options.noise_amplitude = std::clamp(m.texture_contrast, 0.f, 1.f) * m.albedo;
+  // At most the albedo itself: the texture then spans [0, 2 albedo] and never clips to black.
+  options.noise_amplitude =
+      std::min(1.0, kContrastToSwing * std::clamp(m.texture_contrast, 0.f, 1.f)) * m.albedo;
   options.coarsest_cell_m = m.texture_scale_m;
   options.octaves = config.octaves;
   options.persistence = config.persistence;
   options.stripe_period_u_m = 0.0;  // paint lines are geometry in the world, not texture
   options.stripe_period_v_m = 0.0;
   return options;
+}
+
+// A [0, 1] band-limited noise of mean 0.5 with a few coarse octaves: the wear layers.
+TextureOptions wear_options(double cell_m, int octaves, double persistence = 0.6) {
+  TextureOptions options;
+  options.mean_albedo = 0.5;
+  options.noise_amplitude = 0.5;
+  options.coarsest_cell_m = cell_m;
+  options.octaves = octaves;
+  options.persistence = persistence;
+  options.stripe_period_u_m = 0.0;
+  options.stripe_period_v_m = 0.0;
+  return options;
+}
+
+// Symmetric contrast stretch of a mean-0.5 noise to [-1, 1]: blotches with soft edges. Odd about
+// 0.5, so a layer whose octaves have faded to 0.5 contributes 0.
+double blotch(double n) {
+  const double x = std::clamp((n - 0.5) * 4.0, -1.0, 1.0);  // |n - 0.5| >= 0.25 saturates
+  return x * (1.5 - 0.5 * x * x);                            // smooth, odd, +-1 at +-1
 }
 
 }  // namespace
@@ -35,17 +64,47 @@ void MaterialTextures::update(const std::vector<SurfaceMaterial>& materials) {
   if (unchanged) return;
   materials_ = materials;
   textures_.clear();
+  stains_.clear();
+  tyres_.clear();
+  grains_.clear();
   textures_.reserve(materials.size());
+  stains_.reserve(materials.size());
+  tyres_.reserve(materials.size());
+  grains_.reserve(materials.size());
   for (std::size_t i = 0; i < materials.size(); ++i) {
-    textures_.emplace_back(texture_options(materials[i], config_), derive_seed(config_.seed, i));
+    const std::uint64_t seed = derive_seed(config_.seed, i);
+    textures_.emplace_back(texture_options(materials[i], config_), seed);
+    stains_.emplace_back(wear_options(config_.wear.stain_cell_m, 2), derive_seed(seed, kStainStream));
+    tyres_.emplace_back(wear_options(config_.wear.tyre_cell_m, 2), derive_seed(seed, kTyreStream));
+    grains_.emplace_back(wear_options(config_.wear.grain_cell_m, 3, 0.8), derive_seed(seed, kGrainStream));
   }
+}
+
+// Multiplier of the deck albedo for stains and tyre marks at uv; tends to 1 on average, and
+// exactly to 1 when the footprint exceeds the layers' detail.
+double MaterialTextures::wear_factor(std::size_t i, const Eigen::Vector2d& uv,
+                                     double footprint_m) const {
+  const TextureFootprint f = TextureFootprint::round(footprint_m);
+  const double stain = blotch(stains_[i].albedo(uv.x(), uv.y(), f));
+  // Streaks along x: the lattice is stretched by evaluating at u / kTyreStretch; the footprint in
+  // the stretched coordinates is at most the true one, so passing it filters conservatively.
+  const double tyre = std::max(0.0, blotch(tyres_[i].albedo(uv.x() / kTyreStretch, uv.y(), f)));
+  // Tyre marks only darken, so where they are resolved the deck averages a few per cent darker
+  // than far away, where they have faded out (tyre -> 0): small next to the lighting's range.
+  const double grain = blotch(grains_[i].albedo(uv.x(), uv.y(), f));
+  return (1.0 + config_.wear.stain_strength * stain) * (1.0 - config_.wear.tyre_strength * tyre) *
+         (1.0 + config_.wear.grain_strength * grain);
 }
 
 double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& uv,
                                 double footprint_m) const {
   const SurfaceMaterial& m = materials_[material];
   if (m.texture_contrast <= 0.f) return m.albedo;
-  return textures_[material].albedo(uv.x(), uv.y(), TextureFootprint::round(footprint_m));
+  const double base = textures_[material].albedo(uv.x(), uv.y(), TextureFootprint::round(footprint_m));
+  if (m.kind != SurfaceKind::kDeck) return base;
+  // Worn, salted patches lighten the deck, but no patch of it becomes paint-white.
+  return std::clamp(base * wear_factor(material, uv, footprint_m), 0.0,
+                    std::min(1.0, kBrightestDeckPerAlbedo * m.albedo));
 }
 
 }  // namespace deckloc::sim

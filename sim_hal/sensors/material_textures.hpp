@@ -2,10 +2,17 @@
 // One band-limited procedural texture per world material (sim_hal/synthetic/procedural_texture),
 // so the renderer shows the non-skid grain, paint wear and water pattern without aliasing.
 //
-// A material's texture has mean `albedo` and swings by texture_contrast * albedo around it (the
-// contrast is relative, Michelson-style, so a dark deck never clips to black), with its coarsest
-// wavelength texture_scale_m and `octaves` finer ones. Sampled with the footprint of a pixel on
-// the surface, finer octaves fade to their mean instead of aliasing into false corners.
+// A material's texture has mean `albedo` and its largest swing is min(1, 2.5 texture_contrast)
+// albedo (the contrast is relative, so a dark deck scales with its albedo and never clips to
+// black; the octave sum's standard deviation is ~0.13 of its largest swing), with its coarsest wavelength texture_scale_m and
+// `octaves` finer ones. Sampled with the footprint of a pixel on the surface, finer octaves fade
+// to their mean instead of aliasing into false corners.
+//
+// The deck (kind deck) also shows wear at metre scale: lighter scuffed/salt-stained blotches and
+// darker oil stains (isotropic, 2..4 m), and tyre marks (streaks ~8x longer along the deck's x,
+// the landing and taxi direction), and the non-skid aggregate shows as light and dark specks at
+// centimetre scale. They multiply the albedo, are band-limited the same way (faded
+// to their mean once the footprint reaches their finest scale) and average to 1.
 #include <cstdint>
 #include <vector>
 
@@ -16,10 +23,21 @@
 
 namespace deckloc::sim {
 
+struct DeckWearConfig {
+  double stain_cell_m = 4.0;     // coarsest stain blotch scale (2 octaves: 4 m, 2 m)
+  double stain_strength = 0.45;  // albedo x (1 +- this) in the lightest / darkest blotches
+  double tyre_cell_m = 1.5;      // tyre-mark streak width scale (length x kTyreStretch)
+  double tyre_strength = 0.35;   // albedo x (1 - this) in the darkest marks
+  double grain_cell_m = 0.08;    // non-skid aggregate specks (3 octaves: 8, 4, 2 cm)
+  double grain_strength = 0.7;   // albedo x (1 +- this) in the lightest / darkest specks
+};
+
 struct MaterialTextureConfig {
-  int octaves = 8;            // coarsest / 2^7: a 1 m scale reaches ~8 mm (non-skid grain)
-  double persistence = 0.85;  // amplitude ratio of successive octaves: fine grain stays visible
+  int octaves = 7;            // coarsest / 2^6: a 0.5 m scale reaches ~8 mm (the deck's specks
+                              // are a separate layer, see DeckWearConfig)
+  double persistence = 0.95;  // amplitude ratio of successive octaves: fine grain stays visible
   std::uint64_t seed = 0x7E47u;  // per-material streams derive from it: textures are static
+  DeckWearConfig wear;
 };
 
 class MaterialTextures {
@@ -38,6 +56,8 @@ class MaterialTextures {
   MaterialTextureConfig config_;
   std::vector<SurfaceMaterial> materials_;
   std::vector<ProceduralTexture> textures_;
+  std::vector<ProceduralTexture> stains_, tyres_, grains_;  // per material; used for kind deck only
+  double wear_factor(std::size_t material, const Eigen::Vector2d& uv, double footprint_m) const;
 };
 
 }  // namespace deckloc::sim

@@ -24,3 +24,25 @@ void for_row_chunks(int rows, int threads, int alignment, Fn&& fn) {
 }
 
 }  // namespace deckloc::sim
+
+namespace deckloc::sim {
+
+// Runs fn(thread_index, row_begin, row_end) over [0, rows) cut into chunks of chunk_rows rows,
+// dealt to `threads` threads round-robin (chunk k to thread k mod n). The work per row of a
+// camera image is uneven (sky rows are cheap, deck rows dear); interleaving balances it where
+// contiguous halves would leave one core idle. The chunking does not depend on `threads`.
+template <typename Fn>
+void for_interleaved_row_chunks(int rows, int threads, int chunk_rows, Fn&& fn) {
+  const int chunks = (rows + chunk_rows - 1) / chunk_rows;
+  const int n = std::clamp(threads, 1, std::max(chunks, 1));
+  auto run = [&](int t) {
+    for (int k = t; k < chunks; k += n) fn(t, k * chunk_rows, std::min(rows, (k + 1) * chunk_rows));
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(static_cast<std::size_t>(n - 1));
+  for (int t = 1; t < n; ++t) workers.emplace_back(run, t);
+  run(0);
+  for (std::thread& w : workers) w.join();
+}
+
+}  // namespace deckloc::sim

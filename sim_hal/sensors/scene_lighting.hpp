@@ -21,9 +21,15 @@ enum class ExposureMode { kAuto, kFixed };
 struct ExposureConfig {
   ExposureMode mode = ExposureMode::kAuto;
   double fixed_gain = 1.0;         // kFixed: radiance 1 maps to full scale (255) at gain 1
-  double target_mean_gray = 110.0; // kAuto: gain that brings the pair's mean gray here ...
+  double target_mean_gray = 110.0; // kAuto: gain that brings the metered mean gray here ...
   double min_gain = 0.25;          // ... clamped to the sensor's analog gain range, so a night
   double max_gain = 8.0;           //     frame stays dark and grainy instead of turning gray
+  // kAuto meters the rows below this fraction of the image height (the deck, not the sky) ...
+  double metered_from_row_fraction = 0.5;
+  // ... and is clip-aware: the gain is lowered until at most highlight_fraction of the pair's
+  // pixels are exposed above highlight_gray, so a bright sky stays bright, not a flat 255.
+  double highlight_fraction = 0.10;
+  double highlight_gray = 245.0;
 };
 
 // A floodlight on the island or deck edge: irradiance at distance r is intensity / r^2 (no

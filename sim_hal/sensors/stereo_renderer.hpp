@@ -55,6 +55,7 @@ class StereoRenderer {
   ImageSensor sensor_;
   std::vector<float> radiance_left_, radiance_right_;
   std::vector<TraceScratch> scratch_;  // one per thread
+  std::vector<std::vector<std::uint64_t>> histograms_;  // radiance histogram, one per thread
   StereoRenderStats stats_;
 };
 

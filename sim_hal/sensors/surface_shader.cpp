@@ -10,6 +10,17 @@ namespace {
 constexpr double kVeilCutoffWidths = 4.0;
 // The sky is seen through this much air: clear air barely dims it, fog replaces it by fog gray.
 constexpr double kSkyAirPathM = 1e4;
+// Whole exponents up to this are raised by repeated squaring instead of std::pow, which cost a
+// fifth of the frame time when every deck pixel had a (weak) highlight.
+constexpr double kMaxSquaringExponent = 1024.0;
+
+double power(double x, int exponent) {
+  double result = 1.0;
+  for (double base = x; exponent > 0; exponent >>= 1, base *= base) {
+    if (exponent & 1) result *= base;
+  }
+  return result;
+}
 }  // namespace
 
 SurfaceShader::SurfaceShader(const SceneLighting& lighting, const ShadingConfig& config)
@@ -17,6 +28,13 @@ SurfaceShader::SurfaceShader(const SceneLighting& lighting, const ShadingConfig&
   if (light_.deck_lights_on) deck_lights_ = lighting.deck_lights;
   veil_inv_two_width_sq_ = 0.5 / (light_.veil_width_rad * light_.veil_width_rad);
   veil_cutoff_cos_ = std::cos(kVeilCutoffWidths * light_.veil_width_rad);
+  const double e = config_.specular_exponent;
+  integer_exponent_ = e >= 0.0 && e <= kMaxSquaringExponent && e == std::floor(e) ? static_cast<int>(e) : -1;
+}
+
+double SurfaceShader::highlight(double n_half) const {
+  return integer_exponent_ >= 0 ? power(n_half, integer_exponent_)
+                                : std::pow(n_half, config_.specular_exponent);
 }
 
 double SurfaceShader::surface(double albedo, float specular, const Eigen::Vector3d& point_D,
@@ -35,7 +53,7 @@ double SurfaceShader::surface(double albedo, float specular, const Eigen::Vector
     const double n_half = normal_D.dot(half);
     if (n_half > 0.0) {
       radiance += light_.specular_gain * specular * light_.sun *
-                  std::pow(n_half, config_.specular_exponent);
+                  highlight(n_half);
     }
   }
   return radiance;

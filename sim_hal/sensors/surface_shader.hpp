@@ -31,12 +31,14 @@ class SurfaceShader {
 
  private:
   double veil(const Eigen::Vector3d& ray) const;
+  double highlight(double n_half) const;  // n_half^specular_exponent
 
   Illumination light_;
   std::vector<DeckLight> deck_lights_;
   ShadingConfig config_;
   double veil_inv_two_width_sq_;  // 1 / (2 w^2)
   double veil_cutoff_cos_;        // beyond this angle the veil is negligible
+  int integer_exponent_ = -1;     // specular_exponent when it is a small whole number, else -1
 };
 
 }  // namespace deckloc::sim

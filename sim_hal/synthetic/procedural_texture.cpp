@@ -10,7 +10,7 @@ namespace deckloc::sim {
 namespace {
 
 constexpr int kLatticeBits = 8;
-constexpr int kLatticeSize = 1 << kLatticeBits;  // 256 x 256 values: 512 KiB, stays in cache
+constexpr int kLatticeSize = 1 << kLatticeBits;  // 256 x 256 floats: 256 KiB, stays in L2
 constexpr int kLatticeMask = kLatticeSize - 1;
 constexpr double kTwoPi = 6.283185307179586;
 // Band limit. Interpolated lattice noise carries wavelengths down to about two cells; a footprint
@@ -29,6 +29,7 @@ double fast_floor(double x) {
 
 // The cubic fade t^2 (3 - 2t) for t already in [0, 1]: C1-continuous interpolation weights.
 double smooth_weight(double t) { return t * t * (3.0 - 2.0 * t); }
+float smooth_weight(float t) { return t * t * (3.f - 2.f * t); }
 
 double smoothstep(double edge0, double edge1, double x) {
   return smooth_weight(std::clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0));
@@ -61,51 +62,63 @@ ProceduralTexture::ProceduralTexture(const TextureOptions& options, std::uint64_
     : options_(options),
       stripes_u_(StripeFamily::make(options.stripe_period_u_m, options.stripe_width_m)),
       stripes_v_(StripeFamily::make(options.stripe_period_v_m, options.stripe_width_m)),
+      has_stripes_((stripes_u_.period > 0.0 || stripes_v_.period > 0.0) && options.stripe_width_m > 0.0),
       lattice_(static_cast<std::size_t>(kLatticeSize) * kLatticeSize) {
   SplitMix64 rng(seed);
-  for (double& value : lattice_) value = rng.uniform();
+  for (float& value : lattice_) value = static_cast<float>(rng.uniform());
   double amplitude = 1.0, amplitude_sum = 0.0, cell = options.coarsest_cell_m;
   for (int i = 0; i < options.octaves; ++i) {
     const double angle = rng.uniform(0.0, kTwoPi);
-    octaves_.push_back({cell, amplitude, std::cos(angle) / cell, std::sin(angle) / cell,
-                        rng.uniform(0.0, kLatticeSize), rng.uniform(0.0, kLatticeSize)});
+    octaves_.push_back({static_cast<float>(cell), static_cast<float>(amplitude),
+                        static_cast<float>(std::cos(angle) / cell),
+                        static_cast<float>(std::sin(angle) / cell),
+                        static_cast<float>(rng.uniform(0.0, kLatticeSize)),
+                        static_cast<float>(rng.uniform(0.0, kLatticeSize))});
     amplitude_sum += amplitude;
     amplitude *= options.persistence;
     cell *= 0.5;
   }
-  for (Octave& octave : octaves_) octave.amplitude /= amplitude_sum;
+  for (Octave& octave : octaves_) octave.amplitude = static_cast<float>(octave.amplitude / amplitude_sum);
 }
 
-// Smoothly interpolated lattice noise in [0, 1] for one octave.
-inline double ProceduralTexture::value_noise(const Octave& octave, double u, double v) const {
-  const double x = octave.a * u - octave.b * v + octave.offset_u;
-  const double y = octave.b * u + octave.a * v + octave.offset_v;
-  const double x0 = fast_floor(x), y0 = fast_floor(y);
-  const double sx = smooth_weight(x - x0), sy = smooth_weight(y - y0);
-  const int ix = static_cast<int>(static_cast<long long>(x0) & kLatticeMask);
-  const int iy = static_cast<int>(static_cast<long long>(y0) & kLatticeMask);
+// Smoothly interpolated lattice noise in [0, 1] for one octave. The lattice tiles every 256
+// cells, so the coordinates are wrapped into one tile in float without losing precision.
+inline float ProceduralTexture::value_noise(const Octave& octave, float u, float v) const {
+  const float x = octave.a * u - octave.b * v + octave.offset_u;
+  const float y = octave.b * u + octave.a * v + octave.offset_v;
+  // Truncation toward zero, corrected to floor (no library call).
+  const int tx = static_cast<int>(x), ty = static_cast<int>(y);
+  const int fx = tx - (static_cast<float>(tx) > x), fy = ty - (static_cast<float>(ty) > y);
+  const float sx = smooth_weight(x - static_cast<float>(fx));
+  const float sy = smooth_weight(y - static_cast<float>(fy));
+  const int ix = fx & kLatticeMask, iy = fy & kLatticeMask;
   const int ix1 = (ix + 1) & kLatticeMask, iy1 = (iy + 1) & kLatticeMask;
-  const double* row0 = lattice_.data() + (iy << kLatticeBits);
-  const double* row1 = lattice_.data() + (iy1 << kLatticeBits);
-  const double top = row0[ix] + sx * (row0[ix1] - row0[ix]);
-  const double bottom = row1[ix] + sx * (row1[ix1] - row1[ix]);
+  const float* row0 = lattice_.data() + (iy << kLatticeBits);
+  const float* row1 = lattice_.data() + (iy1 << kLatticeBits);
+  const float top = row0[ix] + sx * (row0[ix1] - row0[ix]);
+  const float bottom = row1[ix] + sx * (row1[ix1] - row1[ix]);
   return top + sy * (bottom - top);
 }
 
 // Sum of the octaves the footprint resolves, in [-1, 1]. Cells halve from octave to octave, so
-// the octaves kept whole come first, then at most one fading one, then none.
+// the octaves kept whole come first, then at most one fading one, then none: the loop stops at
+// the first octave finer than the footprint.
 double ProceduralTexture::noise(double u, double v, double footprint_m) const {
-  double sum = 0.0;
-  const double per_footprint = 1.0 / std::max(footprint_m, kMinFilterWidthM);
+  // Metres to float: texture coordinates on a 330 m deck keep ~30 um resolution.
+  const float fu = static_cast<float>(u), fv = static_cast<float>(v);
+  const float per_footprint = static_cast<float>(1.0 / std::max(footprint_m, kMinFilterWidthM));
+  float sum = 0.f;
   for (const Octave& octave : octaves_) {
-    const double cells_per_footprint = octave.cell_m * per_footprint;
-    if (cells_per_footprint <= kDropCellsPerFootprint) break;
-    const double term = octave.amplitude * (2.0 * value_noise(octave, u, v) - 1.0);
-    if (cells_per_footprint >= kKeepCellsPerFootprint) {
+    const float cells_per_footprint = octave.cell_m * per_footprint;
+    if (cells_per_footprint <= static_cast<float>(kDropCellsPerFootprint)) break;
+    const float term = octave.amplitude * (2.f * value_noise(octave, fu, fv) - 1.f);
+    if (cells_per_footprint >= static_cast<float>(kKeepCellsPerFootprint)) {
       sum += term;
       continue;
     }
-    sum += smoothstep(kDropCellsPerFootprint, kKeepCellsPerFootprint, cells_per_footprint) * term;
+    sum += static_cast<float>(
+               smoothstep(kDropCellsPerFootprint, kKeepCellsPerFootprint, cells_per_footprint)) *
+           term;
     break;
   }
   return sum;
@@ -121,6 +134,7 @@ double ProceduralTexture::stripe_coverage(double u, double v,
 double ProceduralTexture::albedo(double u, double v, const TextureFootprint& footprint) const {
   const double base =
       options_.mean_albedo + options_.noise_amplitude * noise(u, v, footprint.isotropic_m);
+  if (!has_stripes_) return std::clamp(base, 0.0, 1.0);
   const double coverage = stripe_coverage(u, v, footprint);
   return std::clamp(base + coverage * (options_.stripe_albedo - base), 0.0, 1.0);
 }

@@ -49,27 +49,29 @@ class ProceduralTexture {
   double albedo(double u, double v, const TextureFootprint& footprint) const;
 
  private:
+  // Evaluated in float: albedo needs ~1e-4, and float halves the lattice's cache footprint.
   struct Octave {
-    double cell_m;     // lattice spacing
-    double amplitude;  // normalised so the amplitudes sum to 1
+    float cell_m;     // lattice spacing
+    float amplitude;  // normalised so the amplitudes sum to 1
     // Lattice coordinates = [a -b; b a] (u, v) + offset: a rotation (so octaves share no lattice
     // axes) scaled by 1 / cell_m, and a shift that decorrelates the octaves.
-    double a, b;
-    double offset_u, offset_v;
+    float a, b;
+    float offset_u, offset_v;
   };
   struct StripeFamily {
     double period, inv_period, width;  // period 0: no stripes
     static StripeFamily make(double period, double width);
     double coverage(double x, double filter_width) const;
   };
-  double value_noise(const Octave& octave, double u, double v) const;
+  float value_noise(const Octave& octave, float u, float v) const;
   double noise(double u, double v, double footprint_m) const;
   double stripe_coverage(double u, double v, const TextureFootprint& footprint) const;
 
   TextureOptions options_;
   StripeFamily stripes_u_, stripes_v_;
+  bool has_stripes_;  // false: albedo skips the (zero) stripe coverage
   std::vector<Octave> octaves_;
-  std::vector<double> lattice_;  // kLatticeSize^2 values in [0, 1], tiled
+  std::vector<float> lattice_;  // kLatticeSize^2 values in [0, 1], tiled
 };
 
 }  // namespace deckloc::sim

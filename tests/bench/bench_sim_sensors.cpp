@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -67,11 +68,17 @@ void render_pairs(benchmark::State& state, const DeckWorld& world) {
   hal::ImageBuffer left(pixels), right(pixels);
   const Eigen::Isometry3d T = camera_toward_bow();
   std::uint64_t seed = 0;
+  const std::clock_t cpu_start = std::clock();  // process CPU time: all render threads
   for (auto _ : state) {
     renderer.render(world, SeaSurface{}, T, SceneLighting{}, ++seed, left, right);
     benchmark::DoNotOptimize(left.data());
   }
+  const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   state.SetItemsProcessed(state.iterations());  // items = stereo pairs
+  // CPU seconds of all threads per pair: on an otherwise idle machine with `threads` cores the
+  // pair rate is about threads / this (the wall-clock rate suffers from other load).
+  state.counters["process_cpu_ms_per_pair"] =
+      state.iterations() > 0 ? 1e3 * cpu_s / static_cast<double>(state.iterations()) : 0.0;
   state.counters["casts_per_pair"] = static_cast<double>(renderer.last_stats().trace.world_casts);
 }
 
