@@ -123,30 +123,30 @@ void AcquisitionTask::read_one(SensorId sensor, TimeNs stamp) {
   }
 }
 
-void AcquisitionTask::read_camera(TimeNs stamp) {
-  hal::StereoCamera& cam = *backend_.stereo_camera();
-  auto& counters = result_.sensors[0];
-  StereoFramePool::Handle slot = p_.frame_pool.try_acquire();
-  if (!slot) ++counters.pool_exhausted;
-  hal::StereoFrame& target = slot ? *slot : scratch_frame_;
-  const hal::ReadStatus st = cam.read(target);
-  if (st == hal::ReadStatus::kError) return report_error(SensorId::kCamera, stamp, cam.error());
+// A pooled sample (image pair, scan): read into a pool slot and hand the slot on. When the pool is
+// exhausted the sample is still read, into scratch, so the stream advances, and counted as lost.
+template <typename Device, typename Pool, typename Scratch, typename Queue, typename Wrap>
+void AcquisitionTask::read_pooled(SensorId sensor, TimeNs stamp, Device& device, Pool& pool,
+                                  Scratch& scratch, Queue& queue, TaskId consumer, Wrap wrap) {
+  auto slot = pool.try_acquire();
+  if (!slot) ++result_.sensors[static_cast<std::size_t>(sensor)].pool_exhausted;
+  const hal::ReadStatus st = device.read(slot ? *slot : scratch);
+  if (st == hal::ReadStatus::kError) return report_error(sensor, stamp, device.error());
   if (st != hal::ReadStatus::kOk || !slot) return;
-  note_sample(SensorId::kCamera, stamp);
-  p_.send(p_.camera_queue, CameraMessage{std::move(slot)}, TaskId::kVisualOdometry);
+  note_sample(sensor, stamp);
+  p_.send(queue, wrap(std::move(slot)), consumer);
+}
+
+void AcquisitionTask::read_camera(TimeNs stamp) {
+  read_pooled(SensorId::kCamera, stamp, *backend_.stereo_camera(), p_.frame_pool, scratch_frame_,
+              p_.camera_queue, TaskId::kVisualOdometry,
+              [](StereoFramePool::Handle h) { return CameraMessage{std::move(h)}; });
 }
 
 void AcquisitionTask::read_lidar(TimeNs stamp) {
-  hal::Lidar& lidar = *backend_.lidar();
-  auto& counters = result_.sensors[1];
-  LidarScanPool::Handle slot = p_.scan_pool.try_acquire();
-  if (!slot) ++counters.pool_exhausted;
-  hal::LidarScan& target = slot ? *slot : scratch_scan_;
-  const hal::ReadStatus st = lidar.read(target);
-  if (st == hal::ReadStatus::kError) return report_error(SensorId::kLidar, stamp, lidar.error());
-  if (st != hal::ReadStatus::kOk || !slot) return;
-  note_sample(SensorId::kLidar, stamp);
-  p_.send(p_.lidar_queue, LidarMessage{std::move(slot)}, TaskId::kLidarOdometry);
+  read_pooled(SensorId::kLidar, stamp, *backend_.lidar(), p_.scan_pool, scratch_scan_,
+              p_.lidar_queue, TaskId::kLidarOdometry,
+              [](LidarScanPool::Handle h) { return LidarMessage{std::move(h)}; });
 }
 
 void AcquisitionTask::read_imu(TimeNs stamp) {

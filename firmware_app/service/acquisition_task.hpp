@@ -40,6 +40,9 @@ class AcquisitionTask {
   void wait_until_due(TimeNs stamp);
   void run_periodic_tasks_due(TimeNs stamp);
   void read_one(SensorId sensor, TimeNs stamp);
+  template <typename Device, typename Pool, typename Scratch, typename Queue, typename Wrap>
+  void read_pooled(SensorId sensor, TimeNs stamp, Device& device, Pool& pool, Scratch& scratch,
+                   Queue& queue, TaskId consumer, Wrap wrap);
   void read_camera(TimeNs stamp);
   void read_lidar(TimeNs stamp);
   void read_imu(TimeNs stamp);

@@ -13,26 +13,21 @@ namespace {
 // path's top speed of 3 m/s that is a pose every 0.3 m, finer than any crate.
 constexpr double kPathCheckStepS = 0.1;
 
+// One pass over the route, pose by pose, so the first collision found is also the earliest and
+// its time and place can be named for the person editing the waypoints.
 void refuse_colliding_path(const SimWorldState& s) {
-  std::vector<Eigen::Isometry3d> poses;
-  std::vector<double> times;
-  for (double t = 0.0; t <= s.duration_s(); t += kPathCheckStepS) {
-    poses.push_back(s.trajectory().taxi().T_D_B(t));
-    times.push_back(t);
+  const auto steps = static_cast<std::size_t>(s.duration_s() / kPathCheckStepS);
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * kPathCheckStepS;
+    const Eigen::Isometry3d pose = s.trajectory().taxi().T_D_B(t);
+    const std::string hit = s.world().first_collision({pose}, s.scenario().hull);
+    if (hit.empty()) continue;
+    const Eigen::Vector3d p = pose.translation();
+    throw std::runtime_error("scenario '" + s.scenario().name + "': the taxi path collides with " +
+                             hit + " at t = " + std::to_string(t) + " s (x " +
+                             std::to_string(p.x()) + ", y " + std::to_string(p.y()) +
+                             " m in the deck frame)");
   }
-  const std::string hit = s.world().first_collision(poses, s.scenario().hull);
-  if (hit.empty()) return;
-  // Name the first time it happens, for the person editing the waypoints.
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (!s.world().first_collision({poses[i]}, s.scenario().hull).empty()) {
-      const Eigen::Vector3d p = poses[i].translation();
-      throw std::runtime_error("scenario '" + s.scenario().name + "': the taxi path collides with " +
-                               hit + " at t = " + std::to_string(times[i]) + " s (x " +
-                               std::to_string(p.x()) + ", y " + std::to_string(p.y()) +
-                               " m in the deck frame)");
-    }
-  }
-  throw std::runtime_error("scenario '" + s.scenario().name + "': the taxi path collides with " + hit);
 }
 
 }  // namespace
