@@ -38,6 +38,8 @@ sim::LightingCondition lighting_of(LightingKind k) {
   return sim::LightingCondition::kDay;
 }
 
+}  // namespace
+
 // The config's sim section and sensor mounts as a simulator scenario. The mounts in the config
 // are the installation's nominal ones; the simulator adds vibration and shifts on top.
 sim::SimScenario sim_scenario_of(const ServiceConfig& cfg) {
@@ -85,8 +87,6 @@ sim::SimScenario sim_scenario_of(const ServiceConfig& cfg) {
   s.lidar_mount.T_B_S_nominal = sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
   return s;
 }
-
-}  // namespace
 
 std::unique_ptr<hal::Backend> open_backend(const ServiceConfig& cfg) {
   switch (cfg.backend) {

@@ -50,8 +50,9 @@ TextureOptions wear_options(double cell_m, int octaves, double persistence = 0.6
 
 // Symmetric contrast stretch of a mean-0.5 noise to [-1, 1]: blotches with soft edges. Odd about
 // 0.5, so a layer whose octaves have faded to 0.5 contributes 0.
+constexpr double kBlotchGain = 4.0;  // |n - 0.5| >= 1 / kBlotchGain saturates
 double blotch(double n) {
-  const double x = std::clamp((n - 0.5) * 4.0, -1.0, 1.0);  // |n - 0.5| >= 0.25 saturates
+  const double x = std::clamp((n - 0.5) * kBlotchGain, -1.0, 1.0);
   return x * (1.5 - 0.5 * x * x);                            // smooth, odd, +-1 at +-1
 }
 
@@ -80,30 +81,91 @@ void MaterialTextures::update(const std::vector<SurfaceMaterial>& materials) {
   }
 }
 
-// Multiplier of the deck albedo for stains and tyre marks at uv; tends to 1 on average, and
-// exactly to 1 when the footprint exceeds the layers' detail.
-double MaterialTextures::wear_factor(std::size_t i, const Eigen::Vector2d& uv,
+CoarseAlbedo CoarseAlbedo::bilinear(const CoarseAlbedo& c00, const CoarseAlbedo& c10,
+                                   const CoarseAlbedo& c01, const CoarseAlbedo& c11, float tx,
+                                   float ty) {
+  CoarseAlbedo out;
+  for (std::size_t i = 0; i < out.values.size(); ++i) {
+    const float top = c00.values[i] + tx * (c10.values[i] - c00.values[i]);
+    const float bottom = c01.values[i] + tx * (c11.values[i] - c01.values[i]);
+    out.values[i] = top + ty * (bottom - top);
+  }
+  return out;
+}
+
+// The deck's wear layers multiply its albedo; each factor tends to 1 on average, and exactly to 1
+// when the footprint exceeds the layer's detail.
+double MaterialTextures::stain_factor(std::size_t i, const Eigen::Vector2d& uv,
+                                      double footprint_m) const {
+  const TextureFootprint f = TextureFootprint::round(footprint_m);
+  return 1.0 + config_.wear.stain_strength * blotch(stains_[i].albedo(uv.x(), uv.y(), f));
+}
+
+// Streaks along x: the lattice is stretched by evaluating at u / kTyreStretch; the footprint in
+// the stretched coordinates is at most the true one, so passing it filters conservatively. Tyre
+// marks only darken, so where they are resolved the deck averages a few per cent darker than far
+// away, where they have faded out: small next to the lighting's range.
+double MaterialTextures::tyre_factor(std::size_t i, const Eigen::Vector2d& uv,
                                      double footprint_m) const {
   const TextureFootprint f = TextureFootprint::round(footprint_m);
-  const double stain = blotch(stains_[i].albedo(uv.x(), uv.y(), f));
-  // Streaks along x: the lattice is stretched by evaluating at u / kTyreStretch; the footprint in
-  // the stretched coordinates is at most the true one, so passing it filters conservatively.
   const double tyre = std::max(0.0, blotch(tyres_[i].albedo(uv.x() / kTyreStretch, uv.y(), f)));
-  // Tyre marks only darken, so where they are resolved the deck averages a few per cent darker
-  // than far away, where they have faded out (tyre -> 0): small next to the lighting's range.
-  const double grain = blotch(grains_[i].albedo(uv.x(), uv.y(), f));
-  return (1.0 + config_.wear.stain_strength * stain) * (1.0 - config_.wear.tyre_strength * tyre) *
-         (1.0 + config_.wear.grain_strength * grain);
+  return 1.0 - config_.wear.tyre_strength * tyre;
+}
+
+double MaterialTextures::grain_factor(std::size_t i, const Eigen::Vector2d& uv,
+                                      double footprint_m) const {
+  const TextureFootprint f = TextureFootprint::round(footprint_m);
+  return 1.0 + config_.wear.grain_strength * blotch(grains_[i].albedo(uv.x(), uv.y(), f));
 }
 
 double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& uv,
                                 double footprint_m) const {
+  return albedo(material, uv, footprint_m, AlbedoSplit{}, CoarseAlbedo{});
+}
+
+AlbedoSplit MaterialTextures::split(std::uint16_t material, double min_cell_m) const {
+  AlbedoSplit split;
+  const SurfaceMaterial& m = materials_[material];
+  if (m.texture_contrast <= 0.f) return split;
+  split.base_octaves = textures_[material].octaves_coarser_than(min_cell_m);
+  if (m.kind != SurfaceKind::kDeck) return split;
+  // The blotch stretch steepens a wear layer kBlotchGain times: its edges are that much finer
+  // than its cells.
+  const auto whole = [min_cell_m](const ProceduralTexture& t) {
+    return t.octaves_coarser_than(kBlotchGain * min_cell_m) == t.octave_count();
+  };
+  split.stain = whole(stains_[material]);
+  split.tyre = whole(tyres_[material]);
+  split.grain = whole(grains_[material]);
+  return split;
+}
+
+CoarseAlbedo MaterialTextures::coarse(std::uint16_t material, const Eigen::Vector2d& uv,
+                                      const AlbedoSplit& split) const {
+  // Footprint 0: coarse parts are far coarser than any footprint they are used with.
+  CoarseAlbedo c;
+  if (split.base_octaves > 0) {
+    c.values[0] = static_cast<float>(textures_[material].coarse_noise(uv.x(), uv.y(), split.base_octaves));
+  }
+  if (split.stain) c.values[1] = static_cast<float>(stain_factor(material, uv, 0.0));
+  if (split.tyre) c.values[2] = static_cast<float>(tyre_factor(material, uv, 0.0));
+  if (split.grain) c.values[3] = static_cast<float>(grain_factor(material, uv, 0.0));
+  return c;
+}
+
+double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& uv,
+                                double footprint_m, const AlbedoSplit& split,
+                                const CoarseAlbedo& coarse) const {
   const SurfaceMaterial& m = materials_[material];
   if (m.texture_contrast <= 0.f) return m.albedo;
-  const double base = textures_[material].albedo(uv.x(), uv.y(), TextureFootprint::round(footprint_m));
+  const double base = textures_[material].albedo(uv.x(), uv.y(), TextureFootprint::round(footprint_m),
+                                                 split.base_octaves, coarse.values[0]);
   if (m.kind != SurfaceKind::kDeck) return base;
+  const double stain = split.stain ? coarse.values[1] : stain_factor(material, uv, footprint_m);
+  const double tyre = split.tyre ? coarse.values[2] : tyre_factor(material, uv, footprint_m);
+  const double grain = split.grain ? coarse.values[3] : grain_factor(material, uv, footprint_m);
   // Worn, salted patches lighten the deck, but no patch of it becomes paint-white.
-  return std::clamp(base * wear_factor(material, uv, footprint_m), 0.0,
+  return std::clamp(base * stain * tyre * grain, 0.0,
                     std::min(1.0, kBrightestDeckPerAlbedo * m.albedo));
 }
 

@@ -13,6 +13,7 @@
 // the landing and taxi direction), and the non-skid aggregate shows as light and dark specks at
 // centimetre scale. They multiply the albedo, are band-limited the same way (faded
 // to their mean once the footprint reaches their finest scale) and average to 1.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -40,6 +41,24 @@ struct MaterialTextureConfig {
   DeckWearConfig wear;
 };
 
+// Which parts of a material's albedo vary slowly enough over a small patch (a renderer's block of
+// pixels) to be evaluated at the patch's corners and interpolated: the leading octaves of the
+// base texture and whole wear layers whose finest cell is at least a given size.
+struct AlbedoSplit {
+  int base_octaves = 0;  // leading base-texture octaves taken from CoarseAlbedo
+  bool stain = false, tyre = false, grain = false;  // wear layers taken from CoarseAlbedo
+  bool any() const { return base_octaves > 0 || stain || tyre || grain; }
+};
+
+// The coarse parts of an AlbedoSplit at one point: the base octaves' noise sum and the stain,
+// tyre and grain factors. All are smooth at the patch's scale, so interpolating them between
+// corners is accurate; CoarseAlbedo::bilinear does that.
+struct CoarseAlbedo {
+  std::array<float, 4> values{0.f, 1.f, 1.f, 1.f};  // base noise, stain, tyre, grain factors
+  static CoarseAlbedo bilinear(const CoarseAlbedo& c00, const CoarseAlbedo& c10,
+                               const CoarseAlbedo& c01, const CoarseAlbedo& c11, float tx, float ty);
+};
+
 class MaterialTextures {
  public:
   explicit MaterialTextures(const MaterialTextureConfig& config = {}) : config_(config) {}
@@ -52,12 +71,21 @@ class MaterialTextures {
   // Albedo in [0, 1] of `material` around uv (metres), averaged over a footprint_m patch.
   double albedo(std::uint16_t material, const Eigen::Vector2d& uv, double footprint_m) const;
 
+  // The split whose coarse parts all have cells of at least min_cell_m.
+  AlbedoSplit split(std::uint16_t material, double min_cell_m) const;
+  CoarseAlbedo coarse(std::uint16_t material, const Eigen::Vector2d& uv, const AlbedoSplit& split) const;
+  // albedo() with the split's coarse parts taken from `coarse` instead of evaluated at uv.
+  double albedo(std::uint16_t material, const Eigen::Vector2d& uv, double footprint_m,
+                const AlbedoSplit& split, const CoarseAlbedo& coarse) const;
+
  private:
   MaterialTextureConfig config_;
   std::vector<SurfaceMaterial> materials_;
   std::vector<ProceduralTexture> textures_;
   std::vector<ProceduralTexture> stains_, tyres_, grains_;  // per material; used for kind deck only
-  double wear_factor(std::size_t material, const Eigen::Vector2d& uv, double footprint_m) const;
+  double stain_factor(std::size_t material, const Eigen::Vector2d& uv, double footprint_m) const;
+  double tyre_factor(std::size_t material, const Eigen::Vector2d& uv, double footprint_m) const;
+  double grain_factor(std::size_t material, const Eigen::Vector2d& uv, double footprint_m) const;
 };
 
 }  // namespace deckloc::sim

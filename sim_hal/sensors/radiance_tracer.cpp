@@ -16,6 +16,7 @@ void TraceStats::add(const TraceStats& o) {
   planar_blocks += o.planar_blocks;
   sky_blocks += o.sky_blocks;
   cast_blocks += o.cast_blocks;
+  interpolated_texture_blocks += o.interpolated_texture_blocks;
 }
 
 void TraceScratch::reserve(int image_width, int block_px) {
@@ -67,14 +68,25 @@ int RadianceTracer::cast_corner_row(int y, std::vector<TraceScratch::Corner>& co
   return count;
 }
 
-// Radiance of a surface hit: its texture filtered over the pixel's footprint on the surface,
-// range / (f |cos incidence|), then lit and seen through the air.
+// The pixel's footprint on the surface: range / (f |cos incidence|).
+double RadianceTracer::footprint_m(const RayHit& hit, const Eigen::Vector3d& unit_ray) const {
+  const double cos_incidence =
+      std::max(std::abs(hit.normal_D.dot(unit_ray)), config_.min_incidence_cos);
+  return hit.range_m * footprint_per_range_ / cos_incidence;
+}
+
+// Radiance of a surface hit: its texture filtered over the pixel's footprint on the surface, then
+// lit and seen through the air.
 double RadianceTracer::shade_hit(const RayHit& hit, const Eigen::Vector3d& ray) const {
+  return shade_hit(hit, ray, AlbedoSplit{}, CoarseAlbedo{});
+}
+
+double RadianceTracer::shade_hit(const RayHit& hit, const Eigen::Vector3d& ray,
+                                 const AlbedoSplit& split, const CoarseAlbedo& coarse) const {
   const Eigen::Vector3d dir = ray.normalized();
-  const double cos_incidence = std::max(std::abs(hit.normal_D.dot(dir)), config_.min_incidence_cos);
-  const double footprint_m = hit.range_m * footprint_per_range_ / cos_incidence;
   const SurfaceMaterial& material = textures_.material(hit.material);
-  const double albedo = textures_.albedo(hit.material, hit.surface_uv_m, footprint_m);
+  const double albedo =
+      textures_.albedo(hit.material, hit.surface_uv_m, footprint_m(hit, dir), split, coarse);
   const double radiance = shader_.surface(albedo, material.specular, hit.point_D, hit.normal_D, dir);
   return shader_.through_air(radiance, hit.range_m, dir);
 }
@@ -119,6 +131,30 @@ bool RadianceTracer::fit_plane(const TraceScratch::Corner& c00, const TraceScrat
   return true;
 }
 
+// The split of a planar block's texture into the parts interpolated from its corners and the
+// parts evaluated per pixel, judged by the block's largest extent on the surface.
+RadianceTracer::BlockTexture RadianceTracer::block_texture(const TraceScratch::Corner& c00,
+                                                           const TraceScratch::Corner& c10,
+                                                           const TraceScratch::Corner& c01,
+                                                           const TraceScratch::Corner& c11) const {
+  BlockTexture texture;
+  if (config_.coarse_cells_per_block <= 0.0) return texture;
+  double largest_footprint_m = 0.0;
+  for (const TraceScratch::Corner* c : {&c00, &c10, &c01, &c11}) {
+    const Eigen::Vector3d unit_ray = (c->surface.point_D - origin_D_) / c->surface.range_m;
+    largest_footprint_m = std::max(largest_footprint_m, footprint_m(c->surface, unit_ray));
+  }
+  const double block_extent_m = config_.cast_block_px * largest_footprint_m;
+  const std::uint16_t material = c00.surface.material;
+  texture.split = textures_.split(material, config_.coarse_cells_per_block * block_extent_m);
+  if (!texture.split.any()) return texture;
+  std::size_t i = 0;
+  for (const TraceScratch::Corner* c : {&c00, &c10, &c01, &c11}) {
+    texture.corners[i++] = textures_.coarse(material, c->surface.surface_uv_m, texture.split);
+  }
+  return texture;
+}
+
 TraceStats RadianceTracer::trace_rows(int row_begin, int row_end, TraceScratch& scratch,
                                       float* radiance) const {
   TraceStats stats;
@@ -150,18 +186,28 @@ TraceStats RadianceTracer::trace_rows(int row_begin, int row_end, TraceScratch& 
       } else if (distinct_corners && c00.hit && c10.hit && c01.hit && c11.hit &&
                  fit_plane(c00, c10, c01, c11, plane)) {
         ++stats.planar_blocks;
+        const BlockTexture texture = block_texture(c00, c10, c01, c11);
+        stats.interpolated_texture_blocks += texture.split.any();
         RayHit hit;
         hit.material = plane.material;
         hit.normal_D = plane.normal;
+        const float per_col = 1.f / static_cast<float>(x_right - x0);
+        const float per_row = 1.f / static_cast<float>(y_bottom - y_top);
         for (int y = by; y < by + rows; ++y) {
           float* out = radiance + static_cast<std::size_t>(y) * width;
+          const float ty = static_cast<float>(y - y_top) * per_row;
           for (int x = x0; x < x0 + cols; ++x) {
             const Eigen::Vector3d ray = ray_D(x, y);
             const double s = plane.origin_distance / plane.normal.dot(ray);  // ray parameter
             hit.point_D = origin_D_ + s * ray;
             hit.range_m = s * ray.norm();
             hit.surface_uv_m = plane.uv_from_point * hit.point_D + plane.uv_offset;
-            out[x] = static_cast<float>(shade_hit(hit, ray));
+            const CoarseAlbedo coarse =
+                texture.split.any()
+                    ? CoarseAlbedo::bilinear(texture.corners[0], texture.corners[1], texture.corners[2],
+                                             texture.corners[3], static_cast<float>(x - x0) * per_col, ty)
+                    : CoarseAlbedo{};
+            out[x] = static_cast<float>(shade_hit(hit, ray, texture.split, coarse));
           }
         }
       } else {

@@ -32,6 +32,11 @@ struct RadianceTracerConfig {
   double texture_filter_px = 1.0;
   double coplanar_tolerance_m = 0.002;  // corners this close to one plane share it
   double uv_tolerance_m = 0.002;        // fourth corner's uv vs the affine map of the other three
+  // Texture octaves and wear layers whose cells are at least this many block extents (the block's
+  // size on the surface) are evaluated at a planar block's corners and interpolated, instead of
+  // at every pixel. The interpolation error of such a smooth layer is ~1e-2 of its amplitude
+  // (far under one gray level); 0 evaluates everything per pixel.
+  double coarse_cells_per_block = 8.0;
 };
 
 struct TraceStats {
@@ -39,6 +44,7 @@ struct TraceStats {
   std::uint64_t planar_blocks = 0;  // filled analytically
   std::uint64_t sky_blocks = 0;
   std::uint64_t cast_blocks = 0;    // cast per pixel
+  std::uint64_t interpolated_texture_blocks = 0;  // planar blocks with a coarse texture part
   void add(const TraceStats& o);
 };
 
@@ -64,10 +70,19 @@ class RadianceTracer {
 
  private:
   struct Plane;
+  struct BlockTexture {
+    AlbedoSplit split;
+    std::array<CoarseAlbedo, 4> corners;  // c00, c10, c01, c11
+  };
+  BlockTexture block_texture(const TraceScratch::Corner& c00, const TraceScratch::Corner& c10,
+                             const TraceScratch::Corner& c01, const TraceScratch::Corner& c11) const;
   Eigen::Vector3d ray_D(double x, double y) const;  // unnormalised, through pixel (x, y)
   bool cast(const Eigen::Vector3d& ray, RayHit& hit) const;
   int cast_corner_row(int y, std::vector<TraceScratch::Corner>& corners) const;
   double shade_hit(const RayHit& hit, const Eigen::Vector3d& ray) const;
+  double shade_hit(const RayHit& hit, const Eigen::Vector3d& ray, const AlbedoSplit& split,
+                   const CoarseAlbedo& coarse) const;
+  double footprint_m(const RayHit& hit, const Eigen::Vector3d& unit_ray) const;
   double shade_pixel(int x, int y, TraceStats& stats) const;
   bool fit_plane(const TraceScratch::Corner& c00, const TraceScratch::Corner& c10,
                  const TraceScratch::Corner& c01, const TraceScratch::Corner& c11,

@@ -21,12 +21,6 @@ void copy_image(const hal::ImageBuffer& from, hal::ImageBuffer& to) {
               static_cast<std::size_t>(from.width()) * static_cast<std::size_t>(from.height()));
 }
 
-SceneLighting lighting_at(const SimWorldState& s, double t) {
-  SceneLighting lighting = s.scenario().lighting;
-  if (const SimFault* f = s.fault_at(SimFaultKind::kLightingChange, t)) lighting.condition = f->lighting;
-  return lighting;
-}
-
 }  // namespace
 
 SimStereoCamera::SimStereoCamera(std::shared_ptr<const SimWorldState> state)
@@ -67,7 +61,7 @@ hal::ReadStatus SimStereoCamera::read(hal::StereoFrame& out) {
   } else {
     try {
       renderer_.render(state_->world(), state_->sea_at(t), state_->T_D_camera(t),
-                       lighting_at(*state_, t),
+                       state_->lighting_at(t),
                        state_->sample_seed(static_cast<std::uint64_t>(SeedStream::kCamera), next_frame_),
                        out.left, out.right);
     } catch (const std::exception& e) {

@@ -43,6 +43,12 @@ SeaSurface SimWorldState::sea_at(double t) const {
   return sea;
 }
 
+SceneLighting SimWorldState::lighting_at(double t) const {
+  SceneLighting lighting = scenario_.lighting;
+  if (const SimFault* f = fault_at(SimFaultKind::kLightingChange, t)) lighting.condition = f->lighting;
+  return lighting;
+}
+
 const SimFault* SimWorldState::fault_at(SimFaultKind kind, double t) const {
   for (const SimFault& f : scenario_.faults) {
     if (f.kind == kind && f.active_at(t)) return &f;

@@ -25,6 +25,8 @@ class SimWorldState {
   Eigen::Isometry3d T_camera_lidar(double t) const;
   // The mean water surface and its flow, in D, at time t.
   SeaSurface sea_at(double t) const;
+  // The scenario's lighting, changed where a lighting fault is active at t.
+  SceneLighting lighting_at(double t) const;
   // The first fault of `kind` active at t, or nullptr.
   const SimFault* fault_at(SimFaultKind kind, double t) const;
   // A per-sample seed: the same scenario seed gives the same noise everywhere.

@@ -12,6 +12,7 @@ namespace {
 constexpr int kLatticeBits = 8;
 constexpr int kLatticeSize = 1 << kLatticeBits;  // 256 x 256 floats: 256 KiB, stays in L2
 constexpr int kLatticeMask = kLatticeSize - 1;
+constexpr std::uint64_t kLatticeSeed = 0x1A77u;
 constexpr double kTwoPi = 6.283185307179586;
 // Band limit. Interpolated lattice noise carries wavelengths down to about two cells; a footprint
 // f resolves wavelengths down to 2 f. An octave is kept whole when its cell is at least
@@ -41,6 +42,21 @@ double stripe_integral(double x, double period, double inv_period, double width)
   return cycles * width + std::min(x - cycles * period, width);
 }
 
+// One lattice of random values shared by every texture and octave. Each octave samples it through
+// its own rotation and offset (drawn from the texture's seed), which decorrelates the textures as
+// well as separate lattices would; one table instead of one per texture keeps the renderer's
+// lattice reads in the L2 cache (measured: a lattice per texture and wear layer made texture
+// lookups the renderer's largest cost through cache misses).
+const std::vector<float>& shared_lattice() {
+  static const std::vector<float> lattice = [] {
+    std::vector<float> values(static_cast<std::size_t>(kLatticeSize) * kLatticeSize);
+    SplitMix64 rng(kLatticeSeed);
+    for (float& value : values) value = static_cast<float>(rng.uniform());
+    return values;
+  }();
+  return lattice;
+}
+
 }  // namespace
 
 ProceduralTexture::StripeFamily ProceduralTexture::StripeFamily::make(double period, double width) {
@@ -63,9 +79,8 @@ ProceduralTexture::ProceduralTexture(const TextureOptions& options, std::uint64_
       stripes_u_(StripeFamily::make(options.stripe_period_u_m, options.stripe_width_m)),
       stripes_v_(StripeFamily::make(options.stripe_period_v_m, options.stripe_width_m)),
       has_stripes_((stripes_u_.period > 0.0 || stripes_v_.period > 0.0) && options.stripe_width_m > 0.0),
-      lattice_(static_cast<std::size_t>(kLatticeSize) * kLatticeSize) {
+      lattice_(shared_lattice().data()) {
   SplitMix64 rng(seed);
-  for (float& value : lattice_) value = static_cast<float>(rng.uniform());
   double amplitude = 1.0, amplitude_sum = 0.0, cell = options.coarsest_cell_m;
   for (int i = 0; i < options.octaves; ++i) {
     const double angle = rng.uniform(0.0, kTwoPi);
@@ -81,8 +96,11 @@ ProceduralTexture::ProceduralTexture(const TextureOptions& options, std::uint64_
   for (Octave& octave : octaves_) octave.amplitude = static_cast<float>(octave.amplitude / amplitude_sum);
 }
 
+
 // Smoothly interpolated lattice noise in [0, 1] for one octave. The lattice tiles every 256
 // cells, so the coordinates are wrapped into one tile in float without losing precision.
+// (A four-octave SSE-width vector version measured slower: without a hardware gather the 16
+// lattice reads per group cost more than the vectorised arithmetic saves.)
 inline float ProceduralTexture::value_noise(const Octave& octave, float u, float v) const {
   const float x = octave.a * u - octave.b * v + octave.offset_u;
   const float y = octave.b * u + octave.a * v + octave.offset_v;
@@ -93,22 +111,23 @@ inline float ProceduralTexture::value_noise(const Octave& octave, float u, float
   const float sy = smooth_weight(y - static_cast<float>(fy));
   const int ix = fx & kLatticeMask, iy = fy & kLatticeMask;
   const int ix1 = (ix + 1) & kLatticeMask, iy1 = (iy + 1) & kLatticeMask;
-  const float* row0 = lattice_.data() + (iy << kLatticeBits);
-  const float* row1 = lattice_.data() + (iy1 << kLatticeBits);
+  const float* row0 = lattice_ + (iy << kLatticeBits);
+  const float* row1 = lattice_ + (iy1 << kLatticeBits);
   const float top = row0[ix] + sx * (row0[ix1] - row0[ix]);
   const float bottom = row1[ix] + sx * (row1[ix1] - row1[ix]);
   return top + sy * (bottom - top);
 }
 
-// Sum of the octaves the footprint resolves, in [-1, 1]. Cells halve from octave to octave, so
-// the octaves kept whole come first, then at most one fading one, then none: the loop stops at
-// the first octave finer than the footprint.
-double ProceduralTexture::noise(double u, double v, double footprint_m) const {
+// Sum of the octaves [first, end) the footprint resolves, in [-1, 1] for the whole range. Cells
+// halve from octave to octave, so the octaves kept whole come first, then at most one fading
+// one, then none: the loop stops at the first octave finer than the footprint.
+double ProceduralTexture::noise(double u, double v, double footprint_m, int first, int end) const {
   // Metres to float: texture coordinates on a 330 m deck keep ~30 um resolution.
   const float fu = static_cast<float>(u), fv = static_cast<float>(v);
   const float per_footprint = static_cast<float>(1.0 / std::max(footprint_m, kMinFilterWidthM));
   float sum = 0.f;
-  for (const Octave& octave : octaves_) {
+  for (int i = first; i < end; ++i) {
+    const Octave& octave = octaves_[static_cast<std::size_t>(i)];
     const float cells_per_footprint = octave.cell_m * per_footprint;
     if (cells_per_footprint <= static_cast<float>(kDropCellsPerFootprint)) break;
     const float term = octave.amplitude * (2.f * value_noise(octave, fu, fv) - 1.f);
@@ -124,6 +143,17 @@ double ProceduralTexture::noise(double u, double v, double footprint_m) const {
   return sum;
 }
 
+int ProceduralTexture::octaves_coarser_than(double cell_m) const {
+  int count = 0;
+  while (count < octave_count() && octaves_[static_cast<std::size_t>(count)].cell_m >= cell_m) ++count;
+  return count;
+}
+
+double ProceduralTexture::coarse_noise(double u, double v, int coarse_octaves) const {
+  // Coarse octaves are whole at any footprint that lets them be interpolated (see the header).
+  return noise(u, v, 0.0, 0, coarse_octaves);
+}
+
 double ProceduralTexture::stripe_coverage(double u, double v,
                                           const TextureFootprint& footprint) const {
   const double across_u = stripes_u_.coverage(u, footprint.along_u_m);
@@ -132,8 +162,13 @@ double ProceduralTexture::stripe_coverage(double u, double v,
 }
 
 double ProceduralTexture::albedo(double u, double v, const TextureFootprint& footprint) const {
-  const double base =
-      options_.mean_albedo + options_.noise_amplitude * noise(u, v, footprint.isotropic_m);
+  return albedo(u, v, footprint, 0, 0.0);
+}
+
+double ProceduralTexture::albedo(double u, double v, const TextureFootprint& footprint,
+                                 int coarse_octaves, double coarse_noise) const {
+  const double fine = noise(u, v, footprint.isotropic_m, coarse_octaves, octave_count());
+  const double base = options_.mean_albedo + options_.noise_amplitude * (coarse_noise + fine);
   if (!has_stripes_) return std::clamp(base, 0.0, 1.0);
   const double coverage = stripe_coverage(u, v, footprint);
   return std::clamp(base + coverage * (options_.stripe_albedo - base), 0.0, 1.0);

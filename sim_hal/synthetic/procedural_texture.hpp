@@ -48,6 +48,18 @@ class ProceduralTexture {
   // Mean albedo in [0, 1] over the footprint around (u, v) (metres on the surface).
   double albedo(double u, double v, const TextureFootprint& footprint) const;
 
+  // The same albedo with octaves [0, coarse_octaves) supplied by the caller as their sum
+  // `coarse_noise` (from coarse_noise(), usually interpolated between nearby points: a renderer
+  // evaluates the slowly varying octaves at a block's corners only).
+  double albedo(double u, double v, const TextureFootprint& footprint, int coarse_octaves,
+                double coarse_noise) const;
+  // Number of leading octaves whose lattice cell is at least cell_m.
+  int octaves_coarser_than(double cell_m) const;
+  // Sum of octaves [0, coarse_octaves), unfiltered: only for octaves far coarser than the
+  // footprint, which the filter keeps whole anyway.
+  double coarse_noise(double u, double v, int coarse_octaves) const;
+  int octave_count() const { return static_cast<int>(octaves_.size()); }
+
  private:
   // Evaluated in float: albedo needs ~1e-4, and float halves the lattice's cache footprint.
   struct Octave {
@@ -64,14 +76,15 @@ class ProceduralTexture {
     double coverage(double x, double filter_width) const;
   };
   float value_noise(const Octave& octave, float u, float v) const;
-  double noise(double u, double v, double footprint_m) const;
+  double noise(double u, double v, double footprint_m, int first, int end) const;
   double stripe_coverage(double u, double v, const TextureFootprint& footprint) const;
 
   TextureOptions options_;
   StripeFamily stripes_u_, stripes_v_;
   bool has_stripes_;  // false: albedo skips the (zero) stripe coverage
   std::vector<Octave> octaves_;
-  std::vector<float> lattice_;  // kLatticeSize^2 values in [0, 1], tiled
+
+  const float* lattice_;  // kLatticeSize^2 values in [0, 1], tiled; shared by all textures
 };
 
 }  // namespace deckloc::sim

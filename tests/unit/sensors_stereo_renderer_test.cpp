@@ -142,9 +142,12 @@ TEST(SensorsStereoRenderer, BlockCastingMatchesPerPixelCasting) {
   world.add_box("crate", {12.0, -2.0, 0.0}, {14.0, 1.0, 2.0});
   world.markers.push_back({{8.0, 0.5}, 0.4, 0.3});
   const StereoCameraModel camera = small_camera();
-  StereoRendererConfig per_pixel;
+  // Geometry only: the texture is evaluated in full at every pixel on both sides.
+  StereoRendererConfig per_pixel, per_block;
   per_pixel.tracer.cast_block_px = 1;
-  StereoRenderer blocks(camera), exact(camera, per_pixel);
+  per_pixel.tracer.coarse_cells_per_block = 0.0;
+  per_block.tracer.coarse_cells_per_block = 0.0;
+  StereoRenderer blocks(camera, per_block), exact(camera, per_pixel);
   const Eigen::Isometry3d T = camera_looking_forward({0.0, 0.0, 3.0}, 0.05);
   Pair a(camera), b(camera);
   blocks.render(world, SeaSurface{}, T, SceneLighting{}, 5, a.left, a.right);
@@ -161,6 +164,40 @@ TEST(SensorsStereoRenderer, BlockCastingMatchesPerPixelCasting) {
   EXPECT_LT(differing, n / 1000);
   EXPECT_GT(blocks.last_stats().trace.planar_blocks, 0u);
   EXPECT_LT(blocks.last_stats().trace.world_casts * 4, exact.last_stats().trace.world_casts);
+}
+
+// The slowly varying texture layers interpolated from a block's corners: the image differs from
+// evaluating them at every pixel by rounding flips of at most one gray level.
+TEST(SensorsStereoRenderer, CoarseTextureInterpolationStaysWithinOneGrayLevel) {
+  FlatDeckWorld world;
+  world.add_box("crate", {12.0, -2.0, 0.0}, {14.0, 1.0, 2.0});
+  const StereoCameraModel camera = small_camera();
+  StereoRendererConfig full;
+  full.tracer.coarse_cells_per_block = 0.0;
+  StereoRenderer interpolated(camera), exact(camera, full);
+  const Eigen::Isometry3d T = camera_looking_forward({0.0, 0.0, 3.0}, 0.3);
+  Pair a(camera), b(camera);
+  interpolated.render(world, SeaSurface{}, T, SceneLighting{}, 5, a.left, a.right);
+  exact.render(world, SeaSurface{}, T, SceneLighting{}, 5, b.left, b.right);
+  const std::size_t n = static_cast<std::size_t>(camera.width_px) * camera.height_px;
+  std::size_t differing = 0;
+  int worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int d = std::abs(int{a.left.data()[i]} - int{b.left.data()[i]});
+    differing += d > 0;
+    worst = std::max(worst, d);
+  }
+  EXPECT_LE(worst, 1);
+  // Sub-level errors flip the rounding of a few pixels (more where the photon noise sits near a
+  // rounding edge), never more than 2 %; their mean is far below a gray level.
+  EXPECT_LT(differing, n / 50);
+  EXPECT_LT(static_cast<double>(differing) / static_cast<double>(n), 0.02);
+  std::printf("coarse texture interpolation: %zu of %zu pixels differ by one level, gains %.6f / %.6f\n",
+              differing, n, interpolated.last_stats().gain, exact.last_stats().gain);
+  // The interpolation was used on most of the deck, not skipped.
+  const TraceStats& trace = interpolated.last_stats().trace;
+  EXPECT_GT(trace.interpolated_texture_blocks * 2, trace.planar_blocks);
+  EXPECT_EQ(exact.last_stats().trace.interpolated_texture_blocks, 0u);
 }
 
 TEST(SensorsStereoRenderer, NightAndFogAreDarkerOrFlatterThanDay) {
