@@ -38,6 +38,33 @@ threads:
   # 20 ms = 1 / output.pose_rate_hz below; change the two together.
   - {name: output, cpu: 1, priority: 40, trigger: periodic, period_ms: 20, deadline_ms: 0}
 
+# Lidar odometry (LOAM, paper section 3.2; estimation/lidar_odometry/). Every key is optional;
+# ranges in firmware_app/config/config_types.hpp (LidarOdometryTaskConfig).
+lidar_odometry:
+  enabled: true
+  # T_deck_body at the first scan. Estimators never see ground truth; identity puts the deck
+  # frame at the start pose (evaluation aligns with Umeyama either way).
+  initial_pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+  deskew: true               # undistort each sweep with constant velocity, then with the solved motion
+  map_every_n_scans: 1       # scan-to-map refinement every n-th scan
+  edge_threshold: 0.015      # smoothness c (eq. 13) above: edge; a 90-degree corner gives ~0.025
+  planar_threshold: 0.005    # c below: planar; a flat ring arc gives ~0.001
+  edges_per_sector: 4        # strongest edges kept per sector (6 sectors per ring)
+  planes_per_sector: 8       # flattest planar points kept per sector
+  min_range_m: 1.0           # closer returns (the airframe) are ignored
+  max_range_m: 100.0         # farther returns are too sparse to fit lines and planes
+  huber_loss_m: 0.05         # robust loss scale on each point-to-line / point-to-plane distance
+  edge_weight: 1.0           # point-to-line weight (edges carry the along-deck constraint)
+  max_iterations: 10         # Ceres iterations per solve (3 re-associations)
+  # A direction whose normal-matrix eigenvalue (rotation scaled at a 10 m lever) is below this is
+  # degenerate: it keeps its prediction and the health says "degenerate along deck <axis>".
+  degenerate_eigenvalue: 2.0
+  map_keyframes: 12          # bounded local map: a ring of this many keyframes, allocated at start-up
+  map_points_per_keyframe: 6000
+  map_voxel_m: 0.4           # keyframe features downsampled on this grid
+  keyframe_distance_m: 2.0   # a new keyframe after this much travel...
+  keyframe_angle_deg: 5.0    # ...or this much rotation
+
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate
   write_groundtruth: true   # groundtruth.tum, when the input knows it

@@ -14,6 +14,13 @@ gtest_discover_tests(deckloc_unit_tests
   PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)
 
+# Scenario checks: whole runs of the service on the simulator, labelled "scenario" (not "unit").
+add_test(NAME scenario_lidar_odometry
+  COMMAND ${CMAKE_COMMAND} -DDECKLOC=$<TARGET_FILE:deckloc> -DSOURCE_DIR=${DECKLOC_ROOT}
+          -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_lidar_odometry
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/lidar_odometry_scenario.cmake)
+set_tests_properties(scenario_lidar_odometry PROPERTIES LABELS scenario TIMEOUT 300)
+
 if(DECKLOC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

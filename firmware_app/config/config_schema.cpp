@@ -35,6 +35,22 @@ constexpr NumberRange kPoolSize = NumberRange::closed(2, 64);
 constexpr NumberRange kSensorQueueSize = NumberRange::closed(1, 1024);
 constexpr NumberRange kMessageQueueSize = NumberRange::closed(1, 65536);
 constexpr NumberRange kPoseRateHz = NumberRange::above(0, 1000);
+// lidar_odometry: (config_types.hpp, LidarOdometryTaskConfig)
+constexpr NumberRange kLoMapEveryN = NumberRange::closed(1, 100);
+constexpr NumberRange kLoEdgeThreshold = NumberRange::above(0, 1);
+constexpr NumberRange kLoEdgesPerSector = NumberRange::closed(0, 100);
+constexpr NumberRange kLoPlanesPerSector = NumberRange::closed(1, 200);
+constexpr NumberRange kLoMinRangeM = NumberRange::closed(0, 50);
+constexpr double kLoFarthestRangeM = 1000;
+constexpr NumberRange kLoLossScaleM = NumberRange::above(0, 10);
+constexpr NumberRange kLoEdgeWeight = NumberRange::above(0, 10);
+constexpr NumberRange kLoIterations = NumberRange::closed(1, 100);
+constexpr NumberRange kLoEigenvalue = NumberRange::above(0, 1e6);
+constexpr NumberRange kLoKeyframes = NumberRange::closed(1, 200);
+constexpr NumberRange kLoPointsPerKeyframe = NumberRange::closed(100, 200000);
+constexpr NumberRange kLoVoxelM = NumberRange::above(0, 10);
+constexpr NumberRange kLoKeyframeDistanceM = NumberRange::above(0, 100);
+constexpr NumberRange kLoKeyframeAngleDeg = NumberRange::above(0, 180);
 // A sensor mount lies on the airframe: within 100 m of the body origin. Pitch stays within
 // +-90 degrees so that every rotation has one spelling (the one rpy_from_rotation returns).
 constexpr NumberRange kMountOffsetM = NumberRange::closed(-100, 100);
@@ -157,6 +173,41 @@ void read_capacity(FieldReader& top, CapacityConfig& capacity) {
   reader.finish();
 }
 
+void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
+  FieldReader reader = top.section("lidar_odometry");
+  reader.read_flag("enabled", lo.enabled);
+  read_transform(reader, "initial_pose", lo.initial_pose);
+  reader.read_flag("deskew", lo.deskew);
+  reader.read_whole_number("map_every_n_scans", lo.map_every_n_scans, kLoMapEveryN);
+  reader.read_number("edge_threshold", lo.edge_threshold, kLoEdgeThreshold);
+  // The upper end depends on edge_threshold; checked below once both are read.
+  reader.read_number("planar_threshold", lo.planar_threshold, kLoEdgeThreshold);
+  reader.read_whole_number("edges_per_sector", lo.edges_per_sector, kLoEdgesPerSector);
+  reader.read_whole_number("planes_per_sector", lo.planes_per_sector, kLoPlanesPerSector);
+  reader.read_number("min_range_m", lo.min_range_m, kLoMinRangeM);
+  reader.read_number("max_range_m", lo.max_range_m, NumberRange::closed(0, kLoFarthestRangeM));
+  reader.read_number("huber_loss_m", lo.huber_loss_m, kLoLossScaleM);
+  reader.read_number("edge_weight", lo.edge_weight, kLoEdgeWeight);
+  reader.read_whole_number("max_iterations", lo.max_iterations, kLoIterations);
+  reader.read_number("degenerate_eigenvalue", lo.degenerate_eigenvalue, kLoEigenvalue);
+  reader.read_whole_number("map_keyframes", lo.map_keyframes, kLoKeyframes);
+  reader.read_whole_number("map_points_per_keyframe", lo.map_points_per_keyframe, kLoPointsPerKeyframe);
+  reader.read_number("map_voxel_m", lo.map_voxel_m, kLoVoxelM);
+  reader.read_number("keyframe_distance_m", lo.keyframe_distance_m, kLoKeyframeDistanceM);
+  reader.read_number("keyframe_angle_deg", lo.keyframe_angle_deg, kLoKeyframeAngleDeg);
+  reader.finish();
+  if (!NumberRange::above(0, lo.edge_threshold).contains(lo.planar_threshold) ||
+      lo.planar_threshold >= lo.edge_threshold) {
+    reader.fail(reader.path_of("planar_threshold"), "must be below edge_threshold",
+                format_number(lo.planar_threshold), "(0, " + format_number(lo.edge_threshold) + ")");
+  }
+  const NumberRange ranges = NumberRange::above(lo.min_range_m, kLoFarthestRangeM);
+  if (!ranges.contains(lo.max_range_m)) {
+    reader.fail(reader.path_of("max_range_m"), "must be above min_range_m and at most 1000",
+                format_number(lo.max_range_m), ranges.describe());
+  }
+}
+
 void read_output(FieldReader& top, OutputConfig& output) {
   FieldReader reader = top.section("output");
   reader.read_number("pose_rate_hz", output.pose_rate_hz, kPoseRateHz);
@@ -192,6 +243,7 @@ ServiceConfig read_service_config(const ConfigTree& tree, const std::string& sou
   read_capacity(top, config.capacity);
   const std::optional<YAML::Node> threads = top.take(
       "threads", Need::kRequired, "a sequence with one entry per task: " + describe_task_names());
+  read_lidar_odometry(top, config.lidar_odometry);
   read_output(top, config.output);
   top.finish();
   config.threads = read_thread_table(tree, *threads, "threads");

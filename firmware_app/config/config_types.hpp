@@ -140,6 +140,35 @@ struct ThreadConfig {
   double deadline_ms = 0;   // [0, 10000]; 0 = the period, or the input's sample period
 };
 
+// Lidar odometry (issue 4, paper section 3.2). The defaults are those of
+// estimation/lidar_odometry/lidar_odometry_config.hpp, which documents each one; only the
+// values worth tuning per installation are keys here.
+struct LidarOdometryTaskConfig {
+  bool enabled = true;
+  // T_deck_body at the first scan: where the estimate starts (estimators never see ground truth).
+  // Default identity: the trajectory is then in a deck frame placed at the start pose.
+  TransformConfig initial_pose;
+  bool deskew = true;
+  int map_every_n_scans = 1;          // [1, 100]; scan-to-map refinement every n-th scan
+  double edge_threshold = 0.015;      // (0, 1]; smoothness c (eq. 13) above: edge candidate
+  double planar_threshold = 0.005;    // (0, edge_threshold); c below: planar candidate
+  int edges_per_sector = 4;           // [0, 100]; of 6 sectors per ring
+  int planes_per_sector = 8;          // [1, 200]
+  double min_range_m = 1.0;           // [0, 50]; closer returns (the airframe) are ignored
+  double max_range_m = 100.0;         // (min_range_m, 1000]
+  double huber_loss_m = 0.05;         // (0, 10]; robust loss scale on each residual
+  double edge_weight = 1.0;           // (0, 10]; point-to-line relative to point-to-plane
+  int max_iterations = 10;            // [1, 100]; Ceres iterations per solve
+  // Degeneracy: a direction with less information than this (scaled normal-matrix eigenvalue,
+  // ~ the number of perfectly aligned constraints) is degenerate and keeps its prediction.
+  double degenerate_eigenvalue = 2.0;     // (0, 1e6]
+  int map_keyframes = 12;                 // [1, 200]; local map capacity, allocated at start-up
+  int map_points_per_keyframe = 6000;     // [100, 200000]
+  double map_voxel_m = 0.4;               // (0, 10]
+  double keyframe_distance_m = 2.0;       // (0, 100]
+  double keyframe_angle_deg = 5.0;        // (0, 180]
+};
+
 struct OutputConfig {
   double pose_rate_hz = 50.0;    // (0, 1000]; rate of the forward-predicted pose output
   bool write_groundtruth = true;
@@ -147,7 +176,7 @@ struct OutputConfig {
 };
 
 // Top-level YAML keys: include (config_include.hpp), backend, loop, sensors, replay, sim, capacity,
-// threads, output. At least one of the camera and the lidar must be enabled.
+// threads, lidar_odometry, output. At least one of the camera and the lidar must be enabled.
 struct ServiceConfig {
   std::string source_file;  // the YAML file this came from (for messages); not a YAML key
   BackendKind backend = BackendKind::kReplay;  // required: replay|sim|hardware
@@ -157,6 +186,7 @@ struct ServiceConfig {
   SimConfig sim;
   CapacityConfig capacity;
   std::vector<ThreadConfig> threads;  // required: every task exactly once
+  LidarOdometryTaskConfig lidar_odometry;
   OutputConfig output;
 };
 

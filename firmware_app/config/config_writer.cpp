@@ -169,6 +169,30 @@ void put_threads(YAML::Emitter& out, const std::vector<ThreadConfig>& threads) {
   out << YAML::EndSeq;
 }
 
+void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
+  out << YAML::Key << "lidar_odometry" << YAML::Value << YAML::BeginMap;
+  put_flag(out, "enabled", lo.enabled);
+  put_transform(out, "initial_pose", lo.initial_pose);
+  put_flag(out, "deskew", lo.deskew);
+  put_number(out, "map_every_n_scans", lo.map_every_n_scans);
+  put_number(out, "edge_threshold", lo.edge_threshold);
+  put_number(out, "planar_threshold", lo.planar_threshold);
+  put_number(out, "edges_per_sector", lo.edges_per_sector);
+  put_number(out, "planes_per_sector", lo.planes_per_sector);
+  put_number(out, "min_range_m", lo.min_range_m);
+  put_number(out, "max_range_m", lo.max_range_m);
+  put_number(out, "huber_loss_m", lo.huber_loss_m);
+  put_number(out, "edge_weight", lo.edge_weight);
+  put_number(out, "max_iterations", lo.max_iterations);
+  put_number(out, "degenerate_eigenvalue", lo.degenerate_eigenvalue);
+  put_number(out, "map_keyframes", lo.map_keyframes);
+  put_number(out, "map_points_per_keyframe", lo.map_points_per_keyframe);
+  put_number(out, "map_voxel_m", lo.map_voxel_m);
+  put_number(out, "keyframe_distance_m", lo.keyframe_distance_m);
+  put_number(out, "keyframe_angle_deg", lo.keyframe_angle_deg);
+  out << YAML::EndMap;
+}
+
 void put_output(YAML::Emitter& out, const OutputConfig& output) {
   out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   put_number(out, "pose_rate_hz", output.pose_rate_hz);
@@ -193,6 +217,7 @@ std::string to_yaml(const ServiceConfig& cfg) {
   put_sim(out, cfg.sim);
   put_capacity(out, cfg.capacity);
   put_threads(out, cfg.threads);
+  put_lidar_odometry(out, cfg.lidar_odometry);
   put_output(out, cfg.output);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

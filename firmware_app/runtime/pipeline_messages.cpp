@@ -21,4 +21,20 @@ const char* to_string(SensorState s) {
   return "?";
 }
 
+const char* to_string(EstimatorId e) {
+  switch (e) {
+    case EstimatorId::kLidarOdometry: return "lidar_odometry";
+  }
+  return "?";
+}
+
+const char* to_string(EstimatorState s) {
+  switch (s) {
+    case EstimatorState::kOk: return "ok";
+    case EstimatorState::kDegenerate: return "degenerate";
+    case EstimatorState::kLost: return "lost";
+  }
+  return "?";
+}
+
 }  // namespace deckloc::app

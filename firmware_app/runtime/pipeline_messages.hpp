@@ -61,6 +61,18 @@ struct HealthSample {
   FixedText<160> reason;
 };
 
+// The health of an estimator, published when it changes: lidar odometry reports ok, degenerate
+// (along which deck axis) or lost, with the reason. Written to health.csv beside the sensors'.
+enum class EstimatorId : std::uint8_t { kLidarOdometry };
+enum class EstimatorState : std::uint8_t { kOk, kDegenerate, kLost };
+
+struct EstimatorHealthSample {
+  TimeNs stamp = 0;
+  EstimatorId estimator = EstimatorId::kLidarOdometry;
+  EstimatorState state = EstimatorState::kOk;
+  FixedText<160> reason;
+};
+
 struct TimingSample {
   std::uint8_t task = 0;  // index into the thread table
   TimeNs data_stamp = 0;  // time of the input that triggered the activation
@@ -69,9 +81,12 @@ struct TimingSample {
   bool slipped = false;
 };
 
-using OutputRecord = std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample>;
+using OutputRecord =
+    std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample, EstimatorHealthSample>;
 
 const char* to_string(SensorId s);
 const char* to_string(SensorState s);
+const char* to_string(EstimatorId e);
+const char* to_string(EstimatorState s);
 
 }  // namespace deckloc::app

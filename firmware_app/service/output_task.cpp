@@ -28,6 +28,11 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
     groundtruth_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/groundtruth.tum", "ground truth T_deck_body from the input (not an estimate)");
   }
+  if (p_.config.lidar_odometry.enabled && p_.config.sensors.lidar.enabled) {
+    lidar_odometry_ = std::make_unique<TumTrajectoryWriter>(
+        out_dir + "/lo.tum", "lidar odometry (LOAM, issue 4): T_deck_body at each scan's start, "
+                             "from lidar_odometry.initial_pose");
+  }
   health_csv_ = open_csv(health_path_, "stamp_s,sensor,state,reason");
   timing_csv_ = open_csv(timing_path_, "task,data_stamp_s,wall_ms,cpu_ms,deadline_slip");
   health_csv_ << std::fixed << std::setprecision(9);
@@ -73,20 +78,30 @@ void OutputTask::write(const OutputRecord& record) {
   if (const auto* t = std::get_if<TrajectorySample>(&record)) return write_trajectory(*t);
   if (const auto* h = std::get_if<HealthSample>(&record)) return write_health(*h);
   if (const auto* m = std::get_if<TimingSample>(&record)) return write_timing(*m);
+  if (const auto* e = std::get_if<EstimatorHealthSample>(&record)) return write_estimator_health(*e);
 }
 
 void OutputTask::write_trajectory(const TrajectorySample& s) {
   if (s.stream == TrajectoryStream::kGroundTruth && groundtruth_) {
     groundtruth_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
+  } else if (s.stream == TrajectoryStream::kLidar && lidar_odometry_) {
+    lidar_odometry_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   }
 }
 
 void OutputTask::write_health(const HealthSample& h) {
+  write_health_row(h.stamp, to_string(h.sensor), to_string(h.state), h.reason.c_str());
+}
+
+void OutputTask::write_estimator_health(const EstimatorHealthSample& h) {
+  write_health_row(h.stamp, to_string(h.estimator), to_string(h.state), h.reason.c_str());
+}
+
+void OutputTask::write_health_row(TimeNs stamp, const char* source, const char* state, const char* text) {
   // Reasons are free text from drivers: keep the CSV parseable by quoting and doubling quotes.
-  std::string reason = h.reason.c_str();
+  std::string reason = text;
   for (std::size_t i = 0; (i = reason.find('"', i)) != std::string::npos; i += 2) reason.insert(i, 1, '"');
-  health_csv_ << to_seconds(h.stamp) << ',' << to_string(h.sensor) << ',' << to_string(h.state)
-              << ",\"" << reason << "\"\n";
+  health_csv_ << to_seconds(stamp) << ',' << source << ',' << state << ",\"" << reason << "\"\n";
 }
 
 void OutputTask::write_timing(const TimingSample& t) {
@@ -98,6 +113,7 @@ void OutputTask::write_timing(const TimingSample& t) {
 
 void OutputTask::flush() {
   if (groundtruth_) groundtruth_->close();
+  if (lidar_odometry_) lidar_odometry_->close();
   health_csv_.flush();
   timing_csv_.flush();
   if (!health_csv_) throw std::runtime_error(health_path_ + ": write failed");

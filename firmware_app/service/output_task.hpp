@@ -26,11 +26,14 @@ class OutputTask {
   void write(const OutputRecord& record);
   void write_trajectory(const TrajectorySample& s);
   void write_health(const HealthSample& h);
+  void write_estimator_health(const EstimatorHealthSample& h);
+  void write_health_row(TimeNs stamp, const char* source, const char* state, const char* reason);
   void write_timing(const TimingSample& t);
   void flush();
 
   Pipeline& p_;
   std::unique_ptr<TumTrajectoryWriter> groundtruth_;
+  std::unique_ptr<TumTrajectoryWriter> lidar_odometry_;  // lo.tum, when lidar odometry runs
   std::ofstream health_csv_, timing_csv_;
   std::string health_path_, timing_path_;
   std::uint64_t records_written_ = 0;

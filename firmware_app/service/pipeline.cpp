@@ -42,8 +42,9 @@ void check_pool_capacities(const ServiceConfig& cfg) {
                     "lidar_queue");
 }
 
-Pipeline::Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig, hal::Clock& clk)
+Pipeline::Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig_at_start, hal::Clock& clk)
     : config(cfg),
+      rig(rig_at_start),
       clock(clk),
       lock_step(cfg.loop.mode == LoopMode::kLockStep),
       frame_pool(static_cast<std::size_t>(cfg.capacity.stereo_frame_pool),
@@ -51,7 +52,7 @@ Pipeline::Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig, hal
                    const auto pixels = static_cast<std::size_t>(cfg.sensors.camera.max_width) *
                                        static_cast<std::size_t>(cfg.sensors.camera.max_height);
                    f.left = hal::ImageBuffer(pixels);
-                   f.right = hal::ImageBuffer(rig.camera && rig.camera->has_right ? pixels : 0);
+                   f.right = hal::ImageBuffer(rig_at_start.camera && rig_at_start.camera->has_right ? pixels : 0);
                  }),
       scan_pool(static_cast<std::size_t>(cfg.capacity.lidar_scan_pool),
                 [&](hal::LidarScan& s) { s.reserve(static_cast<std::size_t>(cfg.sensors.lidar.max_points)); }),

@@ -41,6 +41,7 @@ struct Pipeline {
   Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig, hal::Clock& clock);
 
   const ServiceConfig& config;
+  const hal::RigDescription rig;  // what the backend said about the sensors at start-up
   hal::Clock& clock;
   const bool lock_step;
 

@@ -2,9 +2,10 @@
 // The tasks downstream of acquisition. Each is a loop that waits on its wake-up, handles one
 // input, records its run time, and reports that the input has left the pipeline.
 //
-// The estimators plug in here as their issues land (visual odometry #5, lidar odometry #4,
-// calibration #6, fusion #7); until then these tasks consume their inputs, release the pool
-// slots and report timing, and no estimate is produced or written.
+// The estimators plug in here as their issues land. Lidar odometry (#4) runs: it publishes
+// relative motions (scan-to-scan, scan-to-map) with covariance to fusion, T_deck_body to lo.tum
+// and its health (ok / degenerate along a deck axis / lost) to health.csv. Visual odometry (#5),
+// calibration (#6) and fusion (#7) still only consume their inputs and report timing.
 #include "firmware_app/service/pipeline.hpp"
 
 namespace deckloc::app {

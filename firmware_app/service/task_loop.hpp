@@ -2,6 +2,7 @@
 // The two shapes a task loop takes, shared by every task so that wake-up, timing, in-flight
 // accounting and shutdown are written once.
 #include <optional>
+#include <utility>
 
 #include "firmware_app/runtime/task_stats.hpp"
 #include "firmware_app/service/pipeline.hpp"
@@ -26,8 +27,12 @@ inline void record_activation(Pipeline& p, TaskId id, TimeNs data_stamp, TimeNs 
 // A queue-triggered task: one wake-up per message. `handle_one` pops and processes one input
 // and returns its data time, or nullopt when there was none (its message was dropped by the
 // producer, or the wake-up was the stop signal).
-template <typename HandleOne>
-void run_queue_task(Pipeline& p, TaskId id, HandleOne&& handle_one) {
+// `after_activation` runs once the activation has been timed and recorded, before its input leaves
+// the pipeline: a task that feeds another (lidar odometry -> fusion) hands its messages on there,
+// so that in lock-step its own timing record always precedes the consumer's and outputs stay
+// byte-identical from run to run.
+template <typename HandleOne, typename AfterActivation>
+void run_queue_task(Pipeline& p, TaskId id, HandleOne&& handle_one, AfterActivation&& after_activation) {
   TaskWakeup& wakeup = p.wakeups[index_of(id)];
   for (;;) {
     wakeup.wait();
@@ -38,8 +43,14 @@ void run_queue_task(Pipeline& p, TaskId id, HandleOne&& handle_one) {
       continue;
     }
     record_activation(p, id, *stamp, wall_time_ns() - wall0, thread_cpu_time_ns() - cpu0);
+    after_activation();
     p.in_flight.done();
   }
+}
+
+template <typename HandleOne>
+void run_queue_task(Pipeline& p, TaskId id, HandleOne&& handle_one) {
+  run_queue_task(p, id, std::forward<HandleOne>(handle_one), [] {});
 }
 
 // A periodic task. Real time: runs every period of the wall clock (a late start counts as a

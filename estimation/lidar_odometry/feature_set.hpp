@@ -1,0 +1,33 @@
+#pragma once
+// The features of one sweep: edge points E_k and planar points H_k (§3.2.1) chosen to be matched,
+// and the larger "target" sets (every edge or planar candidate) that the next sweep and the local
+// map match against.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace deckloc::est::lo {
+
+struct Feature {
+  Eigen::Vector3d raw = Eigen::Vector3d::Zero();  // as measured: lidar frame at the capture time
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();    // deskewed: lidar frame at the sweep start
+  float time_offset_s = 0.f;
+  float smoothness = 0.f;      // c of eq. 13
+  std::uint16_t ring = 0;
+};
+
+struct FeatureSet {
+  std::vector<Feature> edges;          // E_k: the sharpest edge points per sector
+  std::vector<Feature> planes;         // H_k: the flattest planar points per sector
+  std::vector<Feature> edge_targets;   // every edge candidate
+  std::vector<Feature> plane_targets;  // every planar candidate
+  void clear() {
+    edges.clear();
+    planes.clear();
+    edge_targets.clear();
+    plane_targets.clear();
+  }
+};
+
+}  // namespace deckloc::est::lo

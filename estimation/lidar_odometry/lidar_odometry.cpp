@@ -1,0 +1,164 @@
+#include "estimation/lidar_odometry/lidar_odometry.hpp"
+
+#include <algorithm>
+
+#include "estimation/lidar_odometry/deskew.hpp"
+
+namespace deckloc::est::lo {
+namespace {
+
+// The motion over dt when the lidar moves by `per_sweep` every sweep (constant velocity, eq. 16's
+// initial guess); dt may span several sweeps when scans were dropped.
+Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& per_sweep, double dt_s, double sweep_s) {
+  return sweep_s > 0 ? interpolate_motion(per_sweep, dt_s / sweep_s) : per_sweep;
+}
+
+// [dt; dtheta] of a left perturbation in frame a, re-expressed in frame b = a rotated by R_a_b.
+Matrix6d rotate_covariance(const Matrix6d& cov, const Eigen::Matrix3d& R_b_a) {
+  Matrix6d A = Matrix6d::Zero();
+  A.topLeftCorner<3, 3>() = R_b_a;
+  A.bottomRightCorner<3, 3>() = R_b_a;
+  return A * cov * A.transpose();
+}
+
+}  // namespace
+
+const char* to_string(HealthState s) {
+  switch (s) {
+    case HealthState::kOk: return "ok";
+    case HealthState::kDegenerate: return "degenerate";
+    case HealthState::kLost: return "lost";
+  }
+  return "?";
+}
+
+LidarOdometry::LidarOdometry(const LidarOdometryConfig& config)
+    : config_(config),
+      rings_(config.rings),
+      extractor_(config.features, config.max_rings, config.max_points),
+      scan_matcher_(config.match, config.max_rings, config.max_points),
+      map_(config.map),
+      map_matcher_(config.match, map_),
+      registration_(config.match, config.degeneracy),
+      voxel_filter_(config.max_points) {
+  points_.reserve(config.max_points);
+  map_source_.edges.reserve(config.max_points);
+  map_source_.planes.reserve(config.max_points);
+  for (FeatureSet& f : features_) {
+    f.edges.reserve(config.max_points / 4);
+    f.planes.reserve(config.max_points / 4);
+    f.edge_targets.reserve(config.max_points);
+    f.plane_targets.reserve(config.max_points);
+  }
+}
+
+const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
+  const double duration = sweep.duration_s;
+  points_.assign(sweep.points.begin(),
+                 sweep.points.begin() + static_cast<long>(std::min(sweep.points.size(), config_.max_points)));
+  if (std::any_of(points_.begin(), points_.end(), [](const LidarPoint& p) { return p.ring == kUnknownRing; })) {
+    rings_.assign(points_);
+  }
+  current_ ^= 1;
+  FeatureSet& cur = features_[current_];
+  extractor_.extract(points_, cur);
+
+  step_ = OdometryStep{};
+  step_.stamp_s = sweep.stamp_s;
+  step_.previous_stamp_s = last_stamp_s_;
+  step_.edges = cur.edges.size();
+  step_.planes = cur.planes.size();
+  ++sweeps_;
+
+  if (!initialised_) {
+    // The first sweep defines the map frame. With no motion known yet it is taken as static for
+    // the first scan-to-scan match, and enters the map only once the second sweep has given the
+    // motion to deskew it with.
+    deskew(cur, Eigen::Isometry3d::Identity(), duration);
+    scan_matcher_.set_target(cur);
+    initialised_ = true;
+    last_stamp_s_ = last_map_stamp_s_ = sweep.stamp_s;
+    step_.T_map_lidar = T_map_lidar_;
+    return step_;
+  }
+
+  // 3-4: deskew with the constant-velocity motion and register against the previous sweep.
+  const double dt = sweep.stamp_s - last_stamp_s_;
+  const Eigen::Isometry3d guess = scale_motion(velocity_, dt, duration);
+  if (config_.deskew) deskew(cur, velocity_, duration);
+  // The motion prior needs a velocity: none on the second sweep, whose guess is "standing still".
+  const bool velocity_known = sweeps_ > 2;
+  step_.scan_result = registration_.solve(scan_matcher_, cur, guess, velocity_known ? &guess : nullptr);
+  const Eigen::Isometry3d motion = step_.scan_result.ok() ? step_.scan_result.T : guess;
+  step_.has_motion = true;
+  step_.scan_motion = motion;
+  step_.scan_covariance = step_.scan_result.covariance;
+
+  // 5: re-deskew with the solved motion (per sweep).
+  if (config_.deskew) deskew(cur, scale_motion(motion, duration, dt), duration);
+  if (map_.empty()) {
+    FeatureSet& first = features_[current_ ^ 1];
+    if (config_.deskew) deskew(first, scale_motion(motion, duration, dt), duration);
+    map_.insert(first, T_map_lidar_);
+  }
+
+  // 6: refine against the local map.
+  const Eigen::Isometry3d T_previous = T_map_lidar_;
+  T_map_lidar_ = T_map_lidar_ * motion;
+  if (config_.map_every_n_scans <= 1 || sweeps_ % config_.map_every_n_scans == 0) run_scan_to_map(T_previous * guess, velocity_known);
+
+  velocity_ = scale_motion(T_previous.inverse() * T_map_lidar_, duration, dt);
+  step_.T_map_lidar = T_map_lidar_;
+  if (map_.wants_keyframe(T_map_lidar_)) map_.insert(cur, T_map_lidar_);
+  scan_matcher_.set_target(cur);
+  last_stamp_s_ = sweep.stamp_s;
+  update_health();
+  return step_;
+}
+
+void LidarOdometry::run_scan_to_map(const Eigen::Isometry3d& T_predicted, bool use_prior) {
+  if (map_.empty()) return;
+  const FeatureSet& cur = features_[current_];
+  voxel_filter_.apply(cur.edge_targets, config_.map_source_voxel_m, map_source_.edges);
+  voxel_filter_.apply(cur.plane_targets, config_.map_source_voxel_m, map_source_.planes);
+  step_.map_result = registration_.solve(map_matcher_, map_source_, T_map_lidar_, use_prior ? &T_predicted : nullptr);
+  if (!step_.map_result.ok()) return;
+  T_map_lidar_ = step_.map_result.T;
+  step_.map_refined = true;
+  step_.map_from_stamp_s = last_map_stamp_s_;
+  step_.map_motion = T_map_last_refined_.inverse() * T_map_lidar_;
+  // The solve perturbs T_map_lidar on the left in the map frame; the motion's "from" frame is the
+  // previous refined lidar pose.
+  step_.map_covariance = rotate_covariance(step_.map_result.covariance, T_map_last_refined_.linear().transpose());
+  T_map_last_refined_ = T_map_lidar_;
+  last_map_stamp_s_ = step_.stamp_s;
+}
+
+void LidarOdometry::update_health() {
+  const bool map_ran = step_.map_result.lines + step_.map_result.planes > 0 || step_.map_refined;
+  const RegistrationResult& r = map_ran ? step_.map_result : step_.scan_result;
+  Health& h = step_.health;
+  h.from_map = map_ran;
+  h.cause = r.status;
+  h.weakest_direction = r.degeneracy.weakest_direction;
+  h.weakest_eigenvalue = r.degeneracy.eigenvalues(0);
+  h.axis = r.degeneracy.weakest_axis;
+  const DegeneracyConfig& d = config_.degeneracy;
+  if (!step_.scan_result.ok() && !step_.map_refined) {
+    h.state = HealthState::kLost;
+    h.cause = step_.scan_result.status;
+  } else if (r.degeneracy.degenerate()) {
+    h.state = HealthState::kDegenerate;
+  } else {
+    h.state = HealthState::kOk;
+  }
+  // Hysteresis on the way back to ok (lost and degenerate are published at once).
+  const bool clearly_ok = h.state == HealthState::kOk && h.weakest_eigenvalue > d.recover_factor * d.min_eigenvalue;
+  well_constrained_sweeps_ = clearly_ok ? well_constrained_sweeps_ + 1 : 0;
+  if (h.state == HealthState::kOk && published_state_ != HealthState::kOk && well_constrained_sweeps_ < d.recover_sweeps) {
+    h.state = published_state_;
+  }
+  published_state_ = h.state;
+}
+
+}  // namespace deckloc::est::lo

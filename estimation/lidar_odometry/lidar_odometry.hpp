@@ -1,0 +1,101 @@
+#pragma once
+// LOAM lidar odometry (paper §3.2) as one object fed sweep by sweep:
+//   1. rings recovered from elevation when the sweep has none;
+//   2. edge and planar features per ring by smoothness (eq. 13);
+//   3. deskew with the constant-velocity motion;
+//   4. scan-to-scan registration (eqs. 14-16) against the previous sweep, from the
+//      constant-velocity guess;
+//   5. re-deskew with the solved motion;
+//   6. scan-to-map registration against the bounded local map, from the scan-to-scan result;
+//   7. the map takes the sweep as a keyframe when the lidar has moved enough.
+// Each registration reports its normal matrix's eigenvalues and weakest direction; degenerate
+// directions keep their prediction (solution remapping) and the health says which axis.
+// No threads, files or clocks: the caller supplies the sweeps and their times.
+#include <array>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "estimation/lidar_odometry/feature_extraction.hpp"
+#include "estimation/lidar_odometry/lidar_odometry_config.hpp"
+#include "estimation/lidar_odometry/lidar_point.hpp"
+#include "estimation/lidar_odometry/local_map.hpp"
+#include "estimation/lidar_odometry/map_matcher.hpp"
+#include "estimation/lidar_odometry/registration.hpp"
+#include "estimation/lidar_odometry/ring_recovery.hpp"
+#include "estimation/lidar_odometry/scan_matcher.hpp"
+#include "estimation/lidar_odometry/voxel_filter.hpp"
+
+namespace deckloc::est::lo {
+
+enum class HealthState { kOk, kDegenerate, kLost };
+const char* to_string(HealthState s);
+
+struct Health {
+  HealthState state = HealthState::kOk;
+  // kDegenerate: the weakest direction of the last registration ([t; theta] in its target frame,
+  // the map frame for scan-to-map) and its dominant axis. kLost: why.
+  Axis axis = Axis::kX;
+  Vector6d weakest_direction = Vector6d::Zero();
+  double weakest_eigenvalue = 0;
+  SolveStatus cause = SolveStatus::kOk;
+  bool from_map = false;  // which registration the health describes
+};
+
+struct OdometryStep {
+  double stamp_s = 0, previous_stamp_s = 0;
+  bool has_motion = false;  // false on the first sweep
+  // Scan-to-scan: T_{L(k-1) L(k)} (sweep-start frames) and its covariance in [dt; dtheta] of the
+  // L(k-1) frame.
+  Eigen::Isometry3d scan_motion = Eigen::Isometry3d::Identity();
+  Matrix6d scan_covariance = Matrix6d::Identity();
+  RegistrationResult scan_result;
+  // Scan-to-map: the refined pose and the motion since the previous scan-to-map pose.
+  bool map_refined = false;
+  double map_from_stamp_s = 0;
+  Eigen::Isometry3d map_motion = Eigen::Isometry3d::Identity();
+  Matrix6d map_covariance = Matrix6d::Identity();
+  RegistrationResult map_result;
+  Eigen::Isometry3d T_map_lidar = Eigen::Isometry3d::Identity();  // map = the first sweep's frame
+  Health health;
+  std::size_t edges = 0, planes = 0;  // |E_k|, |H_k|
+};
+
+class LidarOdometry {
+ public:
+  explicit LidarOdometry(const LidarOdometryConfig& config);
+
+  // Processes one sweep; the points may be reordered or have their rings assigned.
+  const OdometryStep& process(const LidarSweep& sweep);
+  const LocalMap& map() const { return map_; }
+  const FeatureSet& last_features() const { return features_[current_]; }
+  const LidarOdometryConfig& config() const { return config_; }
+
+ private:
+  void run_scan_to_map(const Eigen::Isometry3d& T_predicted, bool use_prior);
+  void update_health();
+
+  LidarOdometryConfig config_;
+  RingRecovery rings_;
+  FeatureExtractor extractor_;
+  ScanMatcher scan_matcher_;
+  LocalMap map_;
+  MapMatcher map_matcher_;
+  Registration registration_;
+  std::vector<LidarPoint> points_;
+  std::array<FeatureSet, 2> features_;  // current and previous sweep, swapped each sweep
+  FeatureSet map_source_;               // the current sweep's candidates, thinned, for scan-to-map
+  VoxelFilter voxel_filter_;
+  std::size_t current_ = 0;
+  bool initialised_ = false;
+  long sweeps_ = 0;
+  double last_stamp_s_ = 0, last_map_stamp_s_ = 0;
+  Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // motion over one sweep
+  Eigen::Isometry3d T_map_lidar_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_map_last_refined_ = Eigen::Isometry3d::Identity();
+  OdometryStep step_;
+  HealthState published_state_ = HealthState::kOk;  // with hysteresis (DegeneracyConfig)
+  int well_constrained_sweeps_ = 0;
+};
+
+}  // namespace deckloc::est::lo

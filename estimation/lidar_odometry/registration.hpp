@@ -1,0 +1,51 @@
+#pragma once
+// One registration of a sweep's features against a target (eq. 16):
+//   {R, t} = argmin sum_{i in E_k} rho(d_e^2) + sum_{i in H_k} rho(d_H^2),
+// solved with Ceres on a quaternion x R^3 product manifold from an initial guess (the
+// constant-velocity prediction), re-associating a few times. Afterwards the normal matrix is
+// formed at the solution, its degeneracy analysed, the update from the guess remapped onto the
+// well-constrained directions, and the covariance reported.
+#include <Eigen/Geometry>
+
+#include "estimation/lidar_odometry/correspondences.hpp"
+#include "estimation/lidar_odometry/degeneracy.hpp"
+#include "estimation/lidar_odometry/lidar_odometry_config.hpp"
+
+namespace deckloc::est::lo {
+
+enum class SolveStatus { kOk, kTooFewCorrespondences, kSolverFailed, kLargeResidual };
+const char* to_string(SolveStatus s);
+
+struct RegistrationResult {
+  SolveStatus status = SolveStatus::kTooFewCorrespondences;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // T_target_source (remapped)
+  Matrix6d information = Matrix6d::Zero();  // J^T W J in [dt; dtheta], left perturbation in target
+  Matrix6d covariance = Matrix6d::Identity();
+  DegeneracyReport degeneracy;
+  std::size_t lines = 0, planes = 0;
+  double rms_residual_m = 0;
+  bool ok() const { return status == SolveStatus::kOk; }
+};
+
+class Registration {
+ public:
+  Registration(const MatchConfig& match, const DegeneracyConfig& degeneracy);
+  // T_guess starts the solve and is what degenerate directions keep; T_prior (the
+  // constant-velocity prediction), when given, anchors the motion prior.
+  RegistrationResult solve(const Matcher& matcher, const FeatureSet& source, const Eigen::Isometry3d& T_guess,
+                           const Eigen::Isometry3d* T_prior);
+
+ private:
+  bool optimise(const Correspondences& c, const Eigen::Isometry3d* T_prior, Eigen::Isometry3d& T) const;
+  void normal_matrix(const Correspondences& c, const Eigen::Isometry3d& T, RegistrationResult& out) const;
+
+  MatchConfig match_;
+  DegeneracyConfig degeneracy_;
+  Correspondences correspondences_;  // reused across solves
+};
+
+// The tangent difference [dt; dtheta] with T = (Exp(dtheta) R_guess, t_guess + dt), and back.
+Vector6d tangent_between(const Eigen::Isometry3d& T_guess, const Eigen::Isometry3d& T);
+Eigen::Isometry3d retract(const Eigen::Isometry3d& T_guess, const Vector6d& delta);
+
+}  // namespace deckloc::est::lo

@@ -1,0 +1,99 @@
+// Time per sweep of the lidar odometry (feature extraction, deskew, scan-to-scan, scan-to-map and
+// map update: one LidarOdometry::process call) on one core, on the sweeps of the simulator's
+// nominal scenario (32 x 360, generated in-process with the camera disabled). Sweeps are processed
+// in order, as the service does; the counters give the mean and the 99th percentile per sweep.
+//   build/bin/bench_lidar_odometry
+//   build/bin/bench_lidar_odometry --benchmark_filter=Nominal/300   # 30 s of the run
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimation/lidar_odometry/lidar_odometry.hpp"
+#include "firmware_app/config/config_loader.hpp"
+#include "firmware_app/service/backend_factory.hpp"
+
+namespace deckloc {
+namespace {
+
+constexpr int kMaxSweeps = 1000;  // the whole 100 s nominal run
+
+struct Recording {
+  std::vector<est::lo::LidarSweep> sweeps;
+  std::size_t max_points = 0;
+  std::string error;
+};
+
+// The nominal scenario's sweeps, cast once for all benchmarks.
+const Recording& nominal_sweeps() {
+  static const Recording rec = [] {
+    Recording r;
+    try {
+      const app::ServiceConfig cfg = app::load_config(
+          std::string(DECKLOC_SOURCE_DIR) + "/config/scenarios/nominal.yaml", {"sensors.camera.enabled=false"});
+      r.max_points = static_cast<std::size_t>(cfg.sensors.lidar.max_points);
+      const std::unique_ptr<hal::Backend> backend = app::open_backend(cfg);
+      hal::LidarScan scan;
+      scan.reserve(r.max_points);
+      hal::Lidar* lidar = backend->lidar();
+      while (lidar->next_sample_time() && static_cast<int>(r.sweeps.size()) < kMaxSweeps) {
+        if (lidar->read(scan) != hal::ReadStatus::kOk) continue;
+        est::lo::LidarSweep s;
+        s.stamp_s = to_seconds(scan.stamp);
+        s.duration_s = to_seconds(scan.sweep_duration);
+        for (const hal::LidarPoint& p : scan) {
+          s.points.push_back({p.x, p.y, p.z, p.intensity, p.time_offset_s, p.ring});
+        }
+        r.sweeps.push_back(std::move(s));
+      }
+    } catch (const std::exception& e) {
+      r.error = e.what();
+    }
+    return r;
+  }();
+  return rec;
+}
+
+void BM_LidarOdometryNominal(benchmark::State& state) {
+  const Recording& rec = nominal_sweeps();
+  if (!rec.error.empty() || rec.sweeps.empty()) {
+    state.SkipWithError(("no sweeps: " + rec.error).c_str());
+    return;
+  }
+  const std::size_t count = std::min(rec.sweeps.size(), static_cast<std::size_t>(state.range(0)));
+  est::lo::LidarOdometryConfig config;
+  config.max_points = rec.max_points;
+  config.rings.beams = 32;
+  std::vector<double> ms;
+  ms.reserve(count);
+  for (auto _ : state) {
+    state.PauseTiming();
+    est::lo::LidarOdometry lo(config);  // a fresh run each iteration: allocation is not timed
+    ms.clear();
+    state.ResumeTiming();
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(lo.process(rec.sweeps[i]).T_map_lidar);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0;
+  for (double v : ms) sum += v;
+  state.counters["sweeps"] = static_cast<double>(count);
+  state.counters["mean_ms"] = sum / static_cast<double>(ms.size());
+  state.counters["p50_ms"] = sorted[sorted.size() / 2];
+  state.counters["p99_ms"] = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+  state.counters["max_ms"] = sorted.back();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(count));
+}
+BENCHMARK(BM_LidarOdometryNominal)->Arg(300)->Arg(kMaxSweeps)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace deckloc
+
+BENCHMARK_MAIN();
