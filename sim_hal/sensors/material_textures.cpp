@@ -1,6 +1,7 @@
 #include "sim_hal/sensors/material_textures.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sim_hal/synthetic/synthetic_random.hpp"
 
@@ -12,6 +13,7 @@ namespace {
 constexpr double kContrastToSwing = 2.5;
 constexpr double kBrightestDeckPerAlbedo = 1.6;  // the deck's albedo is capped at this x mean
 constexpr double kTyreStretch = 8.0;  // tyre marks are this much longer along x than across
+constexpr double kMinFootprintM = 1e-9;  // below this a footprint is a point sample
 constexpr std::uint64_t kStainStream = 0x57A1u, kTyreStream = 0x7F2Eu,
                         kGrainStream = 0x62A1u;
 
@@ -33,6 +35,12 @@ TextureOptions texture_options(const SurfaceMaterial& m, const MaterialTextureCo
   options.stripe_period_u_m = 0.0;  // paint lines are geometry in the world, not texture
   options.stripe_period_v_m = 0.0;
   return options;
+}
+
+// The integer nearest x (halves away from zero do not matter here). std::round is a library call
+// on baseline x86-64, and texture coordinates are far inside long long's range.
+double nearest_integer(double x) {
+  return static_cast<double>(static_cast<long long>(x >= 0.0 ? x + 0.5 : x - 0.5));
 }
 
 // A [0, 1] band-limited noise of mean 0.5 with a few coarse octaves: the wear layers.
@@ -120,7 +128,32 @@ double MaterialTextures::grain_factor(std::size_t i, const Eigen::Vector2d& uv,
 
 double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& uv,
                                 double footprint_m) const {
-  return albedo(material, uv, footprint_m, AlbedoSplit{}, CoarseAlbedo{});
+  return albedo(material, uv, SurfaceFootprint::round(footprint_m), AlbedoSplit{}, CoarseAlbedo{});
+}
+
+// The fitting nearest uv is taken as a square of side 2 h with the footprint's axes, and the
+// footprint as a box major x minor: the covered fraction is then the product of two interval
+// overlaps - an exact box filter of that square, continuous in uv, so the fittings never alias.
+double MaterialTextures::fitting_coverage(const Eigen::Vector2d& uv,
+                                          const SurfaceFootprint& footprint) const {
+  const double pitch = config_.wear.fitting_pitch_m;
+  if (pitch <= 0.0) return 0.0;
+  const double h = config_.wear.fitting_half_size_m;
+  const Eigen::Vector2d d(uv.x() - pitch * nearest_integer(uv.x() / pitch),
+                          uv.y() - pitch * nearest_integer(uv.y() / pitch));
+  // Most samples are nowhere near a fitting: the footprint reaches major / 2 at most.
+  const double reach = h + 0.5 * footprint.major_m;
+  if (std::abs(d.x()) > reach || std::abs(d.y()) > reach) return 0.0;
+  const double direction_norm = footprint.major_direction_uv.norm();
+  const Eigen::Vector2d a = direction_norm > 0.0 ? Eigen::Vector2d(footprint.major_direction_uv / direction_norm)
+                                                 : Eigen::Vector2d::UnitX();
+  const double along = d.dot(a), across = d.x() * a.y() - d.y() * a.x();
+  // Fraction of [x - w/2, x + w/2] inside [-h, h]; a point sample for a vanishing w.
+  const auto overlap = [h](double x, double w) {
+    if (w < kMinFootprintM) return std::abs(x) <= h ? 1.0 : 0.0;
+    return std::max(0.0, std::min(x + 0.5 * w, h) - std::max(x - 0.5 * w, -h)) / w;
+  };
+  return overlap(along, footprint.major_m) * overlap(across, footprint.minor_m);
 }
 
 AlbedoSplit MaterialTextures::split(std::uint16_t material, double min_cell_m) const {
@@ -154,8 +187,9 @@ CoarseAlbedo MaterialTextures::coarse(std::uint16_t material, const Eigen::Vecto
 }
 
 double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& uv,
-                                double footprint_m, const AlbedoSplit& split,
+                                const SurfaceFootprint& footprint, const AlbedoSplit& split,
                                 const CoarseAlbedo& coarse) const {
+  const double footprint_m = footprint.major_m;
   const SurfaceMaterial& m = materials_[material];
   if (m.texture_contrast <= 0.f) return m.albedo;
   const double base = textures_[material].albedo(uv.x(), uv.y(), TextureFootprint::round(footprint_m),
@@ -164,8 +198,9 @@ double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& u
   const double stain = split.stain ? coarse.values[1] : stain_factor(material, uv, footprint_m);
   const double tyre = split.tyre ? coarse.values[2] : tyre_factor(material, uv, footprint_m);
   const double grain = split.grain ? coarse.values[3] : grain_factor(material, uv, footprint_m);
+  const double fitting = 1.0 - config_.wear.fitting_darkening * fitting_coverage(uv, footprint);
   // Worn, salted patches lighten the deck, but no patch of it becomes paint-white.
-  return std::clamp(base * stain * tyre * grain, 0.0,
+  return std::clamp(base * stain * tyre * grain * fitting, 0.0,
                     std::min(1.0, kBrightestDeckPerAlbedo * m.albedo));
 }
 

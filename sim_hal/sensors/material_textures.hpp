@@ -12,7 +12,8 @@
 // darker oil stains (isotropic, 2..4 m), and tyre marks (streaks ~8x longer along the deck's x,
 // the landing and taxi direction), and the non-skid aggregate shows as light and dark specks at
 // centimetre scale. They multiply the albedo, are band-limited the same way (faded
-// to their mean once the footprint reaches their finest scale) and average to 1.
+// to their mean once the footprint reaches their finest scale) and average to 1. Flush tie-down
+// fittings, dark squares in a regular grid, give the bare deck corners at mid range.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -31,6 +32,27 @@ struct DeckWearConfig {
   double tyre_strength = 0.35;   // albedo x (1 - this) in the darkest marks
   double grain_cell_m = 0.08;    // non-skid aggregate specks (3 octaves: 8, 4, 2 cm)
   double grain_strength = 0.7;   // albedo x (1 +- this) in the lightest / darkest specks
+  // Flush tie-down fittings (pad eyes): small dark recesses in a regular grid over the whole deck,
+  // the deck's own corners at mid range where the grain has faded. Modelled as squares of
+  // side 2 fitting_half_size_m aligned with the pixel's footprint (see fitting_coverage).
+  double fitting_pitch_m = 1.5;       // grid spacing along the deck's x and y; 0 = no fittings
+  double fitting_half_size_m = 0.08;
+  double fitting_darkening = 0.6;     // albedo x (1 - this) inside a fitting
+};
+
+// A pixel's patch on a surface: long along the view direction at grazing incidence, short across
+// it. The noise layers, which have no direction, are filtered by the longest extent (never
+// aliasing); small marks like the deck fittings are filtered along each axis, so they stay sharp
+// across the view instead of smearing with the foreshortening.
+struct SurfaceFootprint {
+  double major_m = 0.0;  // extent along major_direction_uv
+  double minor_m = 0.0;  // extent across it
+  // The long axis's direction in the surface's uv, not normalised (only the few samples near a
+  // fitting need it as a unit vector); zero for a round footprint.
+  Eigen::Vector2d major_direction_uv = Eigen::Vector2d::Zero();
+  static SurfaceFootprint round(double diameter_m) {
+    return {diameter_m, diameter_m, Eigen::Vector2d::Zero()};
+  }
 };
 
 struct MaterialTextureConfig {
@@ -70,12 +92,15 @@ class MaterialTextures {
   const SurfaceMaterial& material(std::uint16_t index) const { return materials_[index]; }
   // Albedo in [0, 1] of `material` around uv (metres), averaged over a footprint_m patch.
   double albedo(std::uint16_t material, const Eigen::Vector2d& uv, double footprint_m) const;
+  // Fraction of the footprint around uv that falls on a deck fitting, in [0, 1].
+  double fitting_coverage(const Eigen::Vector2d& uv, const SurfaceFootprint& footprint) const;
 
   // The split whose coarse parts all have cells of at least min_cell_m.
   AlbedoSplit split(std::uint16_t material, double min_cell_m) const;
   CoarseAlbedo coarse(std::uint16_t material, const Eigen::Vector2d& uv, const AlbedoSplit& split) const;
-  // albedo() with the split's coarse parts taken from `coarse` instead of evaluated at uv.
-  double albedo(std::uint16_t material, const Eigen::Vector2d& uv, double footprint_m,
+  // albedo() over an oriented footprint, with the split's coarse parts taken from `coarse`
+  // instead of evaluated at uv.
+  double albedo(std::uint16_t material, const Eigen::Vector2d& uv, const SurfaceFootprint& footprint,
                 const AlbedoSplit& split, const CoarseAlbedo& coarse) const;
 
  private:

@@ -9,6 +9,7 @@ namespace {
 // Corners whose edge vectors are this close to parallel (sin^2 of their angle) fit no plane.
 constexpr double kMinCornerSinSquared = 1e-8;
 constexpr double kSameNormalCos = 1.0 - 1e-6;
+constexpr double kMinAxisSquaredNorm = 1e-12;  // the view direction has no length on the surface
 }  // namespace
 
 void TraceStats::add(const TraceStats& o) {
@@ -78,15 +79,30 @@ double RadianceTracer::footprint_m(const RayHit& hit, const Eigen::Vector3d& uni
 // Radiance of a surface hit: its texture filtered over the pixel's footprint on the surface, then
 // lit and seen through the air.
 double RadianceTracer::shade_hit(const RayHit& hit, const Eigen::Vector3d& ray) const {
-  return shade_hit(hit, ray, AlbedoSplit{}, CoarseAlbedo{});
+  return shade_hit(hit, ray, nullptr, AlbedoSplit{}, CoarseAlbedo{});
+}
+
+// The footprint's long axis is the view direction projected on the surface, mapped into uv;
+// it is range / (f |cos|) long and range / f wide.
+SurfaceFootprint RadianceTracer::oriented_footprint(const RayHit& hit, const Eigen::Vector3d& unit_ray,
+                                                    const Eigen::Matrix<double, 2, 3>& uv_from_point) const {
+  SurfaceFootprint f;
+  f.minor_m = hit.range_m * footprint_per_range_;
+  f.major_m = footprint_m(hit, unit_ray);
+  const Eigen::Vector3d along_surface = unit_ray - hit.normal_D.dot(unit_ray) * hit.normal_D;
+  f.major_direction_uv = uv_from_point * along_surface;
+  if (f.major_direction_uv.squaredNorm() <= kMinAxisSquaredNorm) return SurfaceFootprint::round(f.minor_m);
+  return f;
 }
 
 double RadianceTracer::shade_hit(const RayHit& hit, const Eigen::Vector3d& ray,
+                                 const Eigen::Matrix<double, 2, 3>* uv_from_point,
                                  const AlbedoSplit& split, const CoarseAlbedo& coarse) const {
   const Eigen::Vector3d dir = ray.normalized();
   const SurfaceMaterial& material = textures_.material(hit.material);
-  const double albedo =
-      textures_.albedo(hit.material, hit.surface_uv_m, footprint_m(hit, dir), split, coarse);
+  const SurfaceFootprint footprint = uv_from_point ? oriented_footprint(hit, dir, *uv_from_point)
+                                                   : SurfaceFootprint::round(footprint_m(hit, dir));
+  const double albedo = textures_.albedo(hit.material, hit.surface_uv_m, footprint, split, coarse);
   const double radiance = shader_.surface(albedo, material.specular, hit.point_D, hit.normal_D, dir);
   return shader_.through_air(radiance, hit.range_m, dir);
 }
@@ -207,7 +223,7 @@ TraceStats RadianceTracer::trace_rows(int row_begin, int row_end, TraceScratch& 
                     ? CoarseAlbedo::bilinear(texture.corners[0], texture.corners[1], texture.corners[2],
                                              texture.corners[3], static_cast<float>(x - x0) * per_col, ty)
                     : CoarseAlbedo{};
-            out[x] = static_cast<float>(shade_hit(hit, ray, texture.split, coarse));
+            out[x] = static_cast<float>(shade_hit(hit, ray, &plane.uv_from_point, texture.split, coarse));
           }
         }
       } else {

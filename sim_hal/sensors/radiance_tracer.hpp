@@ -80,9 +80,13 @@ class RadianceTracer {
   bool cast(const Eigen::Vector3d& ray, RayHit& hit) const;
   int cast_corner_row(int y, std::vector<TraceScratch::Corner>& corners) const;
   double shade_hit(const RayHit& hit, const Eigen::Vector3d& ray) const;
-  double shade_hit(const RayHit& hit, const Eigen::Vector3d& ray, const AlbedoSplit& split,
-                   const CoarseAlbedo& coarse) const;
+  // uv_from_point: the surface's affine map from a point to uv where known (planar blocks), so
+  // the footprint's orientation in uv is known too; null gives a round footprint.
+  double shade_hit(const RayHit& hit, const Eigen::Vector3d& ray, const Eigen::Matrix<double, 2, 3>* uv_from_point,
+                   const AlbedoSplit& split, const CoarseAlbedo& coarse) const;
   double footprint_m(const RayHit& hit, const Eigen::Vector3d& unit_ray) const;
+  SurfaceFootprint oriented_footprint(const RayHit& hit, const Eigen::Vector3d& unit_ray,
+                                      const Eigen::Matrix<double, 2, 3>& uv_from_point) const;
   double shade_pixel(int x, int y, TraceStats& stats) const;
   bool fit_plane(const TraceScratch::Corner& c00, const TraceScratch::Corner& c10,
                  const TraceScratch::Corner& c01, const TraceScratch::Corner& c11,

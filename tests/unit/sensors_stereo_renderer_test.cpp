@@ -142,8 +142,12 @@ TEST(SensorsStereoRenderer, BlockCastingMatchesPerPixelCasting) {
   world.add_box("crate", {12.0, -2.0, 0.0}, {14.0, 1.0, 2.0});
   world.markers.push_back({{8.0, 0.5}, 0.4, 0.3});
   const StereoCameraModel camera = small_camera();
-  // Geometry only: the texture is evaluated in full at every pixel on both sides.
+  // Geometry only: the texture is evaluated in full at every pixel on both sides, without the
+  // deck fittings (filtered along the footprint's axes in planar blocks, where the surface's uv
+  // map is known, but round where each pixel is cast).
   StereoRendererConfig per_pixel, per_block;
+  per_pixel.textures.wear.fitting_pitch_m = 0.0;
+  per_block.textures.wear.fitting_pitch_m = 0.0;
   per_pixel.tracer.cast_block_px = 1;
   per_pixel.tracer.coarse_cells_per_block = 0.0;
   per_block.tracer.coarse_cells_per_block = 0.0;
