@@ -52,6 +52,7 @@ class LidarScan {
   const LidarPoint* begin() const { return points_.data(); }
   const LidarPoint* end() const { return points_.data() + points_.size(); }
   const LidarPoint& operator[](std::size_t i) const { return points_[i]; }
+  LidarPoint& operator[](std::size_t i) { return points_[i]; }
 
  private:
   std::vector<LidarPoint> points_;

@@ -24,7 +24,6 @@ enum class Stream { kCamera, kLidar, kImu, kGroundTruth };
 struct Recorder {
   hal::Backend& backend;
   sim::KittiWriter& writer;
-  std::ofstream& imu_csv;
   std::ofstream* extrinsic_csv;  // simulator only
   const sim::SimBackend* sim;
   hal::StereoFrame frame;
@@ -65,12 +64,7 @@ struct Recorder {
       case Stream::kImu: {
         hal::ImuSample imu;
         st = backend.imu()->read(imu);
-        if (st == hal::ReadStatus::kOk) {
-          imu_csv << to_seconds(imu.stamp);
-          for (double v : imu.specific_force) imu_csv << ',' << v;
-          for (double v : imu.angular_rate) imu_csv << ',' << v;
-          imu_csv << '\n';
-        }
+        if (st == hal::ReadStatus::kOk) writer.write_imu_sample(imu);
         break;
       }
       case Stream::kGroundTruth: {
@@ -127,13 +121,13 @@ int run_record_command(const std::vector<std::string>& args, std::ostream& out, 
     wo.out_dir = a.out_dir;
     wo.T_body_camera = to_pose(cfg.sensors.camera.T_body_camera);
     sim::KittiWriter writer(wo, backend->rig());
-    std::ofstream imu_csv = open_csv(a.out_dir + "/imu.csv", "t_s,fx,fy,fz,wx,wy,wz");
     const auto* sim_backend = dynamic_cast<const sim::SimBackend*>(backend.get());
     std::optional<std::ofstream> extrinsic_csv;
     if (sim_backend != nullptr) {
       extrinsic_csv = open_csv(a.out_dir + "/extrinsic_truth.csv", "t_s,tx,ty,tz,qx,qy,qz,qw");
+      *extrinsic_csv << std::setprecision(17);  // exact: calibration is judged against it
     }
-    Recorder r{*backend, writer, imu_csv, extrinsic_csv ? &*extrinsic_csv : nullptr, sim_backend,
+    Recorder r{*backend, writer, extrinsic_csv ? &*extrinsic_csv : nullptr, sim_backend,
                {}, {}, 0};
     const auto pixels = static_cast<std::size_t>(cfg.sensors.camera.max_width) *
                         static_cast<std::size_t>(cfg.sensors.camera.max_height);

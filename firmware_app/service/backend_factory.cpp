@@ -98,6 +98,10 @@ std::unique_ptr<hal::Backend> open_backend(const ServiceConfig& cfg) {
       o.use_lidar = cfg.sensors.lidar.enabled;
       o.T_body_camera = to_pose(cfg.sensors.camera.T_body_camera);
       o.lidar_sweep_duration_s = 1.0 / cfg.sensors.lidar.rate_hz;
+      o.lidar_min_range_m = cfg.sensors.lidar.min_range_m;
+      o.lidar_max_range_m = cfg.sensors.lidar.max_range_m;
+      o.lidar_beams = cfg.sensors.lidar.beams;
+      o.use_imu = cfg.sensors.imu.enabled;
       return sim::KittiReplayBackend::open(o);
     }
     case BackendKind::kSim:

@@ -38,6 +38,7 @@ std::unique_ptr<KittiReplayBackend> KittiReplayBackend::open(const KittiReplayOp
   sequence_options.ground_truth_file = options.ground_truth_file;
   sequence_options.want_camera = options.use_camera;
   sequence_options.want_lidar = options.use_lidar;
+  sequence_options.want_imu = options.use_imu;
   KittiSequence seq = open_kitti_sequence(sequence_options);
 
   std::unique_ptr<KittiReplayBackend> backend(new KittiReplayBackend());
@@ -45,6 +46,7 @@ std::unique_ptr<KittiReplayBackend> KittiReplayBackend::open(const KittiReplayOp
   backend->set_up_camera(seq);
   backend->set_up_lidar(seq, options);
   backend->set_up_ground_truth(seq, options.T_body_camera);
+  if (seq.imu) backend->imu_ = std::make_unique<KittiImu>(std::move(*seq.imu));
   backend->notices_ = std::move(seq.notices);
   return backend;
 }
@@ -71,7 +73,8 @@ void KittiReplayBackend::set_up_camera(KittiSequence& seq) {
 void KittiReplayBackend::set_up_lidar(KittiSequence& seq, const KittiReplayOptions& options) {
   if (!seq.lidar) return;
   hal::LidarInfo info;
-  info.beams = 0;  // KITTI scans carry no ring; consumers recover rings from elevation
+  // KITTI scans carry no ring (consumers recover rings from elevation); a recording's do.
+  info.beams = seq.lidar_ring_time_folder.empty() ? 0 : options.lidar_beams;
   info.rate_hz = mean_rate_hz(seq.lidar->times, 1.0 / options.lidar_sweep_duration_s);
   info.min_range_m = options.lidar_min_range_m;
   info.max_range_m = options.lidar_max_range_m;
@@ -79,11 +82,16 @@ void KittiReplayBackend::set_up_lidar(KittiSequence& seq, const KittiReplayOptio
   SweepModel sweep;
   sweep.sweep_duration_s = options.lidar_sweep_duration_s;
   sweep.direction = options.lidar_spin;
-  lidar_ = std::make_unique<KittiLidar>(std::move(*seq.lidar), info, sweep);
+  lidar_ = std::make_unique<KittiLidar>(std::move(*seq.lidar), info, sweep, seq.lidar_ring_time_folder);
 }
 
 void KittiReplayBackend::set_up_ground_truth(const KittiSequence& seq,
                                              const hal::Pose3& T_body_camera) {
+  if (seq.deck_ground_truth) {
+    rig_.has_ground_truth = true;
+    ground_truth_ = std::make_unique<KittiGroundTruth>(*seq.deck_ground_truth);
+    return;
+  }
   if (!seq.ground_truth) return;
   rig_.has_ground_truth = true;
   ground_truth_ =

@@ -12,7 +12,10 @@
 //   time offset from the sweep start is (pi - azimuth) / (2 pi) * lidar_sweep_duration_s, the
 //   same model KISS-ICP's KITTI loader uses for deskewing. (Some converters assume the opposite
 //   direction; lidar_spin selects it, and a recording made with such a lidar.)
-// - Rings are not stored: every point has ring = hal::kRingUnknown and LidarInfo::beams = 0.
+// - Rings are not stored: every point has ring = hal::kRingUnknown and LidarInfo::beams = 0 -
+//   unless the sequence is a deckloc recording with velodyne_ring_time/, whose recorded rings and
+//   time offsets are used as they are (LidarInfo::beams = lidar_beams then).
+// - imu.csv and groundtruth.tum, when present, give the IMU and the deck-frame ground truth.
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,6 +38,8 @@ struct KittiReplayOptions {
   // KITTI files carry no range limits; reported in LidarInfo. Default: the HDL-64E rated range.
   double lidar_min_range_m = 0.0;
   double lidar_max_range_m = 120.0;
+  int lidar_beams = 0;  // reported when the rings are recorded (velodyne_ring_time/)
+  bool use_imu = true;  // replay imu.csv when present
 };
 
 class KittiReplayBackend final : public hal::Backend {
@@ -47,7 +52,7 @@ class KittiReplayBackend final : public hal::Backend {
   hal::RigDescription rig() const override { return rig_; }
   hal::StereoCamera* stereo_camera() override { return camera_.get(); }
   hal::Lidar* lidar() override { return lidar_.get(); }
-  hal::Imu* imu() override { return nullptr; }  // KITTI odometry sequences carry no IMU
+  hal::Imu* imu() override { return imu_.get(); }  // KITTI itself has none; deckloc's imu.csv
   hal::GroundTruth* ground_truth() override { return ground_truth_.get(); }
 
   // What the user should be told at start-up: absent sensors, ignored ground truth.
@@ -63,6 +68,7 @@ class KittiReplayBackend final : public hal::Backend {
   std::unique_ptr<KittiStereoCamera> camera_;
   std::unique_ptr<KittiLidar> lidar_;
   std::unique_ptr<KittiGroundTruth> ground_truth_;
+  std::unique_ptr<KittiImu> imu_;
   std::vector<std::string> notices_;
 };
 

@@ -1,5 +1,7 @@
 #include "sim_hal/replay/kitti_replay_devices.hpp"
 
+#include <filesystem>
+
 #include "sim_hal/replay/kitti_image_io.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
@@ -42,10 +44,12 @@ hal::ReadStatus KittiStereoCamera::read(hal::StereoFrame& out) {
   return hal::ReadStatus::kOk;
 }
 
-KittiLidar::KittiLidar(KittiStream stream, hal::LidarInfo info, SweepModel sweep)
+KittiLidar::KittiLidar(KittiStream stream, hal::LidarInfo info, SweepModel sweep,
+                       std::string ring_time_folder)
     : stream_(std::move(stream)),
       info_(info),
       sweep_(sweep),
+      ring_time_folder_(std::move(ring_time_folder)),
       half_sweep_(from_seconds(0.5 * sweep.sweep_duration_s)) {}
 
 std::optional<TimeNs> KittiLidar::next_sample_time() {
@@ -59,8 +63,24 @@ hal::ReadStatus KittiLidar::read(hal::LidarScan& out) {
   out.stamp = sweep_start(scan);
   out.sweep_duration = from_seconds(sweep_.sweep_duration_s);
   out.seq = scan;
-  return read_kitti_scan(stream_.files[scan], sweep_, out, error_) ? hal::ReadStatus::kOk
-                                                                   : hal::ReadStatus::kError;
+  if (!read_kitti_scan(stream_.files[scan], sweep_, out, error_)) return hal::ReadStatus::kError;
+  if (ring_time_folder_.empty()) return hal::ReadStatus::kOk;
+  const std::string sidecar =
+      (std::filesystem::path(ring_time_folder_) / std::filesystem::path(stream_.files[scan]).filename()).string();
+  if (read_ring_time_sidecar(sidecar, out, error_)) return hal::ReadStatus::kOk;
+  out.clear();  // a scan without its recorded times would be deskewed wrongly: not delivered
+  return hal::ReadStatus::kError;
+}
+
+std::optional<TimeNs> KittiImu::next_sample_time() {
+  if (next_ >= samples_.size()) return std::nullopt;
+  return samples_[next_].stamp;
+}
+
+hal::ReadStatus KittiImu::read(hal::ImuSample& out) {
+  if (next_ >= samples_.size()) return hal::ReadStatus::kEndOfStream;
+  out = samples_[next_++];
+  return hal::ReadStatus::kOk;
 }
 
 std::optional<TimeNs> KittiGroundTruth::next_sample_time() {

@@ -34,7 +34,9 @@ class KittiStereoCamera final : public hal::StereoCamera {
 
 class KittiLidar final : public hal::Lidar {
  public:
-  KittiLidar(KittiStream stream, hal::LidarInfo info, SweepModel sweep);
+  // ring_time_folder: velodyne_ring_time/ of a deckloc recording (per-point ring and time read
+  // from there), or empty (time from azimuth, ring unknown).
+  KittiLidar(KittiStream stream, hal::LidarInfo info, SweepModel sweep, std::string ring_time_folder);
 
   hal::LidarInfo info() const override { return info_; }
   hal::ReadStatus read(hal::LidarScan& out) override;
@@ -48,9 +50,25 @@ class KittiLidar final : public hal::Lidar {
   KittiStream stream_;
   hal::LidarInfo info_;
   SweepModel sweep_;
+  std::string ring_time_folder_;
   TimeNs half_sweep_ = 0;
   std::size_t next_scan_ = 0;
   std::string error_;
+};
+
+// The IMU stream of imu.csv, read whole at open.
+class KittiImu final : public hal::Imu {
+ public:
+  explicit KittiImu(std::vector<hal::ImuSample> samples) : samples_(std::move(samples)) {}
+
+  hal::ReadStatus read(hal::ImuSample& out) override;
+  std::optional<TimeNs> next_sample_time() override;
+  const std::string& error() const override { return error_; }
+
+ private:
+  std::vector<hal::ImuSample> samples_;
+  std::size_t next_ = 0;
+  std::string error_;  // validated at open; reads never fail
 };
 
 class KittiGroundTruth final : public hal::GroundTruth {

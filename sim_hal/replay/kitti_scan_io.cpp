@@ -117,4 +117,69 @@ void write_kitti_scan(const std::string& path, const hal::LidarScan& scan) {
   if (std::fclose(file.release()) != 0) throw std::runtime_error(path + ": write failed on close");
 }
 
+namespace {
+
+struct RingTimeRecord {
+  float time_offset_s;
+  std::uint16_t ring;
+  std::uint16_t reserved;
+};
+static_assert(sizeof(RingTimeRecord) == 8, "ring/time sidecar records are 8 bytes");
+
+}  // namespace
+
+void write_ring_time_sidecar(const std::string& path, const hal::LidarScan& scan) {
+  FilePtr file(std::fopen(path.c_str(), "wb"));
+  if (!file) throw std::runtime_error(path + ": cannot create ring/time file");
+  RingTimeRecord chunk[kPointsPerChunk];
+  std::size_t in_chunk = 0;
+  auto flush = [&]() {
+    if (std::fwrite(chunk, sizeof(RingTimeRecord), in_chunk, file.get()) != in_chunk) {
+      throw std::runtime_error(path + ": write failed");
+    }
+    in_chunk = 0;
+  };
+  for (const hal::LidarPoint& p : scan) {
+    chunk[in_chunk] = {p.time_offset_s, p.ring, 0};
+    if (++in_chunk == kPointsPerChunk) flush();
+  }
+  flush();
+  if (std::fclose(file.release()) != 0) throw std::runtime_error(path + ": write failed on close");
+}
+
+bool read_ring_time_sidecar(const std::string& path, hal::LidarScan& scan, std::string& error) {
+  std::error_code ec;
+  const std::uintmax_t size_bytes = std::filesystem::file_size(path, ec);
+  if (ec) {
+    error = path + ": cannot read ring/time file (" + ec.message() + ")";
+    return false;
+  }
+  if (size_bytes != scan.size() * sizeof(RingTimeRecord)) {
+    error = path + ": " + std::to_string(size_bytes) + " bytes, but its scan has " +
+            std::to_string(scan.size()) + " points (8 bytes each expected)";
+    return false;
+  }
+  const FilePtr file(std::fopen(path.c_str(), "rb"));
+  if (!file) {
+    error = path + ": cannot open ring/time file";
+    return false;
+  }
+  RingTimeRecord chunk[kPointsPerChunk];
+  std::size_t done = 0;
+  while (done < scan.size()) {
+    const std::size_t want = std::min(scan.size() - done, kPointsPerChunk);
+    if (std::fread(chunk, sizeof(RingTimeRecord), want, file.get()) != want) {
+      error = path + ": read failed after " + std::to_string(done) + " records";
+      return false;
+    }
+    for (std::size_t i = 0; i < want; ++i) {
+      hal::LidarPoint& p = scan[done + i];
+      p.time_offset_s = chunk[i].time_offset_s;
+      p.ring = chunk[i].ring;
+    }
+    done += want;
+  }
+  return true;
+}
+
 }  // namespace deckloc::sim

@@ -35,4 +35,14 @@ bool read_kitti_scan(const std::string& path, const SweepModel& sweep, hal::Lida
 // format). Throws std::runtime_error naming the file on failure.
 void write_kitti_scan(const std::string& path, const hal::LidarScan& scan);
 
+// What the .bin format drops, kept beside it by deckloc's recordings so a replay sees the scan
+// exactly as recorded: velodyne_ring_time/NNNNNN.bin holds one 8-byte record per point of the
+// .bin of the same name, in its order: float32 time offset in the sweep (s), uint16 ring
+// (0xFFFF unknown), uint16 zero; little-endian.
+void write_ring_time_sidecar(const std::string& path, const hal::LidarScan& scan);
+// Replaces the time offsets and rings of the points already in `scan` (read from the .bin) by
+// the sidecar's. False with `error` naming the file when it is unreadable or its record count
+// differs from the scan's point count.
+bool read_ring_time_sidecar(const std::string& path, hal::LidarScan& scan, std::string& error);
+
 }  // namespace deckloc::sim

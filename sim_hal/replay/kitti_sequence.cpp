@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "sim_hal/replay/kitti_imu_io.hpp"
 #include "sim_hal/replay/kitti_layout.hpp"
 #include "sim_hal/replay/kitti_text.hpp"
 
@@ -179,7 +180,22 @@ KittiSequence open_kitti_sequence(const KittiSequenceOptions& options) {
     throw std::runtime_error(seq.dir + ": no usable sensor (need " + kLeftFolder + "/ or " +
                              kLidarFolder + "/, and the sensor enabled)");
   }
-  seq.ground_truth = read_ground_truth(dir, options.ground_truth_file, seq);
+  if (seq.lidar && folder_exists(dir / kRingTimeFolder)) {
+    seq.lidar_ring_time_folder = (dir / kRingTimeFolder).string();
+  }
+  if (options.want_imu && file_exists(dir / kImuFile)) seq.imu = read_imu_csv((dir / kImuFile).string());
+  const bool explicit_tum = fs::path(options.ground_truth_file).extension() == ".tum";
+  const fs::path native_tum = dir / kDeckGroundTruthFile;
+  if (explicit_tum) {
+    if (!file_exists(options.ground_truth_file)) {
+      throw std::runtime_error(options.ground_truth_file + ": ground truth file does not exist");
+    }
+    seq.deck_ground_truth = read_tum_poses_file(options.ground_truth_file);
+  } else if (options.ground_truth_file.empty() && file_exists(native_tum)) {
+    seq.deck_ground_truth = read_tum_poses_file(native_tum.string());
+  } else {
+    seq.ground_truth = read_ground_truth(dir, options.ground_truth_file, seq);
+  }
   return seq;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // The index of one KITTI odometry sequence directory, read unchanged:
 //   calib.txt, times.txt, image_0/NNNNNN.png, image_1/NNNNNN.png, velodyne/NNNNNN.bin,
-//   and the ground truth poses/NN.txt when it can be found.
+//   and the ground truth poses/NN.txt when it can be found; and deckloc's additions when present
+//   (kitti_layout.hpp): velodyne_ring_time/ (per-point ring and time), imu.csv, and the deck-frame
+//   ground truth groundtruth.tum, which is preferred to poses/ (it is at its own full rate).
 // Sensors running at different rates carry their own image_0/times.txt or velodyne/times.txt,
 // which then overrides the sequence's times.txt for that sensor (image_1 shares image_0's times).
 // Everything is validated here, at open, so that replay only has per-frame errors left.
@@ -19,6 +21,7 @@ struct KittiSequenceOptions {
   std::string ground_truth_file;  // optional override of the ground-truth search below
   bool want_camera = true;        // index image_0/ (and image_1/) if present
   bool want_lidar = true;         // index velodyne/ if present
+  bool want_imu = true;           // read imu.csv if present
 };
 
 // One sensor folder: frame i is files[i], captured at times[i].
@@ -43,6 +46,11 @@ struct KittiSequence {
   std::optional<KittiStream> right_camera;  // image_1/, same times as image_0/
   std::optional<KittiStream> lidar;         // velodyne/
   std::optional<KittiGroundTruthPoses> ground_truth;
+  // groundtruth.tum (or a ground_truth_file ending in .tum): T_deck_body as recorded; when set,
+  // `ground_truth` is not read.
+  std::optional<std::vector<hal::PoseStamped>> deck_ground_truth;
+  std::string lidar_ring_time_folder;           // velodyne_ring_time/, or empty
+  std::optional<std::vector<hal::ImuSample>> imu;  // imu.csv
   // Things the user should know that are not errors: a requested sensor that is absent, a
   // ground-truth folder that was ambiguous.
   std::vector<std::string> notices;

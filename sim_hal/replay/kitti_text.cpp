@@ -13,15 +13,15 @@ bool is_blank(std::string_view text) {
   return text.find_first_not_of(" \t") == std::string_view::npos;
 }
 
-std::string line_prefix(const std::string& path, const NumberedLine& line) {
-  return path + ":" + std::to_string(line.number) + ":";
-}
-
 void require_not_blank(const std::string& path, const NumberedLine& line) {
   if (is_blank(line.text)) throw std::runtime_error(line_prefix(path, line) + " empty line");
 }
 
 }  // namespace
+
+std::string line_prefix(const std::string& path, const NumberedLine& line) {
+  return path + ":" + std::to_string(line.number) + ":";
+}
 
 std::vector<NumberedLine> read_text_lines(const std::string& path) {
   std::ifstream in(path);
@@ -109,6 +109,33 @@ std::vector<KittiMatrix3x4> read_kitti_poses_file(const std::string& path) {
     parse_numbers(split_whitespace(line.text), m.size(), line_prefix(path, line) + " pose",
                   m.data());
     poses.push_back(m);
+  }
+  return poses;
+}
+
+std::vector<hal::PoseStamped> read_tum_poses_file(const std::string& path) {
+  constexpr double kUnitQuaternionTolerance = 1e-6;
+  std::vector<hal::PoseStamped> poses;
+  const std::vector<NumberedLine> lines = read_text_lines(path);
+  poses.reserve(lines.size());
+  for (const NumberedLine& line : lines) {
+    if (!line.text.empty() && line.text[0] == '#') continue;  // TUM comment
+    require_not_blank(path, line);
+    double v[8] = {};
+    parse_numbers(split_whitespace(line.text), 8, line_prefix(path, line) + " pose (t tx ty tz qx qy qz qw)", v);
+    hal::PoseStamped p;
+    p.stamp = from_seconds(v[0]);
+    if (!poses.empty() && p.stamp <= poses.back().stamp) {
+      throw std::runtime_error(line_prefix(path, line) + " time is not after the previous line's");
+    }
+    const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+    if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) {
+      throw std::runtime_error(line_prefix(path, line) + " quaternion norm " + std::to_string(norm) +
+                               " is not 1 (allowed 1 +- 1e-6)");
+    }
+    p.pose.translation = {v[1], v[2], v[3]};
+    p.pose.quaternion_xyzw = {v[4], v[5], v[6], v[7]};
+    poses.push_back(p);
   }
   return poses;
 }

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hal/messages.hpp"
 #include "hal/time.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
@@ -20,6 +21,8 @@ struct NumberedLine {
 // a blank line before the last data line is kept so the caller can report it. Throws naming the
 // file if it cannot be opened.
 std::vector<NumberedLine> read_text_lines(const std::string& path);
+// "FILE:LINE:", the start of every message about that line.
+std::string line_prefix(const std::string& path, const NumberedLine& line);
 
 std::vector<std::string_view> split_whitespace(std::string_view text);
 
@@ -37,5 +40,11 @@ std::vector<TimeNs> read_timestamps_file(const std::string& path);
 
 // Reads a KITTI poses file: one 3x4 row-major matrix per line. Throws "FILE:LINE: ..." on error.
 std::vector<KittiMatrix3x4> read_kitti_poses_file(const std::string& path);
+
+// Reads a TUM trajectory (t tx ty tz qx qy qz qw per line, '#' comments) as stamped poses, e.g.
+// the deck-frame ground truth deckloc's recordings keep beside the KITTI poses. Throws
+// "FILE:LINE: ..." on a malformed line, a time not after the previous one, or a quaternion
+// that is not unit.
+std::vector<hal::PoseStamped> read_tum_poses_file(const std::string& path);
 
 }  // namespace deckloc::sim

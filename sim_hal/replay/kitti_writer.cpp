@@ -8,6 +8,7 @@
 
 #include "sim_hal/replay/kitti_layout.hpp"
 #include "sim_hal/replay/kitti_image_io.hpp"
+#include "sim_hal/replay/kitti_imu_io.hpp"
 #include "sim_hal/replay/kitti_scan_io.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
@@ -112,11 +113,19 @@ Eigen::Isometry3d interpolate_pose(const std::vector<hal::PoseStamped>& poses, T
   return T;
 }
 
+// 17 significant digits: a replay reads back exactly the ground truth that was recorded.
+std::string format_exact(double v) {
+  if (v == 0.0) v = 0.0;  // print -0 as 0
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
 std::string tum_line(const hal::PoseStamped& p) {
   const auto& t = p.pose.translation;
   const auto& q = p.pose.quaternion_xyzw;
   std::string line = format_seconds(p.stamp);
-  for (const double v : {t[0], t[1], t[2], q[0], q[1], q[2], q[3]}) line += " " + format_number(v);
+  for (const double v : {t[0], t[1], t[2], q[0], q[1], q[2], q[3]}) line += " " + format_exact(v);
   return line + "\n";
 }
 
@@ -173,9 +182,30 @@ void KittiWriter::write_lidar_scan(const hal::LidarScan& scan) {
   const fs::path file = fs::path(options_.out_dir) / kLidarFolder / frame_name(index, ".bin");
   const TimeNs mid_sweep = scan.stamp + scan.sweep_duration / 2;
   require_increasing(lidar_times_, mid_sweep, file.string());
-  if (index == 0) create_sensor_folder(kLidarFolder);
+  if (index == 0) {
+    create_sensor_folder(kLidarFolder);
+    create_sensor_folder(kRingTimeFolder);
+  }
   write_kitti_scan(file.string(), scan);
+  write_ring_time_sidecar(
+      (fs::path(options_.out_dir) / kRingTimeFolder / frame_name(index, ".bin")).string(), scan);
   lidar_times_.push_back(mid_sweep);
+}
+
+void KittiWriter::write_imu_sample(const hal::ImuSample& sample) {
+  const fs::path path = fs::path(options_.out_dir) / kImuFile;
+  if (!imu_csv_.is_open()) {
+    imu_csv_.open(path);
+    if (!imu_csv_) throw std::runtime_error(path.string() + ": cannot create");
+    imu_csv_ << kImuCsvHeader << '\n';
+  }
+  if (last_imu_stamp_ && sample.stamp <= *last_imu_stamp_) {
+    throw std::runtime_error(path.string() + ": stamp " + format_seconds(sample.stamp) +
+                             " s is not after the previous one");
+  }
+  last_imu_stamp_ = sample.stamp;
+  imu_csv_ << imu_csv_line(sample);
+  if (!imu_csv_) throw std::runtime_error(path.string() + ": write failed");
 }
 
 void KittiWriter::write_ground_truth(const hal::PoseStamped& T_deck_body) {
@@ -190,6 +220,10 @@ void KittiWriter::write_ground_truth(const hal::PoseStamped& T_deck_body) {
 void KittiWriter::finish() {
   if (finished_) throw std::runtime_error(options_.out_dir + ": KittiWriter::finish called twice");
   finished_ = true;
+  if (imu_csv_.is_open()) {
+    imu_csv_.close();
+    if (!imu_csv_) throw std::runtime_error(options_.out_dir + "/" + kImuFile + ": write failed on close");
+  }
   write_timestamps();
   write_ground_truth_files();
 }
@@ -212,7 +246,7 @@ void KittiWriter::write_ground_truth_files() const {
   const fs::path dir(options_.out_dir);
   std::string tum;
   for (const hal::PoseStamped& p : ground_truth_) tum += tum_line(p);
-  write_text_file(dir / "groundtruth.tum", tum);
+  write_text_file(dir / kDeckGroundTruthFile, tum);
 
   // KITTI poses are those of cam0 relative to the first cam0 frame, at the reference times.
   const std::vector<TimeNs>& times = image_times_.empty() ? lidar_times_ : image_times_;

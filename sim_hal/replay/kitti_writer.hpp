@@ -4,7 +4,10 @@
 //   calib.txt                P0, P1 (stereo rigs), Tr (when T_camera_lidar is known)
 //   image_0/, image_1/       NNNNNN.png, 8-bit gray
 //   velodyne/                NNNNNN.bin, float32 x, y, z, intensity (time offsets and rings are
-//                            not part of the format: the reader recomputes time from azimuth)
+//                            not part of the format: a plain reader recomputes time from azimuth)
+//   velodyne_ring_time/      NNNNNN.bin, each point's time offset and ring (kitti_scan_io.hpp),
+//                            so deckloc's replay sees the scans exactly as recorded
+//   imu.csv                  the IMU stream (kitti_imu_io.hpp), when there is one
 //   times.txt                camera times (lidar times for a lidar-only recording); when camera
 //                            and lidar times differ, image_0/times.txt and velodyne/times.txt too
 //   poses/<name>.txt         KITTI ground truth: T_cam0start_cam0 at each image time
@@ -12,6 +15,7 @@
 // A lidar scan is stamped with its sweep start (HAL) but KITTI times are mid-sweep (see
 // kitti_replay_backend.hpp), so the writer records stamp + sweep_duration / 2.
 // Times are written in seconds with 9 decimals: exact to the nanosecond for times below ~1e6 s.
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +42,7 @@ class KittiWriter {
   void write_lidar_scan(const hal::LidarScan& scan);
   // Ground truth at any rate covering the image times; poses/<name>.txt is interpolated at them.
   void write_ground_truth(const hal::PoseStamped& T_deck_body);
+  void write_imu_sample(const hal::ImuSample& sample);
 
   // Writes the timestamp and ground-truth files. Must be called once, after the last frame;
   // nothing of them is written before (a recording cut short has frames but no times.txt).
@@ -53,6 +58,8 @@ class KittiWriter {
   std::vector<TimeNs> lidar_times_;  // mid-sweep
   std::vector<hal::PoseStamped> ground_truth_;
   std::optional<bool> stereo_;  // decided by the first frame
+  std::ofstream imu_csv_;       // opened by the first IMU sample
+  std::optional<TimeNs> last_imu_stamp_;
   bool finished_ = false;
 };
 

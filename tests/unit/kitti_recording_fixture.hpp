@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sim_hal/replay/kitti_replay_backend.hpp"
+#include "sim_hal/replay/kitti_layout.hpp"
 #include "sim_hal/replay/kitti_text.hpp"
 #include "sim_hal/replay/kitti_writer.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
@@ -120,8 +121,13 @@ inline Recording make_recording(int frame_count, bool stereo = true) {
   return r;
 }
 
+// What a recording holds: the KITTI layout alone, as any KITTI sequence, or with deckloc's
+// additions (velodyne_ring_time/, groundtruth.tum) as `deckloc record` writes it.
+enum class Layout { kPlainKitti, kWithDecklocExtras };
+
 inline void write_recording(const Recording& r, const std::string& dir,
-                     const hal::Pose3& T_body_camera = {}) {
+                            const hal::Pose3& T_body_camera = {},
+                            Layout layout = Layout::kPlainKitti) {
   KittiWriterOptions options;
   options.out_dir = dir;
   options.T_body_camera = T_body_camera;
@@ -130,6 +136,10 @@ inline void write_recording(const Recording& r, const std::string& dir,
   for (const hal::LidarScan& s : r.scans) writer.write_lidar_scan(s);
   for (const hal::PoseStamped& p : r.truth) writer.write_ground_truth(p);
   writer.finish();
+  if (layout == Layout::kPlainKitti) {
+    std::filesystem::remove_all(std::filesystem::path(dir) / kitti_layout::kRingTimeFolder);
+    std::filesystem::remove(std::filesystem::path(dir) / kitti_layout::kDeckGroundTruthFile);
+  }
 }
 
 inline std::unique_ptr<KittiReplayBackend> open_backend(const std::string& dir,

@@ -132,7 +132,7 @@ TEST(KittiReplay, GroundTruthComesBackInTheDeckFrame) {
 TEST(KittiReplay, WriterAlsoWritesTumGroundTruth) {
   TempDir tmp;
   const Recording rec = make_recording(2);
-  write_recording(rec, tmp.str());
+  write_recording(rec, tmp.str(), {}, Layout::kWithDecklocExtras);
   std::ifstream tum(tmp / "groundtruth.tum");
   double t, tx, ty, tz, qx, qy, qz, qw;
   tum >> t >> tx >> ty >> tz >> qx >> qy >> qz >> qw;  // line 0: identity
@@ -142,6 +142,109 @@ TEST(KittiReplay, WriterAlsoWritesTumGroundTruth) {
   EXPECT_DOUBLE_EQ(t, 1.1);
   EXPECT_NEAR(tx, rec.truth[1].pose.translation[0], 1e-9);
   EXPECT_NEAR(qz, rec.truth[1].pose.quaternion_xyzw[2], 1e-9);
+}
+
+}  // namespace
+}  // namespace deckloc::sim
+
+namespace deckloc::sim {
+namespace {
+
+using namespace kitti_test;
+
+// A deckloc recording keeps what KITTI drops: each point's ring and time offset, the IMU, and the
+// deck-frame ground truth at its own rate; the replay returns them exactly.
+TEST(KittiReplay, DecklocExtrasComeBackExactly) {
+  TempDir tmp;
+  Recording rec = make_recording(3);
+  for (hal::LidarScan& scan : rec.scans) {
+    for (std::size_t k = 0; k < scan.size(); ++k) {
+      scan[k].ring = static_cast<std::uint16_t>(k * 7);
+      scan[k].time_offset_s = 0.0123f * static_cast<float>(k);  // not what the azimuth says
+    }
+  }
+  KittiWriterOptions options;
+  options.out_dir = tmp.str();
+  {
+    KittiWriter writer(options, rec.rig);
+    for (const hal::StereoFrame& f : rec.frames) writer.write_stereo_frame(f);
+    for (const hal::LidarScan& s : rec.scans) writer.write_lidar_scan(s);
+    for (int i = 0; i < 7; ++i) {  // between the images, at their own times
+      hal::PoseStamped p = rec.truth[0];
+      p.stamp = kFirstStamp + i * kFramePeriod / 3;
+      p.pose.translation = {0.1 * i + 1e-13, -2.0 / 3.0, 1.0 / 7.0};
+      writer.write_ground_truth(p);
+    }
+    for (int i = 0; i < 4; ++i) {
+      hal::ImuSample imu;
+      imu.stamp = kFirstStamp + i * 10'000'000;
+      imu.specific_force = {0.1 / 3.0, -9.81 + 1e-12 * i, 2.0 / 7.0};
+      imu.angular_rate = {1e-5 * i, -1.0 / 3.0, 0.0};
+      writer.write_imu_sample(imu);
+    }
+    writer.finish();
+  }
+  KittiReplayOptions replay;
+  replay.sequence_dir = tmp.str();
+  replay.lidar_beams = 32;
+  auto backend = KittiReplayBackend::open(replay);
+  EXPECT_EQ(backend->rig().lidar->beams, 32);
+  hal::LidarScan scan = scan_buffer();
+  for (const hal::LidarScan& expected : rec.scans) {
+    ASSERT_EQ(backend->lidar()->read(scan), hal::ReadStatus::kOk) << backend->lidar()->error();
+    ASSERT_EQ(scan.size(), expected.size());
+    for (std::size_t k = 0; k < scan.size(); ++k) {
+      EXPECT_EQ(scan[k].ring, expected[k].ring);
+      EXPECT_EQ(scan[k].time_offset_s, expected[k].time_offset_s);
+    }
+  }
+  ASSERT_NE(backend->ground_truth(), nullptr);
+  hal::PoseStamped pose;
+  for (int i = 0; i < 7; ++i) {
+    ASSERT_EQ(backend->ground_truth()->read(pose), hal::ReadStatus::kOk);
+    EXPECT_EQ(pose.stamp, kFirstStamp + i * kFramePeriod / 3);
+    EXPECT_EQ(pose.pose.translation[0], 0.1 * i + 1e-13);  // exact, not to 10 digits
+    EXPECT_EQ(pose.pose.translation[1], -2.0 / 3.0);
+  }
+  EXPECT_EQ(backend->ground_truth()->read(pose), hal::ReadStatus::kEndOfStream);
+  ASSERT_NE(backend->imu(), nullptr);
+  hal::ImuSample imu;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_EQ(backend->imu()->read(imu), hal::ReadStatus::kOk);
+    EXPECT_EQ(imu.stamp, kFirstStamp + i * 10'000'000);
+    EXPECT_EQ(imu.specific_force[1], -9.81 + 1e-12 * i);
+    EXPECT_EQ(imu.angular_rate[1], -1.0 / 3.0);
+  }
+  EXPECT_EQ(backend->imu()->read(imu), hal::ReadStatus::kEndOfStream);
+}
+
+TEST(KittiReplay, ATruncatedRingTimeFileIsAnErrorNamingIt) {
+  TempDir tmp;
+  write_recording(make_recording(2), tmp.str(), {}, Layout::kWithDecklocExtras);
+  const auto sidecar = tmp / "velodyne_ring_time/000001.bin";
+  std::filesystem::resize_file(sidecar, std::filesystem::file_size(sidecar) - 3);
+  auto backend = open_backend(tmp.str());
+  hal::LidarScan scan = scan_buffer();
+  EXPECT_EQ(backend->lidar()->read(scan), hal::ReadStatus::kOk);
+  EXPECT_EQ(backend->lidar()->read(scan), hal::ReadStatus::kError);
+  EXPECT_TRUE(contains(backend->lidar()->error(), "velodyne_ring_time/000001.bin"))
+      << backend->lidar()->error();
+  EXPECT_EQ(scan.size(), 0u);  // a scan without its recorded times is not delivered
+}
+
+TEST(KittiReplay, AMalformedImuFileIsRefusedAtOpenNamingTheLine) {
+  TempDir tmp;
+  write_recording(make_recording(2), tmp.str());
+  {
+    std::ofstream imu(tmp / "imu.csv");
+    imu << "t_s,fx,fy,fz,wx,wy,wz\n1.0,0,0,9.8,0,0,0\n1.01,0,0,nan,0,0,0\n";
+  }
+  try {
+    open_backend(tmp.str());
+    FAIL() << "expected the malformed imu.csv to be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_TRUE(contains(e.what(), "imu.csv:3:")) << e.what();
+  }
 }
 
 }  // namespace
