@@ -17,7 +17,7 @@ usage:
       Runs the service until the input ends or SIGINT/SIGTERM, writing into DIR:
       groundtruth.tum (when the input has it), health.csv, timing.csv, metrics.json,
       config.yaml (the effective configuration). Without --config it runs the embedded
-      default: a replay of a small sequence it generates in DIR/synthetic_sequence.
+      default config/demo.yaml: the simulator's nominal deck scenario, first 40 s, 960x540.
       fused.tum, vo.tum, lo.tum, extrinsic.csv and report.html appear as the estimators
       land (not built yet).
       Example (KITTI):  deckloc run --config config/kitti.yaml \
@@ -25,13 +25,18 @@ usage:
   deckloc eval --gt A.tum --est B.tum [--json FILE] [--format text|json]
       Prints ATE (unaligned and SE(3)-aligned) and RPE over 10 m segments.
   deckloc record --config FILE [--set key.path=value]... --out DIR
-      Writes the input's sensor stream as a KITTI-layout dataset (plus imu.csv and, from the
-      simulator, extrinsic_truth.csv) that backend: replay reads. Example:
+      Writes the input's sensor stream as a KITTI-layout dataset that backend: replay reads,
+      plus each point's ring and time (velodyne_ring_time/), imu.csv, the deck-frame
+      groundtruth.tum and, from the simulator, extrinsic_truth.csv; replaying it gives the
+      same outputs as the live run. Example:
         deckloc record --config config/scenarios/nominal.yaml --out out/nominal_dataset
+        deckloc run --config config/scenarios/nominal.yaml --set backend=replay \
+            --set replay.sequence_dir=out/nominal_dataset --out out/nominal_replayed
   deckloc calibrate --config FILE --set replay.sequence_dir=DIR --out OUT
       Not built yet: needs the online calibration.
   deckloc synth-sequence --out DIR [--frames N] [--seed S]
-      Writes the small synthetic KITTI-layout sequence used by the default run and the tests.
+      Writes a small synthetic KITTI-layout sequence (analytic scene, no simulator), used by
+      the tests.
   deckloc --help | --version
 
 Configuration: YAML read once at start-up and validated completely; see config/base.yaml.

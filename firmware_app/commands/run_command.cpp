@@ -11,7 +11,6 @@
 #include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/service/backend_factory.hpp"
 #include "firmware_app/service/service.hpp"
-#include "sim_hal/synthetic/synthetic_sequence.hpp"
 
 namespace deckloc::app {
 namespace {
@@ -57,7 +56,7 @@ void write_text_file(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-std::string default_config_path() { return std::string(DECKLOC_SOURCE_DIR) + "/config/synthetic.yaml"; }
+std::string default_config_path() { return std::string(DECKLOC_SOURCE_DIR) + "/config/demo.yaml"; }
 
 int run_run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   RunArguments a;
@@ -75,12 +74,8 @@ int run_run_command(const std::vector<std::string>& args, std::ostream& out, std
   try {
     std::vector<std::string> overrides = a.overrides;
     if (a.config_path.empty()) {
-      // The embedded default: replay of a small sequence the project generates itself.
-      const std::string seq = a.out_dir + "/synthetic_sequence";
-      out << "deckloc run: no --config, using the embedded default " << default_config_path()
-          << "\n  generating its input sequence in " << seq << "\n";
-      sim::write_synthetic_sequence(sim::SyntheticSequenceOptions{}, seq);
-      overrides.insert(overrides.begin(), "replay.sequence_dir=" + seq);
+      // The embedded default: the simulator's nominal deck scenario, shortened (config/demo.yaml).
+      out << "deckloc run: no --config, using the embedded default " << default_config_path() << "\n";
       a.config_path = default_config_path();
     }
     cfg = load_config(a.config_path, overrides);

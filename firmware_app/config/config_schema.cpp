@@ -1,6 +1,10 @@
 #include "firmware_app/config/config_schema.hpp"
 
+#include <filesystem>
+
+
 #include "firmware_app/config/config_include.hpp"
+#include "firmware_app/config/config_overrides.hpp"
 #include "firmware_app/config/sim_events_reader.hpp"
 #include "firmware_app/config/thread_table_reader.hpp"
 #include "firmware_app/config/yaml_field_reader.hpp"
@@ -125,12 +129,21 @@ void read_replay(FieldReader& top, ReplayConfig& replay) {
   reader.finish();
 }
 
+// A relative path is relative to the file that names it, so an included scenario finds its scene
+// from any including file; a path given by --set is relative to the working directory.
+std::string relative_to_origin(const std::string& path, const Origin& origin) {
+  const std::filesystem::path p(path);
+  if (path.empty() || p.is_absolute() || origin.source == kOverrideSource) return path;
+  return (std::filesystem::path(origin.source).parent_path() / p).lexically_normal().string();
+}
+
 void read_sim(const ConfigTree& tree, FieldReader& top, SimConfig& sim) {
   FieldReader reader = top.section("sim");
   reader.read_text("scenario_name", sim.scenario_name);
   reader.read_whole_number("seed", sim.seed, kSimSeed);
   reader.read_number("duration_s", sim.duration_s, kSimDurationS);
   reader.read_text("scene_file", sim.scene_file);
+  sim.scene_file = relative_to_origin(sim.scene_file, tree.origin_of(reader.path_of("scene_file")));
   reader.read_choice("sea_state", sim.sea_state, sea_state_choices());
   reader.read_number("shake_scale", sim.shake_scale, kShakeScale);
   reader.read_choice("lighting", sim.lighting, lighting_choices());

@@ -1,6 +1,5 @@
 #include "firmware_app/service/backend_factory.hpp"
 
-#include <filesystem>
 #include <stdexcept>
 
 #include "firmware_app/config/transform_config.hpp"
@@ -11,11 +10,9 @@
 namespace deckloc::app {
 namespace {
 
-std::string resolve_against_config(const std::string& path, const std::string& config_file) {
-  if (path.empty()) return std::string(DECKLOC_SOURCE_DIR) + "/config/scenes/carrier_deck.yaml";
-  const std::filesystem::path p(path);
-  if (p.is_absolute() || config_file.empty()) return path;
-  return (std::filesystem::path(config_file).parent_path() / p).lexically_normal().string();
+// The config reader has made a relative scene_file relative to the file that named it.
+std::string scene_file_or_default(const std::string& path) {
+  return path.empty() ? std::string(DECKLOC_SOURCE_DIR) + "/config/scenes/carrier_deck.yaml" : path;
 }
 
 sim::motion::SeaState sea_state_of(SeaStateKind k) {
@@ -44,7 +41,7 @@ sim::LightingCondition lighting_of(LightingKind k) {
 // are the installation's nominal ones; the simulator adds vibration and shifts on top.
 sim::SimScenario sim_scenario_of(const ServiceConfig& cfg) {
   sim::SimScenario s =
-      sim::default_sim_scenario(resolve_against_config(cfg.sim.scene_file, cfg.source_file));
+      sim::default_sim_scenario(scene_file_or_default(cfg.sim.scene_file));
   s.name = cfg.sim.scenario_name;
   s.seed = static_cast<std::uint64_t>(cfg.sim.seed);
   s.duration_s = cfg.sim.duration_s;

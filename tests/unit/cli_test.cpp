@@ -91,3 +91,20 @@ TEST(Cli, UnknownCommandAndNotYetBuiltCommandsSaySo) {
 }
 
 }  // namespace
+
+namespace {
+
+// Without --config, `deckloc run` runs the simulator's nominal scenario (config/demo.yaml);
+// overrides still apply, which keeps this check short.
+TEST(Cli, RunWithoutConfigRunsTheSimulatorDefault) {
+  const std::string out = std::filesystem::temp_directory_path() /
+                          ("deckloc_cli_default_" + std::to_string(getpid()));
+  const Result r = run_deckloc("run --set sim.duration_s=1 --set sim.camera_scale=0.1 --out " + out);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("config/demo.yaml"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("deck_sim"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out + "/groundtruth.tum"));
+  std::filesystem::remove_all(out);
+}
+
+}  // namespace

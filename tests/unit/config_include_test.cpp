@@ -70,6 +70,19 @@ TEST(ConfigInclude, NestedIncludesApplyInOrderAndResolveRelativeToEachFile) {
   EXPECT_EQ(cfg.loop.max_duration_s, 5);          // base
 }
 
+// A scenario names its scene relative to itself; a file that includes the scenario from another
+// folder must not change where the scene is found. A --set path is relative to the working
+// directory, as on any command line.
+TEST(ConfigInclude, RelativeSceneFileIsRelativeToTheFileThatNamesIt) {
+  const TempConfigDir dir("scene");
+  dir.write("scenarios/deck.yaml", kBase + "sim: {scene_file: ../scenes/deck_scene.yaml}\n");
+  const std::string top = dir.write("demo.yaml", "include: scenarios/deck.yaml\nsim: {seed: 3}\n");
+  const ServiceConfig cfg = load_config(top, {});
+  EXPECT_EQ(std::filesystem::path(cfg.sim.scene_file),
+            (std::filesystem::path(dir.path()) / "scenes/deck_scene.yaml").lexically_normal());
+  EXPECT_EQ(load_config(top, {"sim.scene_file=here/scene.yaml"}).sim.scene_file, "here/scene.yaml");
+}
+
 TEST(ConfigInclude, EmptySectionInTheIncludingFileChangesNothing) {
   const TempConfigDir dir("empty_section");
   dir.write("base.yaml", kBase);
