@@ -21,8 +21,12 @@ enum class ReadStatus {
 class SampleSource {
  public:
   virtual ~SampleSource() = default;
-  // Capture time of the next sample, or nullopt when the stream has ended.
+  // Capture time of the next sample (its stamp), or nullopt when the stream has ended.
   virtual std::optional<TimeNs> next_sample_time() = 0;
+  // When the next sample can reach the service: its capture time for a camera frame or an IMU
+  // sample, but the end of the sweep for a spinning lidar, whose scan is stamped at the sweep's
+  // start and complete only at its end. The loop schedules reads by this time.
+  virtual std::optional<TimeNs> next_available_time() { return next_sample_time(); }
   // Why the last read returned kError: names the file/field/value where there is one.
   virtual const std::string& error() const = 0;
 };
@@ -51,6 +55,8 @@ class Lidar : public SampleSource {
  public:
   virtual LidarInfo info() const = 0;
   virtual ReadStatus read(LidarScan& out) = 0;
+  // Every lidar states it: the sweep's end, after its stamp (see SampleSource).
+  std::optional<TimeNs> next_available_time() override = 0;
 };
 
 class Imu : public SampleSource {

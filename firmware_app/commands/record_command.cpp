@@ -44,7 +44,7 @@ struct Recorder {
     std::optional<std::pair<Stream, TimeNs>> best;
     for (Stream s : {Stream::kCamera, Stream::kLidar, Stream::kImu, Stream::kGroundTruth}) {
       hal::SampleSource* src = source(s);
-      const std::optional<TimeNs> t = src ? src->next_sample_time() : std::nullopt;
+      const std::optional<TimeNs> t = src ? src->next_available_time() : std::nullopt;
       if (t && (!best || *t < best->second)) best = std::make_pair(s, *t);
     }
     return best;

@@ -43,7 +43,8 @@ std::optional<AcquisitionTask::Due> AcquisitionTask::next_due() {
     auto& counters = result_.sensors[static_cast<std::size_t>(s)];
     if (counters.ended) continue;
     hal::SampleSource* src = source_of(s);
-    const std::optional<TimeNs> t = src ? src->next_sample_time() : std::nullopt;
+    // Scheduled when the sample can arrive: a lidar scan at its sweep's end, after its stamp.
+    const std::optional<TimeNs> t = src ? src->next_available_time() : std::nullopt;
     if (!t) {
       counters.ended = true;
       report_state(s, result_.last_stamp, SensorState::kEnded,
@@ -51,7 +52,7 @@ std::optional<AcquisitionTask::Due> AcquisitionTask::next_due() {
       continue;
     }
     // Ties go to the sensor listed first, so the order is the same on every run.
-    if (!best || *t < best->stamp) best = Due{s, *t};
+    if (!best || *t < best->at) best = Due{s, *t};
   }
   return best;
 }
@@ -98,17 +99,17 @@ AcquisitionResult AcquisitionTask::run() {
       break;
     }
     if (!started_) {
-      result_.first_stamp = due->stamp;
+      result_.first_stamp = due->at;
       started_ = true;
     }
-    if (max_s > 0 && to_seconds(due->stamp - result_.first_stamp) > max_s) break;
+    if (max_s > 0 && to_seconds(due->at - result_.first_stamp) > max_s) break;
 
-    run_periodic_tasks_due(due->stamp);
-    wait_until_due(due->stamp);
+    run_periodic_tasks_due(due->at);
+    wait_until_due(due->at);
     const TimeNs wall0 = wall_time_ns(), cpu0 = thread_cpu_time_ns();
-    read_one(due->sensor, due->stamp);
+    read_one(due->sensor, due->at);
     stats.record(wall_time_ns() - wall0, thread_cpu_time_ns() - cpu0);
-    result_.last_stamp = due->stamp;
+    result_.last_stamp = due->at;
     if (p_.lock_step) p_.in_flight.wait_idle();
   }
   return result_;

@@ -34,7 +34,7 @@ class AcquisitionTask {
  private:
   struct Due {
     SensorId sensor;
-    TimeNs stamp;
+    TimeNs at;  // when the sample is available (a lidar scan: its sweep end)
   };
   std::optional<Due> next_due();
   void wait_until_due(TimeNs stamp);

@@ -57,6 +57,12 @@ std::optional<TimeNs> KittiLidar::next_sample_time() {
   return sweep_start(next_scan_);
 }
 
+std::optional<TimeNs> KittiLidar::next_available_time() {
+  const std::optional<TimeNs> start = next_sample_time();
+  if (!start) return std::nullopt;
+  return *start + from_seconds(sweep_.sweep_duration_s);
+}
+
 hal::ReadStatus KittiLidar::read(hal::LidarScan& out) {
   if (next_scan_ >= stream_.times.size()) return hal::ReadStatus::kEndOfStream;
   const std::size_t scan = next_scan_++;

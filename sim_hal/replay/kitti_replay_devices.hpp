@@ -42,6 +42,7 @@ class KittiLidar final : public hal::Lidar {
   hal::ReadStatus read(hal::LidarScan& out) override;
   // The sweep start: the timestamp file's time minus half a sweep (see kitti_replay_backend.hpp).
   std::optional<TimeNs> next_sample_time() override;
+  std::optional<TimeNs> next_available_time() override;  // the end of the sweep
   const std::string& error() const override { return error_; }
 
  private:

@@ -107,6 +107,11 @@ std::optional<TimeNs> SimLidar::next_sample_time() {
   return sample_time_ns(next_sweep_, c.rate_hz);
 }
 
+std::optional<TimeNs> SimLidar::next_available_time() {
+  if (!next_sample_time()) return std::nullopt;
+  return sample_time_ns(next_sweep_ + 1, state_->scenario().lidar.rate_hz);
+}
+
 hal::ReadStatus SimLidar::read(hal::LidarScan& out) {
   const std::optional<TimeNs> stamp = next_sample_time();
   if (!stamp) return hal::ReadStatus::kEndOfStream;

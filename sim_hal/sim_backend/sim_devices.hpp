@@ -38,6 +38,7 @@ class SimLidar final : public hal::Lidar {
   explicit SimLidar(std::shared_ptr<const SimWorldState> state);
   hal::LidarInfo info() const override;
   std::optional<TimeNs> next_sample_time() override;
+  std::optional<TimeNs> next_available_time() override;  // the end of the sweep
   const std::string& error() const override { return error_; }
   hal::ReadStatus read(hal::LidarScan& out) override;
 

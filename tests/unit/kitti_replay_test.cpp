@@ -56,6 +56,7 @@ TEST(KittiReplay, ReadsBackImagesPointsStampsAndRigAsWritten) {
   hal::LidarScan scan = scan_buffer();
   for (const hal::LidarScan& expected : rec.scans) {
     ASSERT_EQ(lidar->next_sample_time(), expected.stamp);
+    ASSERT_EQ(lidar->next_available_time(), expected.stamp + kSweep);  // complete at sweep end
     ASSERT_EQ(lidar->read(scan), hal::ReadStatus::kOk) << lidar->error();
     EXPECT_EQ(scan.stamp, expected.stamp);  // sweep start = mid-sweep time - half a sweep
     EXPECT_EQ(scan.sweep_duration, kSweep);

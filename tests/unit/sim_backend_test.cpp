@@ -73,6 +73,25 @@ TEST(SimBackend, ARouteThroughAnObjectIsRefusedByName) {
   }
 }
 
+// A scan is stamped at its sweep's start but can reach the service only when the sweep is over;
+// a camera frame is available at its capture time.
+TEST(SimBackend, AScanIsAvailableWhenItsSweepEnds) {
+  auto sim = SimBackend::open(small_scenario());
+  hal::Lidar& lidar = *sim->lidar();
+  hal::LidarScan scan;
+  scan.reserve(20000);
+  int scans = 0;
+  while (const std::optional<TimeNs> stamp = lidar.next_sample_time()) {
+    ASSERT_EQ(lidar.next_available_time(), *stamp + 100 * kNsPerMillisecond);  // 10 Hz sweep
+    ASSERT_EQ(lidar.read(scan), hal::ReadStatus::kOk);
+    EXPECT_EQ(scan.stamp, *stamp);
+    ++scans;
+  }
+  EXPECT_FALSE(lidar.next_available_time());
+  EXPECT_GT(scans, 0);
+  EXPECT_EQ(sim->stereo_camera()->next_available_time(), sim->stereo_camera()->next_sample_time());
+}
+
 TEST(SimBackend, StreamsComeAtTheirRatesUntilTheEnd) {
   auto sim = SimBackend::open(small_scenario());
   int imu = 0, gt = 0;
