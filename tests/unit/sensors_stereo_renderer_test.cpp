@@ -137,6 +137,22 @@ TEST(SensorsStereoRenderer, ThreadCountDoesNotChangeTheImage) {
 
 // Block casting (corners cast, planar interiors intersected analytically) must give what a cast
 // per pixel gives: the exact geometry of the world double makes both the same to rounding.
+struct LeftImageDifference {
+  std::size_t pixels = 0, differing = 0;
+  int worst = 0;  // largest gray-level difference
+};
+
+LeftImageDifference left_image_difference(const Pair& a, const Pair& b) {
+  LeftImageDifference diff;
+  diff.pixels = static_cast<std::size_t>(a.left.width()) * static_cast<std::size_t>(a.left.height());
+  for (std::size_t i = 0; i < diff.pixels; ++i) {
+    const int d = std::abs(int{a.left.data()[i]} - int{b.left.data()[i]});
+    diff.differing += d > 0;
+    diff.worst = std::max(diff.worst, d);
+  }
+  return diff;
+}
+
 TEST(SensorsStereoRenderer, BlockCastingMatchesPerPixelCasting) {
   FlatDeckWorld world;
   world.add_box("crate", {12.0, -2.0, 0.0}, {14.0, 1.0, 2.0});
@@ -156,16 +172,9 @@ TEST(SensorsStereoRenderer, BlockCastingMatchesPerPixelCasting) {
   Pair a(camera), b(camera);
   blocks.render(world, SeaSurface{}, T, SceneLighting{}, 5, a.left, a.right);
   exact.render(world, SeaSurface{}, T, SceneLighting{}, 5, b.left, b.right);
-  const std::size_t n = static_cast<std::size_t>(camera.width_px) * camera.height_px;
-  std::size_t differing = 0;
-  int worst = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const int d = std::abs(int{a.left.data()[i]} - int{b.left.data()[i]});
-    differing += d > 0;
-    worst = std::max(worst, d);
-  }
-  EXPECT_LE(worst, 1);
-  EXPECT_LT(differing, n / 1000);
+  const LeftImageDifference diff = left_image_difference(a, b);
+  EXPECT_LE(diff.worst, 1);
+  EXPECT_LT(diff.differing, diff.pixels / 1000);
   EXPECT_GT(blocks.last_stats().trace.planar_blocks, 0u);
   EXPECT_LT(blocks.last_stats().trace.world_casts * 4, exact.last_stats().trace.world_casts);
 }
@@ -183,21 +192,13 @@ TEST(SensorsStereoRenderer, CoarseTextureInterpolationStaysWithinOneGrayLevel) {
   Pair a(camera), b(camera);
   interpolated.render(world, SeaSurface{}, T, SceneLighting{}, 5, a.left, a.right);
   exact.render(world, SeaSurface{}, T, SceneLighting{}, 5, b.left, b.right);
-  const std::size_t n = static_cast<std::size_t>(camera.width_px) * camera.height_px;
-  std::size_t differing = 0;
-  int worst = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const int d = std::abs(int{a.left.data()[i]} - int{b.left.data()[i]});
-    differing += d > 0;
-    worst = std::max(worst, d);
-  }
-  EXPECT_LE(worst, 1);
+  const LeftImageDifference diff = left_image_difference(a, b);
+  EXPECT_LE(diff.worst, 1);
   // Sub-level errors flip the rounding of a few pixels (more where the photon noise sits near a
-  // rounding edge), never more than 2 %; their mean is far below a gray level.
-  EXPECT_LT(differing, n / 50);
-  EXPECT_LT(static_cast<double>(differing) / static_cast<double>(n), 0.02);
-  std::printf("coarse texture interpolation: %zu of %zu pixels differ by one level, gains %.6f / %.6f\n",
-              differing, n, interpolated.last_stats().gain, exact.last_stats().gain);
+  // rounding edge), never more than 2 %.
+  EXPECT_LT(diff.differing, diff.pixels / 50);
+  std::printf("coarse texture interpolation: %zu of %zu pixels differ by one level\n",
+              diff.differing, diff.pixels);
   // The interpolation was used on most of the deck, not skipped.
   const TraceStats& trace = interpolated.last_stats().trace;
   EXPECT_GT(trace.interpolated_texture_blocks * 2, trace.planar_blocks);
