@@ -9,6 +9,9 @@
 #include "firmware_app/commands/run_arguments.hpp"
 #include "firmware_app/commands/stop_signals.hpp"
 #include "firmware_app/config/config_loader.hpp"
+#include "firmware_app/output/evaluation_json.hpp"
+#include "firmware_app/output/trajectory_evaluation.hpp"
+#include "firmware_app/output/tum_trajectory_io.hpp"
 #include "firmware_app/service/backend_factory.hpp"
 #include "firmware_app/service/service.hpp"
 
@@ -18,8 +21,52 @@ namespace {
 constexpr const char* kRunUsage =
     "usage: deckloc run [--config FILE] [--set key.path=value]... --out DIR";
 
+// The estimate files a run may write, best first; each is judged against groundtruth.tum.
+constexpr const char* kEstimateFiles[] = {"fused.tum", "vo.tum", "lo.tum"};
+
+struct EstimateAccuracy {
+  std::string file;
+  EvaluationSummary summary;
+};
+
+// Accuracy of every estimate the run wrote against its ground truth (none without ground truth).
+std::vector<EstimateAccuracy> evaluate_estimates(const std::string& out_dir) {
+  std::vector<EstimateAccuracy> result;
+  const std::filesystem::path dir(out_dir);
+  if (!std::filesystem::exists(dir / "groundtruth.tum")) return result;
+  const est::Trajectory gt = read_tum_trajectory((dir / "groundtruth.tum").string());
+  if (gt.empty()) return result;
+  for (const char* file : kEstimateFiles) {
+    if (!std::filesystem::exists(dir / file)) continue;
+    const est::Trajectory estimate = read_tum_trajectory((dir / file).string());
+    if (estimate.empty()) continue;
+    result.push_back({file, evaluate_trajectories(gt, estimate)});
+  }
+  return result;
+}
+
+void print_accuracy(std::ostream& out, const std::vector<EstimateAccuracy>& accuracy) {
+  if (accuracy.empty()) {
+    out << "\n  accuracy: no estimate against ground truth (no groundtruth.tum, or no estimator wrote"
+           " a trajectory)\n";
+    return;
+  }
+  out << "\n  accuracy against ground truth (ATE after SE(3) alignment; deckloc eval for more):\n";
+  for (const EstimateAccuracy& a : accuracy) {
+    const auto& aligned = a.summary.ate.aligned;
+    out << "    " << std::left << std::setw(10) << a.file << std::right << std::setprecision(3)
+        << "ATE RMSE " << aligned.position_m.rmse << " m, max " << aligned.position_m.max
+        << " m over " << a.summary.association.matched() << " poses";
+    if (a.summary.drift_percent_per_10m) {
+      out << "; drift " << std::setprecision(2) << *a.summary.drift_percent_per_10m << " % per 10 m";
+    }
+    out << "\n";
+  }
+}
+
 void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::string& backend,
-                   const RunReport& r, const std::string& out_dir) {
+                   const RunReport& r, const std::string& out_dir,
+                   const std::vector<EstimateAccuracy>& accuracy) {
   const auto& s = r.acquisition.sensors;
   std::uint64_t errors = 0, dropped = 0;
   for (const auto& c : s) errors += c.read_errors;
@@ -38,14 +85,16 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
     out << "\n    " << std::left << std::setw(16) << t.name << std::right << std::setprecision(3)
         << t.wall_mean_ms << " / " << t.wall_p99_ms << " / " << t.deadline_slips;
   }
-  out << "\n  accuracy: no estimate yet — the estimators (lidar odometry, visual odometry,\n"
-         "    calibration, fusion) are not built, so there is nothing to compare with ground truth\n";
+  print_accuracy(out, accuracy);
   for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
   for (const auto& e : r.task_errors) out << "  error: " << e << "\n";
   if (!r.drained) out << "  error: the pipeline did not drain; some inputs were not processed\n";
   out << "  outputs: " << out_dir << "/ (metrics.json, health.csv, timing.csv"
-      << (cfg.output.write_groundtruth && s[3].samples > 0 ? ", groundtruth.tum" : "")
-      << ", config.yaml)\n";
+      << (cfg.output.write_groundtruth && s[3].samples > 0 ? ", groundtruth.tum" : "");
+  for (const char* file : kEstimateFiles) {
+    if (std::filesystem::exists(std::filesystem::path(out_dir) / file)) out << ", " << file;
+  }
+  out << ", config.yaml)\n";
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
@@ -92,9 +141,11 @@ int run_run_command(const std::vector<std::string>& args, std::ostream& out, std
     std::unique_ptr<hal::Backend> backend = open_backend(cfg);
     const std::atomic<bool>& stop = install_stop_signal_handlers();
     const RunReport report = run_service(cfg, *backend, a.out_dir, stop);
-    write_text_file(a.out_dir + "/metrics.json",
-                    run_report_to_json(cfg, backend->name(), report).dump(2) + "\n");
-    print_summary(out, cfg, backend->name(), report, a.out_dir);
+    const std::vector<EstimateAccuracy> accuracy = evaluate_estimates(a.out_dir);
+    nlohmann::json metrics = run_report_to_json(cfg, backend->name(), report);
+    for (const EstimateAccuracy& e : accuracy) metrics["accuracy"][e.file] = to_json(e.summary);
+    write_text_file(a.out_dir + "/metrics.json", metrics.dump(2) + "\n");
+    print_summary(out, cfg, backend->name(), report, a.out_dir, accuracy);
     return report.task_errors.empty() && report.drained ? 0 : 1;
   } catch (const std::exception& e) {
     err << "deckloc run: " << e.what() << "\n";

@@ -104,6 +104,8 @@ TEST(Cli, RunWithoutConfigRunsTheSimulatorDefault) {
   EXPECT_NE(r.out.find("config/demo.yaml"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("deck_sim"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out + "/groundtruth.tum"));
+  // The accuracy summary judges each estimate the run wrote against the ground truth.
+  EXPECT_NE(r.out.find("lo.tum    ATE RMSE "), std::string::npos) << r.out;
   std::filesystem::remove_all(out);
 }
 
