@@ -1,0 +1,211 @@
+// The lidar odometry task (declared in processing_tasks.hpp): scans from the lidar queue through
+// est::lo::LidarOdometry; relative motions with covariance to fusion, T_deck_body to lo.tum,
+// health changes to health.csv.
+#include "firmware_app/service/processing_tasks.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "estimation/lidar_odometry/lidar_odometry.hpp"
+#include "firmware_app/config/transform_config.hpp"
+#include "firmware_app/service/task_loop.hpp"
+#include "sim_hal/replay/pose_conversions.hpp"
+
+namespace deckloc::app {
+namespace {
+
+// The library's configuration from the service's: the lidar_odometry section, the lidar's own
+// limits, and the beam count the backend reports (0: rings recovered from elevation).
+est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, const hal::RigDescription& rig) {
+  const LidarOdometryTaskConfig& t = cfg.lidar_odometry;
+  est::lo::LidarOdometryConfig c;
+  c.rings.beams = rig.lidar ? rig.lidar->beams : cfg.sensors.lidar.beams;
+  c.max_points = static_cast<std::size_t>(cfg.sensors.lidar.max_points);
+  c.deskew = t.deskew;
+  c.map_every_n_scans = t.map_every_n_scans;
+  c.features.edge_threshold = t.edge_threshold;
+  c.features.planar_threshold = t.planar_threshold;
+  c.features.edges_per_sector = t.edges_per_sector;
+  c.features.planes_per_sector = t.planes_per_sector;
+  c.features.min_range_m = std::max(t.min_range_m, cfg.sensors.lidar.min_range_m);
+  c.features.max_range_m = std::min(t.max_range_m, cfg.sensors.lidar.max_range_m);
+  c.match.huber_loss_m = t.huber_loss_m;
+  c.match.edge_weight = t.edge_weight;
+  c.match.max_iterations = t.max_iterations;
+  c.degeneracy.min_eigenvalue = t.degenerate_eigenvalue;
+  c.map.keyframes = static_cast<std::size_t>(t.map_keyframes);
+  c.map.max_points_per_keyframe = static_cast<std::size_t>(t.map_points_per_keyframe);
+  c.map.voxel_size_m = t.map_voxel_m;
+  c.map.keyframe_distance_m = t.keyframe_distance_m;
+  c.map.keyframe_angle_deg = t.keyframe_angle_deg;
+  return c;
+}
+
+// The lidar mount: the dataset's camera-lidar extrinsic (KITTI Tr) with the configured camera
+// mount when the backend gives one, otherwise the configured lidar mount.
+Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescription& rig) {
+  if (rig.T_camera_lidar) {
+    return sim::isometry_from_pose(to_pose(cfg.sensors.camera.T_body_camera)) *
+           sim::isometry_from_pose(*rig.T_camera_lidar);
+  }
+  return sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
+}
+
+void copy_covariance(const est::lo::Matrix6d& cov, std::array<double, 36>& out) {
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) out[static_cast<std::size_t>(r * 6 + c)] = cov(r, c);
+  }
+}
+
+// Runs the lidar odometry on the scans of the lidar queue and publishes its results: relative
+// motions with covariance to fusion, T_deck_body to lo.tum, and health changes to health.csv.
+class LidarOdometryRunner {
+ public:
+  explicit LidarOdometryRunner(Pipeline& p)
+      : p_(p),
+        odometry_(lidar_odometry_config_of(p.config, p.rig)),
+        T_body_lidar_(body_lidar_of(p.config, p.rig)),
+        T_deck_map_(sim::isometry_from_pose(to_pose(p.config.lidar_odometry.initial_pose)) * T_body_lidar_) {
+    sweep_.points.reserve(static_cast<std::size_t>(p.config.sensors.lidar.max_points));
+  }
+
+  void process(const hal::LidarScan& scan) {
+    sweep_.stamp_s = to_seconds(scan.stamp);
+    sweep_.duration_s = scan.sweep_duration > 0 ? to_seconds(scan.sweep_duration) : 1.0 / p_.config.sensors.lidar.rate_hz;
+    sweep_.points.clear();
+    for (const hal::LidarPoint& hp : scan) {
+      est::lo::LidarPoint q;
+      q.x = hp.x;
+      q.y = hp.y;
+      q.z = hp.z;
+      q.intensity = hp.intensity;
+      q.time_offset_s = hp.time_offset_s;
+      q.ring = hp.ring == hal::kRingUnknown ? est::lo::kUnknownRing : hp.ring;
+      sweep_.points.push_back(q);
+    }
+    const est::lo::OdometryStep& step = odometry_.process(sweep_);
+    // Fusion gets only motions a registration produced; a failed one (lost) is not a measurement.
+    if (step.has_motion && step.scan_result.ok()) {
+      stage_motion(OdometryMessage::Source::kLidarScan, step.previous_stamp_s, step.scan_motion, step.scan_covariance);
+    }
+    if (step.map_refined) {
+      stage_motion(OdometryMessage::Source::kLidarMap, step.map_from_stamp_s, step.map_motion, step.map_covariance);
+    }
+    TrajectorySample pose;
+    pose.stream = TrajectoryStream::kLidar;
+    pose.pose.stamp = scan.stamp;
+    pose.pose.pose = sim::pose_from_isometry(T_deck_map_ * step.T_map_lidar * T_body_lidar_.inverse());
+    p_.send_output(pose);
+    publish_health(scan.stamp, step);
+  }
+
+  // Hands the staged motions to fusion: called after the activation has been timed (see
+  // run_queue_task), so the order of the output records does not depend on thread timing.
+  void publish_staged() {
+    for (std::size_t i = 0; i < staged_count_; ++i) p_.send(p_.odometry_queue, staged_[i], TaskId::kFusion);
+    staged_count_ = 0;
+  }
+
+ private:
+  void stage_motion(OdometryMessage::Source source, double from_s, const Eigen::Isometry3d& motion,
+                    const est::lo::Matrix6d& covariance) {
+    OdometryMessage& m = staged_[staged_count_++];
+    m.source = source;
+    m.from_stamp = from_seconds(from_s);
+    m.to_stamp = from_seconds(sweep_.stamp_s);
+    m.motion = sim::pose_from_isometry(motion);
+    copy_covariance(covariance, m.covariance);
+  }
+
+  // The weakest direction in deck axes: x / y / z for a translation, roll / pitch / yaw for a
+  // rotation (whichever part dominates the unit eigenvector).
+  static const char* deck_axis_of(const est::lo::Health& h, const Eigen::Matrix3d& R_deck_target) {
+    const Eigen::Vector3d t = R_deck_target * h.weakest_direction.head<3>();
+    const Eigen::Vector3d r = R_deck_target * h.weakest_direction.tail<3>();
+    static const char* const kTranslation[] = {"x", "y", "z"};
+    static const char* const kRotation[] = {"roll", "pitch", "yaw"};
+    Eigen::Index i = 0;
+    if (t.norm() >= r.norm()) {
+      t.cwiseAbs().maxCoeff(&i);
+      return kTranslation[i];
+    }
+    r.cwiseAbs().maxCoeff(&i);
+    return kRotation[i];
+  }
+
+  void publish_health(TimeNs stamp, const est::lo::OdometryStep& step) {
+    const est::lo::Health& h = step.health;
+    const EstimatorState state = h.state == est::lo::HealthState::kOk           ? EstimatorState::kOk
+                                 : h.state == est::lo::HealthState::kDegenerate ? EstimatorState::kDegenerate
+                                                                                : EstimatorState::kLost;
+    const Eigen::Matrix3d R_deck_target = h.from_map ? Eigen::Matrix3d(T_deck_map_.linear())
+                                                     : Eigen::Matrix3d((T_deck_map_ * step.T_map_lidar).linear());
+    const char* axis = state == EstimatorState::kDegenerate ? deck_axis_of(h, R_deck_target) : "";
+    if (reported_ && state == last_state_ && axis == last_axis_) return;
+    reported_ = true;
+    last_state_ = state;
+    last_axis_ = axis;
+    const est::lo::RegistrationResult& r = h.from_map ? step.map_result : step.scan_result;
+    EstimatorHealthSample e;
+    e.stamp = stamp;
+    e.estimator = EstimatorId::kLidarOdometry;
+    e.state = state;
+    char text[150];  // shorter than the reason field, which always ends in a terminator
+    switch (state) {
+      case EstimatorState::kOk:
+        if (step.has_motion) {
+          std::snprintf(text, sizeof text, "tracking: weakest eigenvalue %.1f (%zu lines, %zu planes)",
+                        h.weakest_eigenvalue, r.lines, r.planes);
+        } else {
+          std::snprintf(text, sizeof text, "first sweep: the map starts here (%zu edges, %zu planar features)",
+                        step.edges, step.planes);
+        }
+        break;
+      case EstimatorState::kDegenerate:
+        std::snprintf(text, sizeof text,
+                      "degenerate along deck %s: weakest eigenvalue %.2f < %.2f (%s, %zu lines, %zu planes)", axis,
+                      h.weakest_eigenvalue, p_.config.lidar_odometry.degenerate_eigenvalue,
+                      h.from_map ? "scan-to-map" : "scan-to-scan", r.lines, r.planes);
+        break;
+      case EstimatorState::kLost:
+        std::snprintf(text, sizeof text, "lost: %s (%zu lines, %zu planes, %zu edges, %zu planar features)",
+                      est::lo::to_string(h.cause), r.lines, r.planes, step.edges, step.planes);
+        break;
+    }
+    e.reason.assign(text);
+    p_.send_output(e);
+  }
+
+  Pipeline& p_;
+  est::lo::LidarOdometry odometry_;
+  Eigen::Isometry3d T_body_lidar_;
+  Eigen::Isometry3d T_deck_map_;  // the map is the first scan's lidar frame
+  est::lo::LidarSweep sweep_;
+  std::array<OdometryMessage, 2> staged_{};  // at most one scan-to-scan and one scan-to-map motion
+  std::size_t staged_count_ = 0;
+  bool reported_ = false;
+  EstimatorState last_state_ = EstimatorState::kOk;
+  const char* last_axis_ = "";
+};
+
+}  // namespace
+
+void run_lidar_odometry_task(Pipeline& p) {
+  // Allocated once, before the first scan: the odometry's buffers and its bounded local map.
+  std::unique_ptr<LidarOdometryRunner> runner;
+  if (p.config.lidar_odometry.enabled) runner = std::make_unique<LidarOdometryRunner>(p);
+  run_queue_task(
+      p, TaskId::kLidarOdometry,
+      [&p, &runner]() -> std::optional<TimeNs> {
+        LidarMessage msg;
+        if (!p.lidar_queue.pop(msg)) return std::nullopt;
+        if (runner) runner->process(*msg.scan);
+        return msg.scan->stamp;  // the slot returns to the pool when msg goes out of scope
+      },
+      [&runner] {
+        if (runner) runner->publish_staged();
+      });
+}
+
+}  // namespace deckloc::app
