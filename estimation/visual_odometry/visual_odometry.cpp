@@ -1,0 +1,303 @@
+#include "estimation/visual_odometry/visual_odometry.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+
+#include "estimation/visual_odometry/local_bundle_adjustment.hpp"
+
+namespace deckloc::est::vo {
+namespace {
+
+// Constant-velocity model: the motion over dt of a body-frame twist-like [ω; v] per second
+// (rotation vector and translation, decoupled; exact enough over one frame).
+Eigen::Isometry3d motion_over(const Eigen::Matrix<double, 6, 1>& velocity, double dt) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d w = velocity.head<3>() * dt;
+  if (w.norm() > 1e-12) T.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  T.translation() = velocity.tail<3>() * dt;
+  return T;
+}
+
+Eigen::Matrix<double, 6, 1> velocity_of(const Eigen::Isometry3d& T_prev_curr, double dt) {
+  const Eigen::AngleAxisd aa(T_prev_curr.linear());
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = aa.axis() * aa.angle() / dt;
+  v.tail<3>() = T_prev_curr.translation() / dt;
+  return v;
+}
+
+// A decimated copy of an image (every 4th pixel of every 4th row): enough to tell a repeated
+// frame, whose pixels are all identical, from a new one, whose sensor noise alone changes every
+// pixel, at 1/16 of the cost of keeping and comparing the whole image.
+void decimate(const cv::Mat& image, std::vector<std::uint8_t>& out) {
+  out.clear();
+  out.reserve(static_cast<std::size_t>((image.rows + 3) / 4) * static_cast<std::size_t>((image.cols + 3) / 4));
+  for (int y = 0; y < image.rows; y += 4) {
+    const std::uint8_t* row = image.ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.cols; x += 4) out.push_back(row[x]);
+  }
+}
+
+}  // namespace
+
+VisualOdometry::VisualOdometry(const StereoIntrinsics& K, const VisualOdometryConfig& config)
+    : K_(K),
+      config_(config),
+      extractor_(config.orb),
+      matcher_(config.stereo),
+      map_(config.max_keyframes, config.max_map_points) {
+  if (!K_.valid()) throw std::invalid_argument("VisualOdometry: fx, fy and baseline must be positive");
+  candidates_.reserve(static_cast<std::size_t>(config.max_map_points));
+}
+
+void VisualOdometry::reset_to(const Eigen::Isometry3d& T_w_c) {
+  pose_hint_ = T_w_c;
+  initialised_ = false;
+}
+
+bool VisualOdometry::frozen(const StereoFrameView& frame) {
+  decimate(frame.left, sample_left_);
+  decimate(frame.right, sample_right_);
+  const bool same = frame.left.size() == last_size_ && sample_left_ == last_left_ && sample_right_ == last_right_;
+  last_size_ = frame.left.size();
+  std::swap(sample_left_, last_left_);
+  std::swap(sample_right_, last_right_);
+  return same;
+}
+
+std::vector<PoseObservation> VisualOdometry::observations(const StereoFrame& frame,
+                                                          const FrameMatches& matches) const {
+  std::vector<PoseObservation> obs;
+  obs.reserve(frame.size());
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const int p = matches.point[i];
+    if (p == kNoMapPoint) continue;
+    const cv::KeyPoint& k = frame.left.keypoints[i];
+    PoseObservation o;
+    o.point_w = map_.point(p).p_w;
+    o.u = k.pt.x;
+    o.v = k.pt.y;
+    o.u_right = frame.has_depth(i) ? frame.u_right[i] : -1.0;
+    o.sigma_px = frame.left.level_scale[static_cast<std::size_t>(k.octave)];
+    obs.push_back(o);
+  }
+  return obs;
+}
+
+void VisualOdometry::insert_keyframe(const StereoFrame& frame, const FrameMatches& matches, double stamp_s) {
+  const int slot = map_.add_keyframe();
+  Keyframe& kf = map_.keyframe(slot);
+  kf.T_w_c = T_w_last_;
+  kf.frame_index = frame_index_;
+  kf.stamp_s = stamp_s;
+  auto observe = [&](std::size_t i, int p) {
+    const cv::KeyPoint& k = frame.left.keypoints[i];
+    KeyframeObservation o;
+    o.point = p;
+    o.generation = map_.point(p).generation;
+    o.u = k.pt.x;
+    o.v = k.pt.y;
+    o.u_right = frame.has_depth(i) ? frame.u_right[i] : -1.0;
+    o.sigma_px = frame.left.level_scale[static_cast<std::size_t>(k.octave)];
+    kf.observations.push_back(o);
+  };
+  for (std::size_t i = 0; i < frame.size(); ++i)
+    if (matches.point[i] != kNoMapPoint && map_.valid(matches.point[i], matches.generation[i]))
+      observe(i, matches.point[i]);
+  // New points from the unmatched stereo features, nearest first (best depth).
+  std::vector<int> fresh;
+  for (std::size_t i = 0; i < frame.size(); ++i)
+    if (matches.point[i] == kNoMapPoint && frame.has_depth(i) &&
+        frame.depth[i] <= config_.keyframe.max_new_point_depth_m)
+      fresh.push_back(static_cast<int>(i));
+  std::sort(fresh.begin(), fresh.end(), [&](int a, int b) {
+    return frame.depth[static_cast<std::size_t>(a)] < frame.depth[static_cast<std::size_t>(b)];
+  });
+  if (static_cast<int>(fresh.size()) > config_.keyframe.max_new_points)
+    fresh.resize(static_cast<std::size_t>(config_.keyframe.max_new_points));
+  for (const int fi : fresh) {
+    const std::size_t i = static_cast<std::size_t>(fi);
+    const int p = map_.add_point(slot);
+    if (p < 0) break;  // pool exhausted: the window is full of points already
+    const cv::KeyPoint& k = frame.left.keypoints[i];
+    MapPoint& mp = map_.point(p);
+    const Eigen::Vector3d p_c = K_.back_project(k.pt.x, k.pt.y, frame.depth[i]);
+    mp.p_w = T_w_last_ * p_c;
+    std::memcpy(mp.descriptor.data(), frame.left.descriptors.ptr<std::uint8_t>(fi), 32);
+    mp.octave = k.octave;
+    mp.ref_distance_m = p_c.norm();
+    observe(i, p);
+  }
+  reference_kf_ = slot;
+  frames_since_keyframe_ = 0;
+}
+
+void VisualOdometry::initialise(VoFrameResult& r) {
+  map_.clear();
+  const bool first = frame_index_ == 0 || (!pose_hint_ && reference_kf_ < 0);
+  if (pose_hint_) {
+    T_w_last_ = *pose_hint_;
+    velocity_.setZero();  // unknown after a hint
+    pose_hint_.reset();
+  }
+  reference_kf_ = -1;
+  matches_.reset(current_.size());
+  insert_keyframe(current_, matches_, r.stamp_s);
+  initialised_ = true;
+  r.health = first ? TrackingHealth::kOk : TrackingHealth::kWeak;
+  r.reason = TrackingReason::kInitialised;
+  r.T_w_c = T_w_last_;
+  r.keyframe_inserted = true;
+}
+
+VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
+  VoFrameResult r;
+  r.frame_index = ++frame_index_;
+  r.stamp_s = frame.stamp_s;
+  r.T_w_c = T_w_last_;
+  if (frame.left.empty() || frame.left.type() != CV_8UC1 || frame.right.size() != frame.left.size() ||
+      frame.right.type() != CV_8UC1) {
+    r.reason = TrackingReason::kBadInput;
+    return r;
+  }
+  if (frozen(frame)) {
+    // Nothing new to see: state untouched, so the next real frame predicts over the whole gap.
+    r.reason = TrackingReason::kFrozenFrame;
+    return r;
+  }
+  current_.width = frame.left.cols;
+  current_.height = frame.left.rows;
+  extractor_.extract(frame.left, current_.left);
+  extractor_.extract(frame.right, right_);
+  matcher_.match(K_, right_, current_);
+  current_.build_grid(config_.grid_cell_px);
+  r.features = static_cast<int>(current_.size());
+  r.stereo_points = current_.stereo_count;
+  const HealthConfig& hc = config_.health;
+
+  if (!initialised_ || pose_hint_) {
+    if (current_.stereo_count < hc.lost_min_stereo_points) {
+      r.reason = TrackingReason::kLowTexture;
+      return r;
+    }
+    initialise(r);
+    last_stamp_s_ = frame.stamp_s;
+    return r;
+  }
+
+  const double dt = std::max(0.0, frame.stamp_s - last_stamp_s_);
+  const Eigen::Isometry3d T_pred = T_w_last_ * motion_over(velocity_, dt);
+  r.T_w_c = T_pred;
+  if (current_.stereo_count < hc.lost_min_stereo_points) {
+    r.reason = TrackingReason::kLowTexture;
+    return r;  // keep the map: the next textured frame predicts from the last tracked one
+  }
+
+  // Local map: every point of the keyframe window, except those that keep failing to match
+  // where they should be seen (wrong depth, a moving surface): ORB-SLAM2's found/visible test.
+  candidates_.clear();
+  const KeyframeConfig& kc = config_.keyframe;
+  for (int k = 0; k < map_.keyframe_capacity(); ++k) {
+    if (!map_.keyframe(k).used) continue;
+    for (const int p : map_.keyframe(k).created_points) {
+      const MapPoint& mp = map_.point(p);
+      if (mp.visible >= kc.cull_min_visible && mp.found < kc.cull_found_ratio * mp.visible) continue;
+      candidates_.push_back(p);
+    }
+  }
+  const ProjectionSearchConfig& sc = config_.search;
+  matches_.reset(current_.size());
+  search_by_projection(map_, candidates_, current_, K_, T_pred, sc.radius_px, sc, frame_index_, true, matches_);
+  if (matches_.count() < sc.min_matches_before_widening)
+    search_by_projection(map_, candidates_, current_, K_, T_pred, sc.wide_radius_px, sc, frame_index_, false,
+                         matches_);
+
+  // Pose (eq. 10), outliers out, then more matches around the optimised pose and once more.
+  PoseEstimate est;
+  std::vector<int> kp_of_obs;
+  auto optimise = [&](const Eigen::Isometry3d& guess) {
+    kp_of_obs.clear();
+    for (std::size_t i = 0; i < current_.size(); ++i)
+      if (matches_.point[i] != kNoMapPoint) kp_of_obs.push_back(static_cast<int>(i));
+    const std::vector<PoseObservation> obs = observations(current_, matches_);
+    est = optimize_pose(K_, obs, guess, config_.pose);
+    for (std::size_t o = 0; o < obs.size(); ++o)
+      if (!est.inlier[o]) matches_.point[static_cast<std::size_t>(kp_of_obs[o])] = kNoMapPoint;
+    return static_cast<int>(obs.size());
+  };
+  int matched = optimise(T_pred);
+  if (est.inliers >= hc.lost_min_inliers) {
+    search_by_projection(map_, candidates_, current_, K_, est.T_w_c, sc.refine_radius_px, sc, frame_index_,
+                         false, matches_);
+    matched = std::max(matched, optimise(est.T_w_c));
+  }
+  r.matches = matched;
+  r.inliers = est.inliers;
+  r.inlier_rms = est.inlier_rms_px;
+
+  if (est.inliers < hc.lost_min_inliers || !est.converged) {
+    // Lost: coast on the prediction (no jump) and start a new map on the next frame.
+    r.reason = TrackingReason::kFewInliers;
+    T_w_last_ = T_pred;
+    last_stamp_s_ = frame.stamp_s;
+    initialised_ = false;
+    return r;
+  }
+  for (std::size_t i = 0; i < current_.size(); ++i)
+    if (matches_.point[i] != kNoMapPoint) ++map_.point(matches_.point[i]).found;
+
+  r.health = TrackingHealth::kOk;
+  if (current_.stereo_count < hc.weak_min_stereo_points) {
+    r.health = TrackingHealth::kWeak;
+    r.reason = TrackingReason::kLowTexture;
+  } else if (est.inliers < hc.weak_min_inliers) {
+    r.health = TrackingHealth::kWeak;
+    r.reason = TrackingReason::kFewInliers;
+  } else if (est.inlier_rms_px > hc.weak_max_inlier_rms ||
+             1.0 - static_cast<double>(est.inliers) / std::max(1, matched) > hc.weak_max_outlier_ratio) {
+    r.health = TrackingHealth::kWeak;
+    r.reason = TrackingReason::kHighResidual;
+  }
+
+  r.T_prev_curr = T_w_last_.inverse() * est.T_w_c;
+  r.covariance = est.covariance;
+  r.T_w_c = est.T_w_c;
+  if (dt > 0.0) velocity_ = velocity_of(r.T_prev_curr, dt);
+  T_w_last_ = est.T_w_c;
+  last_stamp_s_ = frame.stamp_s;
+
+  // Keyframe when the covisibility with the reference keyframe drops.
+  ++frames_since_keyframe_;
+  Keyframe& ref = map_.keyframe(reference_kf_);
+  if (ref.reference_inliers == 0) ref.reference_inliers = est.inliers;
+  const bool drop = est.inliers < kc.covisibility_ratio * ref.reference_inliers;
+  if (frames_since_keyframe_ >= kc.min_frames_between && (drop || frames_since_keyframe_ >= kc.max_frames_between)) {
+    const Eigen::Isometry3d T_w_prevkf = ref.T_w_c;
+    insert_keyframe(current_, matches_, frame.stamp_s);
+    r.keyframe_inserted = true;
+    r.T_prevkf_kf = T_w_prevkf.inverse() * T_w_last_;
+  }
+  return r;
+}
+
+LocalBaProblem VisualOdometry::local_ba_problem() const {
+  return make_local_ba_problem(map_, K_, config_.local_ba);
+}
+
+void VisualOdometry::apply_local_ba(const LocalBaResult& result) {
+  if (!result.usable) return;
+  for (const LocalBaKeyframe& k : result.keyframes) {
+    if (k.fixed || k.slot < 0 || k.slot >= map_.keyframe_capacity()) continue;
+    Keyframe& kf = map_.keyframe(k.slot);
+    if (kf.used && kf.sequence == k.sequence) kf.T_w_c = k.T_w_c;
+  }
+  for (std::size_t i = 0; i < result.points.size(); ++i) {
+    const LocalBaPoint& p = result.points[i];
+    if (!map_.valid(p.slot, p.generation)) continue;  // evicted while the BA ran
+    if (i < result.point_inlier.size() && result.point_inlier[i]) map_.point(p.slot).p_w = p.p_w;
+  }
+}
+
+}  // namespace deckloc::est::vo
