@@ -40,6 +40,12 @@ threads:
 
 # Lidar odometry (LOAM, paper section 3.2; estimation/lidar_odometry/). Every key is optional;
 # ranges in firmware_app/config/config_types.hpp (LidarOdometryTaskConfig).
+visual_odometry:
+  enabled: true
+  # T_deck_body at the first frame (as for the lidar odometry below). The algorithm's parameters
+  # are the documented defaults of estimation/visual_odometry/visual_odometry_config.hpp.
+  initial_pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+
 lidar_odometry:
   enabled: true
   # T_deck_body at the first scan. Estimators never see ground truth; identity puts the deck

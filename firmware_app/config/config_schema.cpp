@@ -186,6 +186,13 @@ void read_capacity(FieldReader& top, CapacityConfig& capacity) {
   reader.finish();
 }
 
+void read_visual_odometry(FieldReader& top, VisualOdometryTaskConfig& vo) {
+  FieldReader reader = top.section("visual_odometry");
+  reader.read_flag("enabled", vo.enabled);
+  read_transform(reader, "initial_pose", vo.initial_pose);
+  reader.finish();
+}
+
 void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   FieldReader reader = top.section("lidar_odometry");
   reader.read_flag("enabled", lo.enabled);
@@ -256,6 +263,7 @@ ServiceConfig read_service_config(const ConfigTree& tree, const std::string& sou
   read_capacity(top, config.capacity);
   const std::optional<YAML::Node> threads = top.take(
       "threads", Need::kRequired, "a sequence with one entry per task: " + describe_task_names());
+  read_visual_odometry(top, config.visual_odometry);
   read_lidar_odometry(top, config.lidar_odometry);
   read_output(top, config.output);
   top.finish();

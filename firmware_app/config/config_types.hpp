@@ -169,6 +169,14 @@ struct LidarOdometryTaskConfig {
   double keyframe_angle_deg = 5.0;        // (0, 180]
 };
 
+// Visual odometry (issue 5, paper section 3.1). The algorithm's parameters are the defaults of
+// estimation/visual_odometry/visual_odometry_config.hpp, which documents each one.
+struct VisualOdometryTaskConfig {
+  bool enabled = true;
+  // T_deck_body at the first frame, as for the lidar odometry. Default identity.
+  TransformConfig initial_pose;
+};
+
 struct OutputConfig {
   double pose_rate_hz = 50.0;    // (0, 1000]; rate of the forward-predicted pose output
   bool write_groundtruth = true;
@@ -176,7 +184,7 @@ struct OutputConfig {
 };
 
 // Top-level YAML keys: include (config_include.hpp), backend, loop, sensors, replay, sim, capacity,
-// threads, lidar_odometry, output. At least one of the camera and the lidar must be enabled.
+// threads, visual_odometry, lidar_odometry, output. At least one of the camera and the lidar must be enabled.
 struct ServiceConfig {
   std::string source_file;  // the YAML file this came from (for messages); not a YAML key
   BackendKind backend = BackendKind::kReplay;  // required: replay|sim|hardware
@@ -186,6 +194,7 @@ struct ServiceConfig {
   SimConfig sim;
   CapacityConfig capacity;
   std::vector<ThreadConfig> threads;  // required: every task exactly once
+  VisualOdometryTaskConfig visual_odometry;
   LidarOdometryTaskConfig lidar_odometry;
   OutputConfig output;
 };

@@ -169,6 +169,13 @@ void put_threads(YAML::Emitter& out, const std::vector<ThreadConfig>& threads) {
   out << YAML::EndSeq;
 }
 
+void put_visual_odometry(YAML::Emitter& out, const VisualOdometryTaskConfig& vo) {
+  out << YAML::Key << "visual_odometry" << YAML::Value << YAML::BeginMap;
+  put_flag(out, "enabled", vo.enabled);
+  put_transform(out, "initial_pose", vo.initial_pose);
+  out << YAML::EndMap;
+}
+
 void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
   out << YAML::Key << "lidar_odometry" << YAML::Value << YAML::BeginMap;
   put_flag(out, "enabled", lo.enabled);
@@ -217,6 +224,7 @@ std::string to_yaml(const ServiceConfig& cfg) {
   put_sim(out, cfg.sim);
   put_capacity(out, cfg.capacity);
   put_threads(out, cfg.threads);
+  put_visual_odometry(out, cfg.visual_odometry);
   put_lidar_odometry(out, cfg.lidar_odometry);
   put_output(out, cfg.output);
   out << YAML::EndMap;

@@ -23,6 +23,7 @@ const char* to_string(SensorState s) {
 
 const char* to_string(EstimatorId e) {
   switch (e) {
+    case EstimatorId::kVisualOdometry: return "visual_odometry";
     case EstimatorId::kLidarOdometry: return "lidar_odometry";
   }
   return "?";
@@ -31,6 +32,7 @@ const char* to_string(EstimatorId e) {
 const char* to_string(EstimatorState s) {
   switch (s) {
     case EstimatorState::kOk: return "ok";
+    case EstimatorState::kWeak: return "weak";
     case EstimatorState::kDegenerate: return "degenerate";
     case EstimatorState::kLost: return "lost";
   }

@@ -63,8 +63,8 @@ struct HealthSample {
 
 // The health of an estimator, published when it changes: lidar odometry reports ok, degenerate
 // (along which deck axis) or lost, with the reason. Written to health.csv beside the sensors'.
-enum class EstimatorId : std::uint8_t { kLidarOdometry };
-enum class EstimatorState : std::uint8_t { kOk, kDegenerate, kLost };
+enum class EstimatorId : std::uint8_t { kVisualOdometry, kLidarOdometry };
+enum class EstimatorState : std::uint8_t { kOk, kWeak, kDegenerate, kLost };
 
 struct EstimatorHealthSample {
   TimeNs stamp = 0;

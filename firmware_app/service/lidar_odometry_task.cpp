@@ -162,6 +162,7 @@ class LidarOdometryRunner {
                         step.edges, step.planes);
         }
         break;
+      case EstimatorState::kWeak:  // not a lidar odometry state (it says degenerate, along an axis)
       case EstimatorState::kDegenerate:
         std::snprintf(text, sizeof text,
                       "degenerate along deck %s: weakest eigenvalue %.2f < %.2f (%s, %zu lines, %zu planes)", axis,

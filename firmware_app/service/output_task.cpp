@@ -33,6 +33,11 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
         out_dir + "/lo.tum", "lidar odometry (LOAM, issue 4): T_deck_body at each scan's start, "
                              "from lidar_odometry.initial_pose");
   }
+  if (p_.config.visual_odometry.enabled && p_.config.sensors.camera.enabled) {
+    visual_odometry_ = std::make_unique<TumTrajectoryWriter>(
+        out_dir + "/vo.tum", "visual odometry (stereo ORB, issue 5): T_deck_body at each frame, "
+                             "from visual_odometry.initial_pose");
+  }
   health_csv_ = open_csv(health_path_, "stamp_s,sensor,state,reason");
   timing_csv_ = open_csv(timing_path_, "task,data_stamp_s,wall_ms,cpu_ms,deadline_slip");
   health_csv_ << std::fixed << std::setprecision(9);
@@ -84,6 +89,8 @@ void OutputTask::write(const OutputRecord& record) {
 void OutputTask::write_trajectory(const TrajectorySample& s) {
   if (s.stream == TrajectoryStream::kGroundTruth && groundtruth_) {
     groundtruth_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
+  } else if (s.stream == TrajectoryStream::kVisual && visual_odometry_) {
+    visual_odometry_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kLidar && lidar_odometry_) {
     lidar_odometry_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   }
@@ -113,6 +120,7 @@ void OutputTask::write_timing(const TimingSample& t) {
 
 void OutputTask::flush() {
   if (groundtruth_) groundtruth_->close();
+  if (visual_odometry_) visual_odometry_->close();
   if (lidar_odometry_) lidar_odometry_->close();
   health_csv_.flush();
   timing_csv_.flush();

@@ -33,6 +33,7 @@ class OutputTask {
 
   Pipeline& p_;
   std::unique_ptr<TumTrajectoryWriter> groundtruth_;
+  std::unique_ptr<TumTrajectoryWriter> visual_odometry_;  // vo.tum, when visual odometry runs
   std::unique_ptr<TumTrajectoryWriter> lidar_odometry_;  // lo.tum, when lidar odometry runs
   std::ofstream health_csv_, timing_csv_;
   std::string health_path_, timing_path_;

@@ -4,14 +4,6 @@
 
 namespace deckloc::app {
 
-void run_visual_odometry_task(Pipeline& p) {
-  run_queue_task(p, TaskId::kVisualOdometry, [&p]() -> std::optional<TimeNs> {
-    CameraMessage msg;
-    if (!p.camera_queue.pop(msg)) return std::nullopt;
-    return msg.frame->stamp;  // the slot returns to the pool when msg goes out of scope
-  });
-}
-
 void run_fusion_task(Pipeline& p) {
   run_queue_task(p, TaskId::kFusion, [&p]() -> std::optional<TimeNs> {
     OdometryMessage odo;

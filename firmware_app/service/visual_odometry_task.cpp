@@ -1,0 +1,148 @@
+// The visual odometry task (declared in processing_tasks.hpp): stereo frames from the camera
+// queue through est::vo::VisualOdometry; frame-to-frame and keyframe motions with covariance to
+// fusion, T_deck_body to vo.tum, health changes (ok / weak / lost with the reason) to health.csv.
+// The local bundle adjustment runs in this task after each new keyframe for now: it is a pure
+// function of a copied problem, ready to move to its own task (issue 5).
+#include "firmware_app/service/processing_tasks.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "estimation/visual_odometry/local_bundle_adjustment.hpp"
+#include "estimation/visual_odometry/visual_odometry.hpp"
+#include "firmware_app/config/transform_config.hpp"
+#include "firmware_app/service/task_loop.hpp"
+#include "sim_hal/replay/pose_conversions.hpp"
+
+namespace deckloc::app {
+namespace {
+
+est::vo::StereoIntrinsics intrinsics_of(const hal::CameraInfo& c) {
+  est::vo::StereoIntrinsics K;
+  K.fx = c.fx;
+  K.fy = c.fy;
+  K.cx = c.cx;
+  K.cy = c.cy;
+  K.baseline_m = c.baseline_m;
+  return K;
+}
+
+// The motion covariance as fusion takes it: (translation, rotation), while the visual odometry
+// reports [rotation; translation] (right perturbation of T_prev_curr).
+void copy_covariance_translation_first(const Eigen::Matrix<double, 6, 6>& rot_first,
+                                       std::array<double, 36>& out) {
+  const int from[6] = {3, 4, 5, 0, 1, 2};
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) out[static_cast<std::size_t>(r * 6 + c)] = rot_first(from[r], from[c]);
+  }
+}
+
+EstimatorState state_of(est::vo::TrackingHealth h) {
+  switch (h) {
+    case est::vo::TrackingHealth::kOk: return EstimatorState::kOk;
+    case est::vo::TrackingHealth::kWeak: return EstimatorState::kWeak;
+    case est::vo::TrackingHealth::kLost: return EstimatorState::kLost;
+  }
+  return EstimatorState::kLost;
+}
+
+class VisualOdometryRunner {
+ public:
+  VisualOdometryRunner(Pipeline& p, const hal::CameraInfo& camera)
+      : p_(p),
+        odometry_(intrinsics_of(camera)),
+        T_body_camera_(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera))),
+        T_deck_world_(sim::isometry_from_pose(to_pose(p.config.visual_odometry.initial_pose)) * T_body_camera_) {}
+
+  void process(const hal::StereoFrame& frame) {
+    const est::vo::StereoFrameView view = est::vo::StereoFrameView::wrap(
+        frame.left.data(), frame.right.data(), frame.left.width(), frame.left.height(),
+        frame.left.width(), to_seconds(frame.stamp));
+    const est::vo::VoFrameResult r = odometry_.process(view);
+    if (r.keyframe_inserted) {
+      odometry_.apply_local_ba(est::vo::solve_local_ba(odometry_.local_ba_problem()));
+    }
+    staged_count_ = 0;
+    const bool tracked = r.health != est::vo::TrackingHealth::kLost && r.covariance.trace() > 0.0;
+    if (tracked && last_stamp_) stage(OdometryMessage::Source::kVisualFrame, *last_stamp_, frame.stamp, r.T_prev_curr, r.covariance);
+    last_stamp_ = frame.stamp;
+
+    TrajectorySample pose;
+    pose.stream = TrajectoryStream::kVisual;
+    pose.pose.stamp = frame.stamp;
+    pose.pose.pose = sim::pose_from_isometry(T_deck_world_ * r.T_w_c * T_body_camera_.inverse());
+    p_.send_output(pose);
+    publish_health(frame.stamp, r);
+  }
+
+  // Hands the staged motion to fusion after the activation was timed (see run_queue_task).
+  void publish_staged() {
+    for (std::size_t i = 0; i < staged_count_; ++i) p_.send(p_.odometry_queue, staged_[i], TaskId::kFusion);
+    staged_count_ = 0;
+  }
+
+ private:
+  void stage(OdometryMessage::Source source, TimeNs from, TimeNs to, const Eigen::Isometry3d& motion,
+             const Eigen::Matrix<double, 6, 6>& covariance) {
+    OdometryMessage& m = staged_[staged_count_++];
+    m.source = source;
+    m.from_stamp = from;
+    m.to_stamp = to;
+    m.motion = sim::pose_from_isometry(motion);  // in the camera frame
+    copy_covariance_translation_first(covariance, m.covariance);
+  }
+
+  void publish_health(TimeNs stamp, const est::vo::VoFrameResult& r) {
+    const EstimatorState state = state_of(r.health);
+    if (reported_ && state == last_state_ && r.reason == last_reason_) return;
+    reported_ = true;
+    last_state_ = state;
+    last_reason_ = r.reason;
+    EstimatorHealthSample e;
+    e.stamp = stamp;
+    e.estimator = EstimatorId::kVisualOdometry;
+    e.state = state;
+    char text[150];  // shorter than the reason field, which always ends in a terminator
+    const std::string reason(est::vo::to_string(r.reason));
+    std::snprintf(text, sizeof text, "%s (%d features, %d stereo points, %d inliers)", reason.c_str(),
+                  r.features, r.stereo_points, r.inliers);
+    e.reason.assign(text);
+    p_.send_output(e);
+  }
+
+  Pipeline& p_;
+  est::vo::VisualOdometry odometry_;
+  Eigen::Isometry3d T_body_camera_;
+  Eigen::Isometry3d T_deck_world_;  // the odometry's world is the first frame's camera
+  std::optional<TimeNs> last_stamp_;
+  std::array<OdometryMessage, 1> staged_{};
+  std::size_t staged_count_ = 0;
+  bool reported_ = false;
+  EstimatorState last_state_ = EstimatorState::kOk;
+  est::vo::TrackingReason last_reason_ = est::vo::TrackingReason::kNone;
+};
+
+}  // namespace
+
+void run_visual_odometry_task(Pipeline& p) {
+  // Allocated once, before the first frame: the odometry's pools and its bounded local map. A rig
+  // without a right camera has no stereo odometry.
+  std::unique_ptr<VisualOdometryRunner> runner;
+  if (p.config.visual_odometry.enabled && p.rig.camera && p.rig.camera->has_right) {
+    runner = std::make_unique<VisualOdometryRunner>(p, *p.rig.camera);
+  }
+  run_queue_task(
+      p, TaskId::kVisualOdometry,
+      [&p, &runner]() -> std::optional<TimeNs> {
+        CameraMessage msg;
+        if (!p.camera_queue.pop(msg)) return std::nullopt;
+        if (runner) runner->process(*msg.frame);
+        return msg.frame->stamp;  // the slot returns to the pool when msg goes out of scope
+      },
+      [&runner] {
+        if (runner) runner->publish_staged();
+      });
+}
+
+}  // namespace deckloc::app
