@@ -18,8 +18,9 @@ usage:
       groundtruth.tum (when the input has it), health.csv, timing.csv, metrics.json,
       config.yaml (the effective configuration). Without --config it runs the embedded
       default config/demo.yaml: the simulator's nominal deck scenario, first 40 s, 960x540.
-      fused.tum, vo.tum, lo.tum, extrinsic.csv and report.html appear as the estimators
-      land (not built yet).
+      vo.tum and lo.tum (the two odometries; the summary gives their accuracy against
+      ground truth); fused.tum, extrinsic.csv and report.html arrive with fusion and
+      calibration (not built yet).
       Example (KITTI):  deckloc run --config config/kitti.yaml \
                           --set replay.sequence_dir=PATH/sequences/00 --out out/kitti00
   deckloc eval --gt A.tum --est B.tum [--json FILE] [--format text|json]
