@@ -204,4 +204,57 @@ double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& u
                     std::min(1.0, kBrightestDeckPerAlbedo * m.albedo));
 }
 
+MaterialTextures::Lanes<double> MaterialTextures::albedo_lanes(std::uint16_t material,
+                                                               const Lanes<Eigen::Vector2d>& uv,
+                                                               const Lanes<SurfaceFootprint>& footprint,
+                                                               const AlbedoSplit& split,
+                                                               const Lanes<CoarseAlbedo>& coarse) const {
+  const SurfaceMaterial& m = materials_[material];
+  Lanes<double> out;
+  if (m.texture_contrast <= 0.f) {
+    out.fill(m.albedo);
+    return out;
+  }
+  // The same float coordinates and footprints the scalar path derives per sample.
+  ProceduralTexture::Lanes u, v, u_tyre, coarse_noise;
+  Lanes<double> footprint_m;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    u[k] = static_cast<float>(uv[k].x());
+    v[k] = static_cast<float>(uv[k].y());
+    u_tyre[k] = static_cast<float>(uv[k].x() / kTyreStretch);
+    coarse_noise[k] = coarse[k].values[0];
+    footprint_m[k] = footprint[k].major_m;
+  }
+  out = textures_[material].albedo_lanes(u, v, footprint_m, split.base_octaves, coarse_noise);
+  if (m.kind != SurfaceKind::kDeck) return out;
+  const ProceduralTexture::Lanes no_coarse{};
+  // A wear layer per lane: its interpolated factor, or its noise (albedo 0.5 + 0.5 sum, as
+  // stain_factor() and the others evaluate it) through the same blotch.
+  const auto layer = [&](bool coarse_layer, std::size_t slot, const ProceduralTexture& texture,
+                         const ProceduralTexture::Lanes& lu, auto&& factor) {
+    Lanes<double> f;
+    if (coarse_layer) {
+      for (std::size_t k = 0; k < f.size(); ++k) f[k] = coarse[k].values[slot];
+      return f;
+    }
+    const Lanes<double> n = texture.albedo_lanes(lu, v, footprint_m, 0, no_coarse);
+    for (std::size_t k = 0; k < f.size(); ++k) f[k] = factor(n[k]);
+    return f;
+  };
+  const DeckWearConfig& wear = config_.wear;
+  const Lanes<double> stain = layer(split.stain, 1, stains_[material], u,
+                                    [&](double n) { return 1.0 + wear.stain_strength * blotch(n); });
+  const Lanes<double> tyre = layer(split.tyre, 2, tyres_[material], u_tyre, [&](double n) {
+    return 1.0 - wear.tyre_strength * std::max(0.0, blotch(n));
+  });
+  const Lanes<double> grain = layer(split.grain, 3, grains_[material], u,
+                                    [&](double n) { return 1.0 + wear.grain_strength * blotch(n); });
+  const double brightest = std::min(1.0, kBrightestDeckPerAlbedo * m.albedo);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double fitting = 1.0 - wear.fitting_darkening * fitting_coverage(uv[k], footprint[k]);
+    out[k] = std::clamp(out[k] * stain[k] * tyre[k] * grain[k] * fitting, 0.0, brightest);
+  }
+  return out;
+}
+
 }  // namespace deckloc::sim

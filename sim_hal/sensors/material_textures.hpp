@@ -103,6 +103,16 @@ class MaterialTextures {
   double albedo(std::uint16_t material, const Eigen::Vector2d& uv, const SurfaceFootprint& footprint,
                 const AlbedoSplit& split, const CoarseAlbedo& coarse) const;
 
+  // The albedo() above for four samples at once (a renderer's row of a planar pixel block, all of
+  // one material and split): each lane is what albedo() returns for it, with the noise layers
+  // evaluated for the four lanes together (ProceduralTexture::albedo_lanes).
+  static constexpr int kLanes = ProceduralTexture::kLanes;
+  template <typename T>
+  using Lanes = std::array<T, kLanes>;
+  Lanes<double> albedo_lanes(std::uint16_t material, const Lanes<Eigen::Vector2d>& uv,
+                             const Lanes<SurfaceFootprint>& footprint, const AlbedoSplit& split,
+                             const Lanes<CoarseAlbedo>& coarse) const;
+
  private:
   MaterialTextureConfig config_;
   std::vector<SurfaceMaterial> materials_;

@@ -171,6 +171,47 @@ RadianceTracer::BlockTexture RadianceTracer::block_texture(const TraceScratch::C
   return texture;
 }
 
+// Up to kLanes pixels (x, y) ... (x + count - 1, y) of a planar block: the same per pixel as
+// shade_hit() with the plane's uv map, with the texture evaluated for the lanes together. Lanes
+// past count repeat the last pixel and are not written.
+void RadianceTracer::shade_planar_lanes(const Plane& plane, const BlockTexture& texture, int x, int count,
+                                        int y, int block_x0, float per_col, float ty, float* out) const {
+  constexpr int kLanes = MaterialTextures::kLanes;
+  MaterialTextures::Lanes<Eigen::Vector2d> uv;
+  MaterialTextures::Lanes<SurfaceFootprint> footprint;
+  MaterialTextures::Lanes<CoarseAlbedo> coarse;
+  MaterialTextures::Lanes<Eigen::Vector3d> dir, point;
+  MaterialTextures::Lanes<double> range;
+  RayHit hit;
+  hit.material = plane.material;
+  hit.normal_D = plane.normal;
+  for (int k = 0; k < kLanes; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const int px = x + std::min(k, count - 1);
+    const Eigen::Vector3d ray = ray_D(px, y);
+    const double s = plane.origin_distance / plane.normal.dot(ray);  // ray parameter
+    hit.point_D = origin_D_ + s * ray;
+    hit.range_m = s * ray.norm();
+    dir[i] = ray.normalized();
+    point[i] = hit.point_D;
+    range[i] = hit.range_m;
+    uv[i] = plane.uv_from_point * hit.point_D + plane.uv_offset;
+    footprint[i] = oriented_footprint(hit, dir[i], plane.uv_from_point);
+    coarse[i] = texture.split.any()
+                    ? CoarseAlbedo::bilinear(texture.corners[0], texture.corners[1], texture.corners[2],
+                                             texture.corners[3], static_cast<float>(px - block_x0) * per_col, ty)
+                    : CoarseAlbedo{};
+  }
+  const MaterialTextures::Lanes<double> albedo =
+      textures_.albedo_lanes(plane.material, uv, footprint, texture.split, coarse);
+  const float specular = textures_.material(plane.material).specular;
+  for (int k = 0; k < count; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const double surface = shader_.surface(albedo[i], specular, point[i], plane.normal, dir[i]);
+    out[k] = static_cast<float>(shader_.through_air(surface, range[i], dir[i]));
+  }
+}
+
 TraceStats RadianceTracer::trace_rows(int row_begin, int row_end, TraceScratch& scratch,
                                       float* radiance) const {
   TraceStats stats;
@@ -204,26 +245,14 @@ TraceStats RadianceTracer::trace_rows(int row_begin, int row_end, TraceScratch& 
         ++stats.planar_blocks;
         const BlockTexture texture = block_texture(c00, c10, c01, c11);
         stats.interpolated_texture_blocks += texture.split.any();
-        RayHit hit;
-        hit.material = plane.material;
-        hit.normal_D = plane.normal;
         const float per_col = 1.f / static_cast<float>(x_right - x0);
         const float per_row = 1.f / static_cast<float>(y_bottom - y_top);
         for (int y = by; y < by + rows; ++y) {
           float* out = radiance + static_cast<std::size_t>(y) * width;
           const float ty = static_cast<float>(y - y_top) * per_row;
-          for (int x = x0; x < x0 + cols; ++x) {
-            const Eigen::Vector3d ray = ray_D(x, y);
-            const double s = plane.origin_distance / plane.normal.dot(ray);  // ray parameter
-            hit.point_D = origin_D_ + s * ray;
-            hit.range_m = s * ray.norm();
-            hit.surface_uv_m = plane.uv_from_point * hit.point_D + plane.uv_offset;
-            const CoarseAlbedo coarse =
-                texture.split.any()
-                    ? CoarseAlbedo::bilinear(texture.corners[0], texture.corners[1], texture.corners[2],
-                                             texture.corners[3], static_cast<float>(x - x0) * per_col, ty)
-                    : CoarseAlbedo{};
-            out[x] = static_cast<float>(shade_hit(hit, ray, &plane.uv_from_point, texture.split, coarse));
+          for (int x = x0; x < x0 + cols; x += MaterialTextures::kLanes) {
+            shade_planar_lanes(plane, texture, x, std::min(MaterialTextures::kLanes, x0 + cols - x), y,
+                               x0, per_col, ty, out + x);
           }
         }
       } else {

@@ -88,6 +88,8 @@ class RadianceTracer {
   SurfaceFootprint oriented_footprint(const RayHit& hit, const Eigen::Vector3d& unit_ray,
                                       const Eigen::Matrix<double, 2, 3>& uv_from_point) const;
   double shade_pixel(int x, int y, TraceStats& stats) const;
+  void shade_planar_lanes(const Plane& plane, const BlockTexture& texture, int x, int count, int y,
+                          int block_x0, float per_col, float ty, float* out) const;
   bool fit_plane(const TraceScratch::Corner& c00, const TraceScratch::Corner& c10,
                  const TraceScratch::Corner& c01, const TraceScratch::Corner& c11,
                  Plane& plane) const;

@@ -175,3 +175,96 @@ double ProceduralTexture::albedo(double u, double v, const TextureFootprint& foo
 }
 
 }  // namespace deckloc::sim
+
+namespace deckloc::sim {
+
+namespace {
+// Four float / int32 lanes in one SIMD register (SSE2 on x86-64, NEON on arm64), through GCC's
+// portable vector extension: the same IEEE single-precision operations as the scalar path, four
+// at a time, so every lane equals value_noise() bit for bit.
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+Float4 load(const ProceduralTexture::Lanes& a) { return Float4{a[0], a[1], a[2], a[3]}; }
+ProceduralTexture::Lanes store(Float4 v) { return {v[0], v[1], v[2], v[3]}; }
+Float4 smooth_weight4(Float4 t) { return t * t * (3.f - 2.f * t); }
+}  // namespace
+
+ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lanes, const Lanes& v_lanes,
+                                                             const std::array<double, 4>& footprint_m,
+                                                             int first) const {
+  const Float4 u = load(u_lanes), v = load(v_lanes);
+  Float4 per_footprint;
+  for (int k = 0; k < kLanes; ++k) {
+    per_footprint[k] = static_cast<float>(1.0 / std::max(footprint_m[static_cast<std::size_t>(k)], kMinFilterWidthM));
+  }
+  Float4 sum = {0.f, 0.f, 0.f, 0.f};
+  const int end = octave_count();
+  for (int i = first; i < end; ++i) {
+    const Octave& octave = octaves_[static_cast<std::size_t>(i)];
+    const Float4 cells_per_footprint = octave.cell_m * per_footprint;
+    // Per lane the band-limit weight of noise(): 0 at or below kDrop, 1 at or above kKeep, the
+    // smoothstep between. Cells halve per octave and kKeep = 2 kDrop, so a lane's octaves after
+    // its fading one all weigh 0, as noise()'s break gives.
+    Float4 weight;
+    bool any = false;
+    for (int k = 0; k < kLanes; ++k) {
+      const float c = cells_per_footprint[k];
+      if (c <= static_cast<float>(kDropCellsPerFootprint)) {
+        weight[k] = 0.f;
+        continue;
+      }
+      any = true;
+      weight[k] = c >= static_cast<float>(kKeepCellsPerFootprint)
+                      ? 1.f
+                      : static_cast<float>(smoothstep(kDropCellsPerFootprint, kKeepCellsPerFootprint, c));
+    }
+    if (!any) break;  // filtered out in every lane, and so are all finer octaves
+    // value_noise() for the four lanes.
+    const Float4 x = octave.a * u - octave.b * v + octave.offset_u;
+    const Float4 y = octave.b * u + octave.a * v + octave.offset_v;
+    const Int4 tx = __builtin_convertvector(x, Int4), ty = __builtin_convertvector(y, Int4);
+    // A true comparison is -1: adding it corrects truncation to floor.
+    const Int4 fx = tx + (__builtin_convertvector(tx, Float4) > x);
+    const Int4 fy = ty + (__builtin_convertvector(ty, Float4) > y);
+    const Float4 sx = smooth_weight4(x - __builtin_convertvector(fx, Float4));
+    const Float4 sy = smooth_weight4(y - __builtin_convertvector(fy, Float4));
+    const Int4 ix = fx & kLatticeMask, iy = fy & kLatticeMask;
+    const Int4 ix1 = (ix + 1) & kLatticeMask;
+    const Int4 row0 = iy << kLatticeBits, row1 = ((iy + 1) & kLatticeMask) << kLatticeBits;
+    Float4 l00, l10, l01, l11;  // no hardware gather on the baseline: four reads per corner
+    for (int k = 0; k < kLanes; ++k) {
+      l00[k] = lattice_[row0[k] + ix[k]];
+      l10[k] = lattice_[row0[k] + ix1[k]];
+      l01[k] = lattice_[row1[k] + ix[k]];
+      l11[k] = lattice_[row1[k] + ix1[k]];
+    }
+    const Float4 top = l00 + sx * (l10 - l00);
+    const Float4 bottom = l01 + sx * (l11 - l01);
+    const Float4 n = top + sy * (bottom - top);
+    const Float4 term = octave.amplitude * (2.f * n - 1.f);
+    sum += weight * term;  // weight 1 gives term exactly, as noise()'s sum += term
+  }
+  return store(sum);
+}
+
+std::array<double, 4> ProceduralTexture::albedo_lanes(const Lanes& u, const Lanes& v,
+                                                         const std::array<double, 4>& footprint_m,
+                                                         int coarse_octaves, const Lanes& coarse_noise) const {
+  std::array<double, 4> out{};
+  if (has_stripes_) {  // not used by the renderer's materials: the scalar path per lane
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      out[k] = albedo(u[k], v[k], TextureFootprint::round(footprint_m[k]), coarse_octaves, coarse_noise[k]);
+    }
+    return out;
+  }
+  const Lanes fine = fine_noise_lanes(u, v, footprint_m, coarse_octaves);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double base = options_.mean_albedo + options_.noise_amplitude * (static_cast<double>(coarse_noise[k]) +
+                                                                          static_cast<double>(fine[k]));
+    out[k] = std::clamp(base, 0.0, 1.0);
+  }
+  return out;
+}
+
+}  // namespace deckloc::sim

@@ -7,6 +7,7 @@
 // lattice approaches the Nyquist limit of the footprint, and the stripes are box-filtered
 // analytically over the footprint's extent across them. The lidar samples the same texture with
 // its own (beam) footprint.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -59,6 +60,18 @@ class ProceduralTexture {
   // footprint, which the filter keeps whole anyway.
   double coarse_noise(double u, double v, int coarse_octaves) const;
   int octave_count() const { return static_cast<int>(octaves_.size()); }
+
+  // Four samples at once (a renderer's row of a pixel block), each lane exactly what albedo() with
+  // a round footprint of lane's size returns: the octaves are evaluated for the four lanes in
+  // SIMD registers, and an octave that is filtered out in every lane is not evaluated at all.
+  using Lanes = std::array<float, 4>;
+  static constexpr int kLanes = 4;
+  std::array<double, 4> albedo_lanes(const Lanes& u, const Lanes& v, const std::array<double, 4>& footprint_m,
+                     int coarse_octaves, const Lanes& coarse_noise) const;
+  // The unclamped noise sum of octaves [first, octave_count()) per lane, as noise() would give.
+  Lanes fine_noise_lanes(const Lanes& u, const Lanes& v, const std::array<double, 4>& footprint_m,
+                         int first) const;
+  bool has_stripes() const { return has_stripes_; }
 
  private:
   // Evaluated in float: albedo needs ~1e-4, and float halves the lattice's cache footprint.
