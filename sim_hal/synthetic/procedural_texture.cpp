@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "sim_hal/synthetic/synthetic_random.hpp"
 
@@ -57,6 +58,30 @@ const std::vector<float>& shared_lattice() {
   return lattice;
 }
 
+// The shared lattice again with its first row and column repeated after its last (257 x 257), in
+// rows of kPaddedStride floats: a sample's four lattice values are then two pairs of neighbours
+// in memory without wrapping, read two 16-byte loads (two floats of each are not used; the table
+// ends with kPaddedTail spare floats so the last row's reads stay inside it). The stride is a sum
+// of two powers of two so a row offset costs two shifts and an add in a SIMD lane.
+constexpr int kPaddedStride = kLatticeSize + 4;
+constexpr int kPaddedRows = kLatticeSize + 1;
+constexpr int kPaddedTail = 4;
+static_assert(kPaddedStride == (1 << kLatticeBits) + (1 << 2), "row offset = (iy << 8) + (iy << 2)");
+const std::vector<float>& padded_lattice() {
+  static const std::vector<float> padded = [] {
+    const std::vector<float>& lattice = shared_lattice();
+    std::vector<float> values(static_cast<std::size_t>(kPaddedStride) * kPaddedRows + kPaddedTail, 0.f);
+    for (int y = 0; y < kPaddedRows; ++y) {
+      for (int x = 0; x <= kLatticeSize; ++x) {
+        values[static_cast<std::size_t>(y * kPaddedStride + x)] =
+            lattice[static_cast<std::size_t>(((y & kLatticeMask) << kLatticeBits) + (x & kLatticeMask))];
+      }
+    }
+    return values;
+  }();
+  return padded;
+}
+
 }  // namespace
 
 ProceduralTexture::StripeFamily ProceduralTexture::StripeFamily::make(double period, double width) {
@@ -79,7 +104,8 @@ ProceduralTexture::ProceduralTexture(const TextureOptions& options, std::uint64_
       stripes_u_(StripeFamily::make(options.stripe_period_u_m, options.stripe_width_m)),
       stripes_v_(StripeFamily::make(options.stripe_period_v_m, options.stripe_width_m)),
       has_stripes_((stripes_u_.period > 0.0 || stripes_v_.period > 0.0) && options.stripe_width_m > 0.0),
-      lattice_(shared_lattice().data()) {
+      lattice_(shared_lattice().data()),
+      padded_lattice_(padded_lattice().data()) {
   SplitMix64 rng(seed);
   double amplitude = 1.0, amplitude_sum = 0.0, cell = options.coarsest_cell_m;
   for (int i = 0; i < options.octaves; ++i) {
@@ -184,6 +210,7 @@ namespace {
 // at a time, so every lane equals value_noise() bit for bit.
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = std::int32_t __attribute__((vector_size(16)));
+using Double4 = double __attribute__((vector_size(32)));  // two SSE2 registers
 
 Float4 load(const ProceduralTexture::Lanes& a) { return Float4{a[0], a[1], a[2], a[3]}; }
 ProceduralTexture::Lanes store(Float4 v) { return {v[0], v[1], v[2], v[3]}; }
@@ -198,28 +225,26 @@ ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lane
   for (int k = 0; k < kLanes; ++k) {
     per_footprint[k] = static_cast<float>(1.0 / std::max(footprint_m[static_cast<std::size_t>(k)], kMinFilterWidthM));
   }
+  // The lane with the smallest footprint keeps octaves longest (float products are monotonic):
+  // once it drops an octave, every lane has, as have all finer octaves.
+  const float most_per_footprint =
+      std::max(std::max(per_footprint[0], per_footprint[1]), std::max(per_footprint[2], per_footprint[3]));
   Float4 sum = {0.f, 0.f, 0.f, 0.f};
   const int end = octave_count();
   for (int i = first; i < end; ++i) {
     const Octave& octave = octaves_[static_cast<std::size_t>(i)];
+    if (octave.cell_m * most_per_footprint <= static_cast<float>(kDropCellsPerFootprint)) break;
     const Float4 cells_per_footprint = octave.cell_m * per_footprint;
-    // Per lane the band-limit weight of noise(): 0 at or below kDrop, 1 at or above kKeep, the
-    // smoothstep between. Cells halve per octave and kKeep = 2 kDrop, so a lane's octaves after
-    // its fading one all weigh 0, as noise()'s break gives.
-    Float4 weight;
-    bool any = false;
-    for (int k = 0; k < kLanes; ++k) {
-      const float c = cells_per_footprint[k];
-      if (c <= static_cast<float>(kDropCellsPerFootprint)) {
-        weight[k] = 0.f;
-        continue;
-      }
-      any = true;
-      weight[k] = c >= static_cast<float>(kKeepCellsPerFootprint)
-                      ? 1.f
-                      : static_cast<float>(smoothstep(kDropCellsPerFootprint, kKeepCellsPerFootprint, c));
-    }
-    if (!any) break;  // filtered out in every lane, and so are all finer octaves
+    // Per lane the band-limit weight of noise(), in double as there: smoothstep(kDrop, kKeep, c),
+    // exactly 0 at or below kDrop and 1 at or above kKeep. Cells halve per octave and
+    // kKeep = 2 kDrop, so a lane's octaves after its fading one all weigh 0, as noise()'s break gives.
+    // The clamp to [kDrop, kKeep] is exact in float (and cheaper there than in double lanes).
+    Float4 c = cells_per_footprint;
+    c = c < static_cast<float>(kDropCellsPerFootprint) ? static_cast<float>(kDropCellsPerFootprint) : c;
+    c = c > static_cast<float>(kKeepCellsPerFootprint) ? static_cast<float>(kKeepCellsPerFootprint) : c;
+    const Double4 t = (__builtin_convertvector(c, Double4) - kDropCellsPerFootprint) /
+                      (kKeepCellsPerFootprint - kDropCellsPerFootprint);
+    const Float4 weight = __builtin_convertvector(t * t * (3.0 - 2.0 * t), Float4);
     // value_noise() for the four lanes.
     const Float4 x = octave.a * u - octave.b * v + octave.offset_u;
     const Float4 y = octave.b * u + octave.a * v + octave.offset_v;
@@ -230,15 +255,22 @@ ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lane
     const Float4 sx = smooth_weight4(x - __builtin_convertvector(fx, Float4));
     const Float4 sy = smooth_weight4(y - __builtin_convertvector(fy, Float4));
     const Int4 ix = fx & kLatticeMask, iy = fy & kLatticeMask;
-    const Int4 ix1 = (ix + 1) & kLatticeMask;
-    const Int4 row0 = iy << kLatticeBits, row1 = ((iy + 1) & kLatticeMask) << kLatticeBits;
-    Float4 l00, l10, l01, l11;  // no hardware gather on the baseline: four reads per corner
+    const Int4 offset = (iy << kLatticeBits) + (iy << 2) + ix;  // iy kPaddedStride + ix
+    // No hardware gather on the baseline: per lane one load of the pair (ix, ix + 1) in row iy
+    // and one in row iy + 1, then transposed into the four corner vectors.
+    Float4 row0[kLanes], row1[kLanes];
     for (int k = 0; k < kLanes; ++k) {
-      l00[k] = lattice_[row0[k] + ix[k]];
-      l10[k] = lattice_[row0[k] + ix1[k]];
-      l01[k] = lattice_[row1[k] + ix[k]];
-      l11[k] = lattice_[row1[k] + ix1[k]];
+      std::memcpy(&row0[k], padded_lattice_ + offset[k], sizeof(Float4));
+      std::memcpy(&row1[k], padded_lattice_ + offset[k] + kPaddedStride, sizeof(Float4));
     }
+    const Float4 a01 = __builtin_shufflevector(row0[0], row0[1], 0, 1, 4, 5);
+    const Float4 a23 = __builtin_shufflevector(row0[2], row0[3], 0, 1, 4, 5);
+    const Float4 b01 = __builtin_shufflevector(row1[0], row1[1], 0, 1, 4, 5);
+    const Float4 b23 = __builtin_shufflevector(row1[2], row1[3], 0, 1, 4, 5);
+    const Float4 l00 = __builtin_shufflevector(a01, a23, 0, 2, 4, 6);
+    const Float4 l10 = __builtin_shufflevector(a01, a23, 1, 3, 5, 7);
+    const Float4 l01 = __builtin_shufflevector(b01, b23, 0, 2, 4, 6);
+    const Float4 l11 = __builtin_shufflevector(b01, b23, 1, 3, 5, 7);
     const Float4 top = l00 + sx * (l10 - l00);
     const Float4 bottom = l01 + sx * (l11 - l01);
     const Float4 n = top + sy * (bottom - top);

@@ -98,6 +98,7 @@ class ProceduralTexture {
   std::vector<Octave> octaves_;
 
   const float* lattice_;  // kLatticeSize^2 values in [0, 1], tiled; shared by all textures
+  const float* padded_lattice_;  // the same, with a wrapped extra row and column (lane path)
 };
 
 }  // namespace deckloc::sim
