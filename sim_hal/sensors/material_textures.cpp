@@ -225,7 +225,8 @@ MaterialTextures::Lanes<double> MaterialTextures::albedo_lanes(std::uint16_t mat
     coarse_noise[k] = coarse[k].values[0];
     footprint_m[k] = footprint[k].major_m;
   }
-  out = textures_[material].albedo_lanes(u, v, footprint_m, split.base_octaves, coarse_noise);
+  const ProceduralTexture::LaneFootprint lane_footprint(footprint_m);  // shared by all layers
+  out = textures_[material].albedo_lanes(u, v, lane_footprint, split.base_octaves, coarse_noise);
   if (m.kind != SurfaceKind::kDeck) return out;
   const ProceduralTexture::Lanes no_coarse{};
   // A wear layer per lane: its interpolated factor, or its noise (albedo 0.5 + 0.5 sum, as
@@ -237,7 +238,7 @@ MaterialTextures::Lanes<double> MaterialTextures::albedo_lanes(std::uint16_t mat
       for (std::size_t k = 0; k < f.size(); ++k) f[k] = coarse[k].values[slot];
       return f;
     }
-    const Lanes<double> n = texture.albedo_lanes(lu, v, footprint_m, 0, no_coarse);
+    const Lanes<double> n = texture.albedo_lanes(lu, v, lane_footprint, 0, no_coarse);
     for (std::size_t k = 0; k < f.size(); ++k) f[k] = factor(n[k]);
     return f;
   };

@@ -28,6 +28,8 @@ SurfaceShader::SurfaceShader(const SceneLighting& lighting, const ShadingConfig&
   if (light_.deck_lights_on) deck_lights_ = lighting.deck_lights;
   veil_inv_two_width_sq_ = 0.5 / (light_.veil_width_rad * light_.veil_width_rad);
   veil_cutoff_cos_ = std::cos(kVeilCutoffWidths * light_.veil_width_rad);
+  // Fog hides the sky gradient as it hides everything else at long range.
+  sky_transmittance_ = std::exp(-light_.extinction_per_m * kSkyAirPathM);
   const double e = config_.specular_exponent;
   integer_exponent_ = e >= 0.0 && e <= kMaxSquaringExponent && e == std::floor(e) ? static_cast<int>(e) : -1;
 }
@@ -75,9 +77,7 @@ double SurfaceShader::through_air(double radiance, double range_m,
 double SurfaceShader::sky(const Eigen::Vector3d& ray) const {
   const double up = std::clamp(ray.z(), 0.0, 1.0);
   const double clear = light_.sky_horizon + (light_.sky_zenith - light_.sky_horizon) * up;
-  // Fog hides the sky gradient as it hides everything else at long range.
-  const double t_fog = std::exp(-light_.extinction_per_m * kSkyAirPathM);
-  return clear * t_fog + light_.fog_radiance * (1.0 - t_fog) + veil(ray);
+  return clear * sky_transmittance_ + light_.fog_radiance * (1.0 - sky_transmittance_) + veil(ray);
 }
 
 }  // namespace deckloc::sim

@@ -38,6 +38,7 @@ class SurfaceShader {
   ShadingConfig config_;
   double veil_inv_two_width_sq_;  // 1 / (2 w^2)
   double veil_cutoff_cos_;        // beyond this angle the veil is negligible
+  double sky_transmittance_;      // of the air path the sky is seen through (same for every ray)
   int integer_exponent_ = -1;     // specular_exponent when it is a small whole number, else -1
 };
 

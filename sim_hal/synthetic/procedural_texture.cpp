@@ -217,23 +217,30 @@ ProceduralTexture::Lanes store(Float4 v) { return {v[0], v[1], v[2], v[3]}; }
 Float4 smooth_weight4(Float4 t) { return t * t * (3.f - 2.f * t); }
 }  // namespace
 
-ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lanes, const Lanes& v_lanes,
-                                                             const std::array<double, 4>& footprint_m,
-                                                             int first) const {
-  const Float4 u = load(u_lanes), v = load(v_lanes);
-  Float4 per_footprint;
-  for (int k = 0; k < kLanes; ++k) {
-    per_footprint[k] = static_cast<float>(1.0 / std::max(footprint_m[static_cast<std::size_t>(k)], kMinFilterWidthM));
+ProceduralTexture::LaneFootprint::LaneFootprint(const std::array<double, 4>& footprint) : footprint_m(footprint) {
+  for (std::size_t k = 0; k < per_footprint.size(); ++k) {
+    per_footprint[k] = static_cast<float>(1.0 / std::max(footprint_m[k], kMinFilterWidthM));
   }
-  // The lane with the smallest footprint keeps octaves longest (float products are monotonic):
-  // once it drops an octave, every lane has, as have all finer octaves.
-  const float most_per_footprint =
-      std::max(std::max(per_footprint[0], per_footprint[1]), std::max(per_footprint[2], per_footprint[3]));
+  // Float products are monotonic: the lane with the smallest footprint keeps octaves longest, the
+  // one with the largest drops them first.
+  most_per_footprint = *std::max_element(per_footprint.begin(), per_footprint.end());
+  least_per_footprint = *std::min_element(per_footprint.begin(), per_footprint.end());
+}
+
+ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lanes, const Lanes& v_lanes,
+                                                             const LaneFootprint& footprint, int first) const {
+  const Float4 u = load(u_lanes), v = load(v_lanes);
+  const Float4 per_footprint = load(footprint.per_footprint);
+  const float most_per_footprint = footprint.most_per_footprint;
   Float4 sum = {0.f, 0.f, 0.f, 0.f};
   const int end = octave_count();
   for (int i = first; i < end; ++i) {
     const Octave& octave = octaves_[static_cast<std::size_t>(i)];
     if (octave.cell_m * most_per_footprint <= static_cast<float>(kDropCellsPerFootprint)) break;
+    // Whole in every lane (the common case): weight 1, and weight * term would be term exactly.
+    const bool whole = octave.cell_m * footprint.least_per_footprint >= static_cast<float>(kKeepCellsPerFootprint);
+    Float4 weight = {1.f, 1.f, 1.f, 1.f};
+    if (!whole) {
     const Float4 cells_per_footprint = octave.cell_m * per_footprint;
     // Per lane the band-limit weight of noise(), in double as there: smoothstep(kDrop, kKeep, c),
     // exactly 0 at or below kDrop and 1 at or above kKeep. Cells halve per octave and
@@ -244,7 +251,8 @@ ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lane
     c = c > static_cast<float>(kKeepCellsPerFootprint) ? static_cast<float>(kKeepCellsPerFootprint) : c;
     const Double4 t = (__builtin_convertvector(c, Double4) - kDropCellsPerFootprint) /
                       (kKeepCellsPerFootprint - kDropCellsPerFootprint);
-    const Float4 weight = __builtin_convertvector(t * t * (3.0 - 2.0 * t), Float4);
+    weight = __builtin_convertvector(t * t * (3.0 - 2.0 * t), Float4);
+    }
     // value_noise() for the four lanes.
     const Float4 x = octave.a * u - octave.b * v + octave.offset_u;
     const Float4 y = octave.b * u + octave.a * v + octave.offset_v;
@@ -275,22 +283,23 @@ ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lane
     const Float4 bottom = l01 + sx * (l11 - l01);
     const Float4 n = top + sy * (bottom - top);
     const Float4 term = octave.amplitude * (2.f * n - 1.f);
-    sum += weight * term;  // weight 1 gives term exactly, as noise()'s sum += term
+    sum += whole ? term : weight * term;
   }
   return store(sum);
 }
 
 std::array<double, 4> ProceduralTexture::albedo_lanes(const Lanes& u, const Lanes& v,
-                                                         const std::array<double, 4>& footprint_m,
-                                                         int coarse_octaves, const Lanes& coarse_noise) const {
+                                                     const LaneFootprint& footprint, int coarse_octaves,
+                                                     const Lanes& coarse_noise) const {
   std::array<double, 4> out{};
   if (has_stripes_) {  // not used by the renderer's materials: the scalar path per lane
     for (std::size_t k = 0; k < out.size(); ++k) {
-      out[k] = albedo(u[k], v[k], TextureFootprint::round(footprint_m[k]), coarse_octaves, coarse_noise[k]);
+      out[k] = albedo(u[k], v[k], TextureFootprint::round(footprint.footprint_m[k]), coarse_octaves,
+                      coarse_noise[k]);
     }
     return out;
   }
-  const Lanes fine = fine_noise_lanes(u, v, footprint_m, coarse_octaves);
+  const Lanes fine = fine_noise_lanes(u, v, footprint, coarse_octaves);
   for (std::size_t k = 0; k < out.size(); ++k) {
     const double base = options_.mean_albedo + options_.noise_amplitude * (static_cast<double>(coarse_noise[k]) +
                                                                           static_cast<double>(fine[k]));

@@ -66,11 +66,19 @@ class ProceduralTexture {
   // SIMD registers, and an octave that is filtered out in every lane is not evaluated at all.
   using Lanes = std::array<float, 4>;
   static constexpr int kLanes = 4;
-  std::array<double, 4> albedo_lanes(const Lanes& u, const Lanes& v, const std::array<double, 4>& footprint_m,
-                     int coarse_octaves, const Lanes& coarse_noise) const;
-  // The unclamped noise sum of octaves [first, octave_count()) per lane, as noise() would give.
-  Lanes fine_noise_lanes(const Lanes& u, const Lanes& v, const std::array<double, 4>& footprint_m,
-                         int first) const;
+  // The lanes' footprints as the band limit uses them, computed once for all the textures sampled
+  // at the same four points (a deck pixel samples four).
+  struct LaneFootprint {
+    std::array<double, 4> footprint_m;
+    Lanes per_footprint;      // 1 / footprint, in float as noise() has it
+    float most_per_footprint;   // over the lanes: the finest octave any lane keeps
+    float least_per_footprint;  // the finest octave every lane keeps whole
+    explicit LaneFootprint(const std::array<double, 4>& footprint);
+  };
+  std::array<double, 4> albedo_lanes(const Lanes& u, const Lanes& v, const LaneFootprint& footprint,
+                                     int coarse_octaves, const Lanes& coarse_noise) const;
+  // The noise sum of octaves [first, octave_count()) per lane, as noise() would give.
+  Lanes fine_noise_lanes(const Lanes& u, const Lanes& v, const LaneFootprint& footprint, int first) const;
   bool has_stripes() const { return has_stripes_; }
 
  private:
