@@ -176,40 +176,64 @@ RadianceTracer::BlockTexture RadianceTracer::block_texture(const TraceScratch::C
 // past count repeat the last pixel and are not written.
 void RadianceTracer::shade_planar_lanes(const Plane& plane, const BlockTexture& texture, int x, int count,
                                         int y, int block_x0, float per_col, float ty, float* out) const {
+  using simd::Double4;
   constexpr int kLanes = MaterialTextures::kLanes;
+  static_assert(kLanes == simd::kLanes, "texture and shading lanes agree");
+  // Per lane what shade_hit() computes for its pixel, in the same order of operations (Eigen's for
+  // its 3-vectors), so each lane is bit for bit the scalar path's value.
+  Double4 px;
+  for (int k = 0; k < kLanes; ++k) px[k] = x + std::min(k, count - 1);
+  const double yd = y;
+  const simd::Vec3Lanes ray{ray_at_origin_px_.x() + px * ray_step_x_.x() + yd * ray_step_y_.x(),
+                            ray_at_origin_px_.y() + px * ray_step_x_.y() + yd * ray_step_y_.y(),
+                            ray_at_origin_px_.z() + px * ray_step_x_.z() + yd * ray_step_y_.z()};
+  const double n[3] = {plane.normal.x(), plane.normal.y(), plane.normal.z()};
+  Double4 n_ray;
+  simd::dot(n, ray, n_ray);
+  const Double4 s = plane.origin_distance / n_ray;  // ray parameter
+  const simd::Vec3Lanes point{origin_D_.x() + s * ray.x, origin_D_.y() + s * ray.y, origin_D_.z() + s * ray.z};
+  const Double4 ray_sq = ray.x * ray.x + ray.y * ray.y + ray.z * ray.z;
+  Double4 ray_norm, norm_divisor;
+  for (int k = 0; k < kLanes; ++k) {
+    ray_norm[k] = std::sqrt(ray_sq[k]);
+    norm_divisor[k] = ray_sq[k] > 0.0 ? ray_norm[k] : 1.0;  // Eigen's normalized() leaves 0 alone
+  }
+  const Double4 range = s * ray_norm;
+  const simd::Vec3Lanes dir{ray.x / norm_divisor, ray.y / norm_divisor, ray.z / norm_divisor};
+  const Eigen::Matrix<double, 2, 3>& M = plane.uv_from_point;
+  const Double4 u = M(0, 0) * point.x + M(0, 1) * point.y + M(0, 2) * point.z + plane.uv_offset.x();
+  const Double4 v = M(1, 0) * point.x + M(1, 1) * point.y + M(1, 2) * point.z + plane.uv_offset.y();
+  // oriented_footprint(): the view direction's part along the surface, mapped into uv.
+  Double4 n_dir;
+  simd::dot(n, dir, n_dir);
+  const simd::Vec3Lanes along{dir.x - n_dir * n[0], dir.y - n_dir * n[1], dir.z - n_dir * n[2]};
+  const Double4 major_u = M(0, 0) * along.x + M(0, 1) * along.y + M(0, 2) * along.z;
+  const Double4 major_v = M(1, 0) * along.x + M(1, 1) * along.y + M(1, 2) * along.z;
+  const Double4 minor = range * footprint_per_range_;
   MaterialTextures::Lanes<Eigen::Vector2d> uv;
   MaterialTextures::Lanes<SurfaceFootprint> footprint;
   MaterialTextures::Lanes<CoarseAlbedo> coarse;
-  MaterialTextures::Lanes<Eigen::Vector3d> dir, point;
-  MaterialTextures::Lanes<double> range;
-  RayHit hit;
-  hit.material = plane.material;
-  hit.normal_D = plane.normal;
   for (int k = 0; k < kLanes; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    const int px = x + std::min(k, count - 1);
-    const Eigen::Vector3d ray = ray_D(px, y);
-    const double s = plane.origin_distance / plane.normal.dot(ray);  // ray parameter
-    hit.point_D = origin_D_ + s * ray;
-    hit.range_m = s * ray.norm();
-    dir[i] = ray.normalized();
-    point[i] = hit.point_D;
-    range[i] = hit.range_m;
-    uv[i] = plane.uv_from_point * hit.point_D + plane.uv_offset;
-    footprint[i] = oriented_footprint(hit, dir[i], plane.uv_from_point);
+    uv[i] = {u[k], v[k]};
+    const double cos_incidence = std::max(std::abs(n_dir[k]), config_.min_incidence_cos);
+    SurfaceFootprint& f = footprint[i];
+    f.minor_m = minor[k];
+    f.major_m = minor[k] / cos_incidence;
+    f.major_direction_uv = {major_u[k], major_v[k]};
+    if (f.major_direction_uv.squaredNorm() <= kMinAxisSquaredNorm) f = SurfaceFootprint::round(f.minor_m);
+    const int pxk = x + std::min(k, count - 1);
     coarse[i] = texture.split.any()
                     ? CoarseAlbedo::bilinear(texture.corners[0], texture.corners[1], texture.corners[2],
-                                             texture.corners[3], static_cast<float>(px - block_x0) * per_col, ty)
+                                             texture.corners[3], static_cast<float>(pxk - block_x0) * per_col, ty)
                     : CoarseAlbedo{};
   }
   const MaterialTextures::Lanes<double> albedo =
       textures_.albedo_lanes(plane.material, uv, footprint, texture.split, coarse);
-  const float specular = textures_.material(plane.material).specular;
-  for (int k = 0; k < count; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const double surface = shader_.surface(albedo[i], specular, point[i], plane.normal, dir[i]);
-    out[k] = static_cast<float>(shader_.through_air(surface, range[i], dir[i]));
-  }
+  std::array<double, kLanes> range_m;
+  simd::store(range, range_m);
+  shader_.seen_on_plane(albedo, textures_.material(plane.material).specular, point, plane.normal, dir, range_m,
+                        count, out);
 }
 
 TraceStats RadianceTracer::trace_rows(int row_begin, int row_end, TraceScratch& scratch,

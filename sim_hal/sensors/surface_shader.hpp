@@ -5,11 +5,13 @@
 //   surface = albedo (ambient + sun max(0, n.l) + sum_k I_k max(0, n.l_k) / r_k^2)
 //           + specular_gain specular sun max(0, n.h)^exponent
 //   seen    = surface t + fog (1 - t) + veil(angle to sun),   t = exp(-extinction range)
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "sim_hal/sensors/scene_lighting.hpp"
+#include "sim_hal/synthetic/simd_lanes.hpp"
 
 namespace deckloc::sim {
 
@@ -28,6 +30,15 @@ class SurfaceShader {
   double through_air(double radiance, double range_m, const Eigen::Vector3d& ray) const;
   // A ray that hits nothing.
   double sky(const Eigen::Vector3d& ray) const;
+
+  // through_air(surface(...)) at up to simd::kLanes points of one plane (a renderer's row of a
+  // planar block), lane k seen along the unit ray dir[k] at range[k]: the same value per lane as
+  // those two calls, with what depends on the normal alone computed once and the rest in SIMD
+  // lanes. Writes out[0, count).
+  void seen_on_plane(const std::array<double, simd::kLanes>& albedo, float specular,
+                     const simd::Vec3Lanes& point, const Eigen::Vector3d& normal_D,
+                     const simd::Vec3Lanes& dir, const std::array<double, simd::kLanes>& range_m,
+                     int count, float* out) const;
 
  private:
   double veil(const Eigen::Vector3d& ray) const;

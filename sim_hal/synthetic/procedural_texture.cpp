@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "sim_hal/synthetic/simd_lanes.hpp"
 #include "sim_hal/synthetic/synthetic_random.hpp"
 
 namespace deckloc::sim {
@@ -205,12 +206,10 @@ double ProceduralTexture::albedo(double u, double v, const TextureFootprint& foo
 namespace deckloc::sim {
 
 namespace {
-// Four float / int32 lanes in one SIMD register (SSE2 on x86-64, NEON on arm64), through GCC's
-// portable vector extension: the same IEEE single-precision operations as the scalar path, four
-// at a time, so every lane equals value_noise() bit for bit.
-using Float4 = float __attribute__((vector_size(16)));
-using Int4 = std::int32_t __attribute__((vector_size(16)));
-using Double4 = double __attribute__((vector_size(32)));  // two SSE2 registers
+// Every lane of the SIMD path equals value_noise() bit for bit (see simd_lanes.hpp).
+using simd::Double4;
+using simd::Float4;
+using simd::Int4;
 
 Float4 load(const ProceduralTexture::Lanes& a) { return Float4{a[0], a[1], a[2], a[3]}; }
 ProceduralTexture::Lanes store(Float4 v) { return {v[0], v[1], v[2], v[3]}; }
