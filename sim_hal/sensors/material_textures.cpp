@@ -226,30 +226,48 @@ MaterialTextures::Lanes<double> MaterialTextures::albedo_lanes(std::uint16_t mat
     footprint_m[k] = footprint[k].major_m;
   }
   const ProceduralTexture::LaneFootprint lane_footprint(footprint_m);  // shared by all layers
-  out = textures_[material].albedo_lanes(u, v, lane_footprint, split.base_octaves, coarse_noise);
-  if (m.kind != SurfaceKind::kDeck) return out;
-  const ProceduralTexture::Lanes no_coarse{};
-  // A wear layer per lane: its interpolated factor, or its noise (albedo 0.5 + 0.5 sum, as
-  // stain_factor() and the others evaluate it) through the same blotch.
-  const auto layer = [&](bool coarse_layer, std::size_t slot, const ProceduralTexture& texture,
-                         const ProceduralTexture::Lanes& lu, auto&& factor) {
-    Lanes<double> f;
-    if (coarse_layer) {
-      for (std::size_t k = 0; k < f.size(); ++k) f[k] = coarse[k].values[slot];
-      return f;
+  const ProceduralTexture& texture = textures_[material];
+  if (texture.has_stripes()) {
+    out = texture.albedo_lanes(u, v, lane_footprint, split.base_octaves, coarse_noise);
+  } else {  // ProceduralTexture::albedo_lanes() without the stripes, inline
+    const ProceduralTexture::Lanes fine = texture.fine_noise_lanes(u, v, lane_footprint, split.base_octaves);
+    const TextureOptions& o = texture.options();
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const double base = o.mean_albedo + o.noise_amplitude * (static_cast<double>(coarse_noise[k]) +
+                                                               static_cast<double>(fine[k]));
+      out[k] = std::min(std::max(base, 0.0), 1.0);  // std::clamp's result, as minsd / maxsd
     }
-    const Lanes<double> n = texture.albedo_lanes(lu, v, lane_footprint, 0, no_coarse);
-    for (std::size_t k = 0; k < f.size(); ++k) f[k] = factor(n[k]);
-    return f;
-  };
+  }
+  if (m.kind != SurfaceKind::kDeck) return out;
+  // A wear layer's factor per lane: interpolated, or from its texture's albedo (mean + amplitude x
+  // noise sum, clamped, as ProceduralTexture::albedo() gives it) through the blotch as
+  // stain_factor() and the others do.
   const DeckWearConfig& wear = config_.wear;
-  const Lanes<double> stain = layer(split.stain, 1, stains_[material], u,
-                                    [&](double n) { return 1.0 + wear.stain_strength * blotch(n); });
-  const Lanes<double> tyre = layer(split.tyre, 2, tyres_[material], u_tyre, [&](double n) {
-    return 1.0 - wear.tyre_strength * std::max(0.0, blotch(n));
-  });
-  const Lanes<double> grain = layer(split.grain, 3, grains_[material], u,
-                                    [&](double n) { return 1.0 + wear.grain_strength * blotch(n); });
+  Lanes<double> stain, tyre, grain;
+  const auto noise_albedo = [](const ProceduralTexture& layer, const ProceduralTexture::Lanes& fine, std::size_t k) {
+    const TextureOptions& o = layer.options();
+    return std::min(std::max(o.mean_albedo + o.noise_amplitude * static_cast<double>(fine[k]), 0.0), 1.0);
+  };
+  if (split.stain) {
+    for (std::size_t k = 0; k < out.size(); ++k) stain[k] = coarse[k].values[1];
+  } else {
+    const ProceduralTexture::Lanes fine = stains_[material].fine_noise_lanes(u, v, lane_footprint, 0);
+    for (std::size_t k = 0; k < out.size(); ++k) stain[k] = 1.0 + wear.stain_strength * blotch(noise_albedo(stains_[material], fine, k));
+  }
+  if (split.tyre) {
+    for (std::size_t k = 0; k < out.size(); ++k) tyre[k] = coarse[k].values[2];
+  } else {
+    const ProceduralTexture::Lanes fine = tyres_[material].fine_noise_lanes(u_tyre, v, lane_footprint, 0);
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      tyre[k] = 1.0 - wear.tyre_strength * std::max(0.0, blotch(noise_albedo(tyres_[material], fine, k)));
+    }
+  }
+  if (split.grain) {
+    for (std::size_t k = 0; k < out.size(); ++k) grain[k] = coarse[k].values[3];
+  } else {
+    const ProceduralTexture::Lanes fine = grains_[material].fine_noise_lanes(u, v, lane_footprint, 0);
+    for (std::size_t k = 0; k < out.size(); ++k) grain[k] = 1.0 + wear.grain_strength * blotch(noise_albedo(grains_[material], fine, k));
+  }
   const double brightest = std::min(1.0, kBrightestDeckPerAlbedo * m.albedo);
   for (std::size_t k = 0; k < out.size(); ++k) {
     const double fitting = 1.0 - wear.fitting_darkening * fitting_coverage(uv[k], footprint[k]);

@@ -80,6 +80,7 @@ class ProceduralTexture {
   // The noise sum of octaves [first, octave_count()) per lane, as noise() would give.
   Lanes fine_noise_lanes(const Lanes& u, const Lanes& v, const LaneFootprint& footprint, int first) const;
   bool has_stripes() const { return has_stripes_; }
+  const TextureOptions& options() const { return options_; }
 
  private:
   // Evaluated in float: albedo needs ~1e-4, and float halves the lattice's cache footprint.
