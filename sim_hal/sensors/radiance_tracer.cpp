@@ -182,7 +182,7 @@ void RadianceTracer::shade_planar_lanes(const Plane& plane, const BlockTexture& 
   // Per lane what shade_hit() computes for its pixel, in the same order of operations (Eigen's for
   // its 3-vectors), so each lane is bit for bit the scalar path's value.
   Double4 px;
-  for (int k = 0; k < kLanes; ++k) px[k] = x + std::min(k, count - 1);
+  for (int k = 0; k < kLanes; ++k) px.set(k, x + std::min(k, count - 1));
   const double yd = y;
   const simd::Vec3Lanes ray{ray_at_origin_px_.x() + px * ray_step_x_.x() + yd * ray_step_y_.x(),
                             ray_at_origin_px_.y() + px * ray_step_x_.y() + yd * ray_step_y_.y(),
@@ -195,8 +195,8 @@ void RadianceTracer::shade_planar_lanes(const Plane& plane, const BlockTexture& 
   const Double4 ray_sq = ray.x * ray.x + ray.y * ray.y + ray.z * ray.z;
   Double4 ray_norm, norm_divisor;
   for (int k = 0; k < kLanes; ++k) {
-    ray_norm[k] = std::sqrt(ray_sq[k]);
-    norm_divisor[k] = ray_sq[k] > 0.0 ? ray_norm[k] : 1.0;  // Eigen's normalized() leaves 0 alone
+    ray_norm.set(k, std::sqrt(ray_sq[k]));
+    norm_divisor.set(k, ray_sq[k] > 0.0 ? ray_norm[k] : 1.0);  // Eigen's normalized() leaves 0 alone
   }
   const Double4 range = s * ray_norm;
   const simd::Vec3Lanes dir{ray.x / norm_divisor, ray.y / norm_divisor, ray.z / norm_divisor};

@@ -102,33 +102,30 @@ void SurfaceShader::seen_on_plane(const std::array<double, simd::kLanes>& albedo
       if (n_lamp[k] > 0.0) irradiance[k] += lamp.intensity * n_lamp[k] / (r2[k] * std::sqrt(r2[k]));
     }
   }
-  Double4 albedo_v, irradiance_v;
-  simd::load(albedo, albedo_v);
-  simd::load(irradiance, irradiance_v);
-  Double4 radiance = albedo_v * irradiance_v;
+  Double4 radiance = simd::load(albedo) * simd::load(irradiance);
   if (specular > 0.f && light_.sun > 0.0 && n_sun > 0.0) {
     // half = (toward_sun - ray).normalized(), as Eigen normalizes: divided by the norm when > 0.
     simd::Vec3Lanes half{sun_D.x() - dir.x, sun_D.y() - dir.y, sun_D.z() - dir.z};
     const Double4 half_sq = half.x * half.x + half.y * half.y + half.z * half.z;
-    Double4 half_norm = {1.0, 1.0, 1.0, 1.0};
+    Double4 half_norm = Double4::all(1.0);
     for (int k = 0; k < simd::kLanes; ++k) {
-      if (half_sq[k] > 0.0) half_norm[k] = std::sqrt(half_sq[k]);
+      if (half_sq[k] > 0.0) half_norm.set(k, std::sqrt(half_sq[k]));
     }
     half = {half.x / half_norm, half.y / half_norm, half.z / half_norm};
     Double4 n_half;
     simd::dot(n, half, n_half);
-    Double4 highlight_v = {1.0, 1.0, 1.0, 1.0};  // power(): the same products for every lane
+    Double4 highlight_v = Double4::all(1.0);  // power(): the same products for every lane
     if (integer_exponent_ >= 0) {
       Double4 base = n_half;
       for (int e = integer_exponent_; e > 0; e >>= 1, base *= base) {
         if (e & 1) highlight_v *= base;
       }
     } else {
-      for (int k = 0; k < simd::kLanes; ++k) highlight_v[k] = std::pow(n_half[k], config_.specular_exponent);
+      for (int k = 0; k < simd::kLanes; ++k) highlight_v.set(k, std::pow(n_half[k], config_.specular_exponent));
     }
     const double peak = light_.specular_gain * specular * light_.sun;
     for (int k = 0; k < count; ++k) {
-      if (n_half[k] > 0.0) radiance[k] += peak * highlight_v[k];
+      if (n_half[k] > 0.0) radiance.set(k, radiance[k] + peak * highlight_v[k]);
     }
   }
   // through_air() and veil().

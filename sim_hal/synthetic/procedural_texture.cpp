@@ -248,9 +248,8 @@ ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lane
     Float4 c = cells_per_footprint;
     c = c < static_cast<float>(kDropCellsPerFootprint) ? static_cast<float>(kDropCellsPerFootprint) : c;
     c = c > static_cast<float>(kKeepCellsPerFootprint) ? static_cast<float>(kKeepCellsPerFootprint) : c;
-    const Double4 t = (__builtin_convertvector(c, Double4) - kDropCellsPerFootprint) /
-                      (kKeepCellsPerFootprint - kDropCellsPerFootprint);
-    weight = __builtin_convertvector(t * t * (3.0 - 2.0 * t), Float4);
+    const Double4 t = (simd::widen(c) - kDropCellsPerFootprint) / (kKeepCellsPerFootprint - kDropCellsPerFootprint);
+    weight = simd::narrow(t * t * (3.0 - 2.0 * t));
     }
     // value_noise() for the four lanes.
     const Float4 x = octave.a * u - octave.b * v + octave.offset_u;

@@ -2,8 +2,7 @@
 // Four-lane SIMD values through GCC's portable vector extension (SSE2 on x86-64, NEON on arm64):
 // the same IEEE operations as scalar code, four at a time, so a lane computed with them equals the
 // scalar result bit for bit when the operations come in the same order (no FMA contraction is
-// enabled in the build). Double4 spans two SSE2 registers; functions never take or return it by
-// value (that would change the x86-64 ABI without AVX), only by reference.
+// enabled in the build).
 #include <array>
 #include <cstdint>
 
@@ -12,10 +11,53 @@ namespace deckloc::sim::simd {
 inline constexpr int kLanes = 4;
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = std::int32_t __attribute__((vector_size(16)));
-using Double4 = double __attribute__((vector_size(32)));
+using Float2 = float __attribute__((vector_size(8)));
+using Double2 = double __attribute__((vector_size(16)));
 
-inline void load(const std::array<double, kLanes>& a, Double4& v) { v = Double4{a[0], a[1], a[2], a[3]}; }
-inline void store(const Double4& v, std::array<double, kLanes>& a) { a = {v[0], v[1], v[2], v[3]}; }
+// Four double lanes as two SSE2-width registers. (GCC's own 32-byte vectors, lowered without AVX,
+// build every scalar broadcast through the stack; the store-to-load forwarding stalls made them
+// slower than scalar code though they ran fewer instructions.)
+struct Double4 {
+  Double2 lo, hi;
+  static Double4 all(double s) { return {Double2{s, s}, Double2{s, s}}; }
+  double operator[](int k) const { return k < 2 ? lo[k] : hi[k - 2]; }
+  void set(int k, double value) {
+    if (k < 2) {
+      lo[k] = value;
+    } else {
+      hi[k - 2] = value;
+    }
+  }
+  Double4& operator*=(const Double4& o) {
+    lo *= o.lo;
+    hi *= o.hi;
+    return *this;
+  }
+};
+inline Double4 operator+(const Double4& a, const Double4& b) { return {a.lo + b.lo, a.hi + b.hi}; }
+inline Double4 operator-(const Double4& a, const Double4& b) { return {a.lo - b.lo, a.hi - b.hi}; }
+inline Double4 operator*(const Double4& a, const Double4& b) { return {a.lo * b.lo, a.hi * b.hi}; }
+inline Double4 operator/(const Double4& a, const Double4& b) { return {a.lo / b.lo, a.hi / b.hi}; }
+inline Double4 operator+(const Double4& a, double s) { return {a.lo + s, a.hi + s}; }
+inline Double4 operator-(const Double4& a, double s) { return {a.lo - s, a.hi - s}; }
+inline Double4 operator*(const Double4& a, double s) { return {a.lo * s, a.hi * s}; }
+inline Double4 operator/(const Double4& a, double s) { return {a.lo / s, a.hi / s}; }
+inline Double4 operator+(double s, const Double4& a) { return {s + a.lo, s + a.hi}; }
+inline Double4 operator-(double s, const Double4& a) { return {s - a.lo, s - a.hi}; }
+inline Double4 operator*(double s, const Double4& a) { return {s * a.lo, s * a.hi}; }
+inline Double4 operator/(double s, const Double4& a) { return {s / a.lo, s / a.hi}; }
+
+inline Double4 load(const std::array<double, kLanes>& a) { return {Double2{a[0], a[1]}, Double2{a[2], a[3]}}; }
+inline void store(const Double4& v, std::array<double, kLanes>& a) { a = {v.lo[0], v.lo[1], v.hi[0], v.hi[1]}; }
+// The float lanes widened to double.
+inline Double4 widen(const Float4& f) {
+  return {__builtin_convertvector(__builtin_shufflevector(f, f, 0, 1), Double2),
+          __builtin_convertvector(__builtin_shufflevector(f, f, 2, 3), Double2)};
+}
+inline Float4 narrow(const Double4& d) {
+  const Float2 lo = __builtin_convertvector(d.lo, Float2), hi = __builtin_convertvector(d.hi, Float2);
+  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3);
+}
 
 // A 3-vector per lane, components in separate registers.
 struct Vec3Lanes {
