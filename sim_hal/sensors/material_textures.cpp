@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim_hal/synthetic/simd_lanes.hpp"
 #include "sim_hal/synthetic/synthetic_random.hpp"
 
 namespace deckloc::sim {
@@ -226,53 +227,46 @@ MaterialTextures::Lanes<double> MaterialTextures::albedo_lanes(std::uint16_t mat
     footprint_m[k] = footprint[k].major_m;
   }
   const ProceduralTexture::LaneFootprint lane_footprint(footprint_m);  // shared by all layers
+  using simd::Double4;
   const ProceduralTexture& texture = textures_[material];
+  Double4 albedo;
   if (texture.has_stripes()) {
-    out = texture.albedo_lanes(u, v, lane_footprint, split.base_octaves, coarse_noise);
-  } else {  // ProceduralTexture::albedo_lanes() without the stripes, inline
-    const ProceduralTexture::Lanes fine = texture.fine_noise_lanes(u, v, lane_footprint, split.base_octaves);
+    albedo = simd::load(texture.albedo_lanes(u, v, lane_footprint, split.base_octaves, coarse_noise));
+  } else {  // ProceduralTexture::albedo_lanes() without the stripes, inline; clamp as std::clamp
     const TextureOptions& o = texture.options();
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      const double base = o.mean_albedo + o.noise_amplitude * (static_cast<double>(coarse_noise[k]) +
-                                                               static_cast<double>(fine[k]));
-      out[k] = std::min(std::max(base, 0.0), 1.0);  // std::clamp's result, as minsd / maxsd
-    }
+    const ProceduralTexture::Lanes fine = texture.fine_noise_lanes(u, v, lane_footprint, split.base_octaves);
+    albedo = simd::min(simd::max(o.mean_albedo + o.noise_amplitude * (simd::load(coarse_noise) + simd::load(fine)), 0.0), 1.0);
   }
-  if (m.kind != SurfaceKind::kDeck) return out;
+  if (m.kind != SurfaceKind::kDeck) {
+    simd::store(albedo, out);
+    return out;
+  }
   // A wear layer's factor per lane: interpolated, or from its texture's albedo (mean + amplitude x
-  // noise sum, clamped, as ProceduralTexture::albedo() gives it) through the blotch as
-  // stain_factor() and the others do.
+  // noise sum, clamped, as ProceduralTexture::albedo() gives it) through the blotch, as
+  // stain_factor() and the others compute it.
   const DeckWearConfig& wear = config_.wear;
-  Lanes<double> stain, tyre, grain;
-  const auto noise_albedo = [](const ProceduralTexture& layer, const ProceduralTexture::Lanes& fine, std::size_t k) {
+  const auto blotch_lanes = [&](const ProceduralTexture& layer, const ProceduralTexture::Lanes& u_layer) {
     const TextureOptions& o = layer.options();
-    return std::min(std::max(o.mean_albedo + o.noise_amplitude * static_cast<double>(fine[k]), 0.0), 1.0);
+    const ProceduralTexture::Lanes fine = layer.fine_noise_lanes(u_layer, v, lane_footprint, 0);
+    const Double4 n = simd::min(simd::max(o.mean_albedo + o.noise_amplitude * simd::load(fine), 0.0), 1.0);
+    const Double4 x = simd::min(simd::max((n - 0.5) * kBlotchGain, -1.0), 1.0);
+    return x * (1.5 - 0.5 * x * x);  // blotch()
   };
-  if (split.stain) {
-    for (std::size_t k = 0; k < out.size(); ++k) stain[k] = coarse[k].values[1];
-  } else {
-    const ProceduralTexture::Lanes fine = stains_[material].fine_noise_lanes(u, v, lane_footprint, 0);
-    for (std::size_t k = 0; k < out.size(); ++k) stain[k] = 1.0 + wear.stain_strength * blotch(noise_albedo(stains_[material], fine, k));
-  }
-  if (split.tyre) {
-    for (std::size_t k = 0; k < out.size(); ++k) tyre[k] = coarse[k].values[2];
-  } else {
-    const ProceduralTexture::Lanes fine = tyres_[material].fine_noise_lanes(u_tyre, v, lane_footprint, 0);
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      tyre[k] = 1.0 - wear.tyre_strength * std::max(0.0, blotch(noise_albedo(tyres_[material], fine, k)));
-    }
-  }
-  if (split.grain) {
-    for (std::size_t k = 0; k < out.size(); ++k) grain[k] = coarse[k].values[3];
-  } else {
-    const ProceduralTexture::Lanes fine = grains_[material].fine_noise_lanes(u, v, lane_footprint, 0);
-    for (std::size_t k = 0; k < out.size(); ++k) grain[k] = 1.0 + wear.grain_strength * blotch(noise_albedo(grains_[material], fine, k));
+  const auto coarse_lanes = [&](std::size_t slot) {
+    return Double4{simd::Double2{coarse[0].values[slot], coarse[1].values[slot]},
+                   simd::Double2{coarse[2].values[slot], coarse[3].values[slot]}};
+  };
+  const Double4 stain = split.stain ? coarse_lanes(1) : 1.0 + wear.stain_strength * blotch_lanes(stains_[material], u);
+  const Double4 tyre = split.tyre ? coarse_lanes(2)
+                                  : 1.0 - wear.tyre_strength * simd::max(blotch_lanes(tyres_[material], u_tyre), 0.0);
+  const Double4 grain = split.grain ? coarse_lanes(3) : 1.0 + wear.grain_strength * blotch_lanes(grains_[material], u);
+  Double4 fitting;
+  for (int k = 0; k < kLanes; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    fitting.set(k, 1.0 - wear.fitting_darkening * fitting_coverage(uv[i], footprint[i]));
   }
   const double brightest = std::min(1.0, kBrightestDeckPerAlbedo * m.albedo);
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    const double fitting = 1.0 - wear.fitting_darkening * fitting_coverage(uv[k], footprint[k]);
-    out[k] = std::clamp(out[k] * stain[k] * tyre[k] * grain[k] * fitting, 0.0, brightest);
-  }
+  simd::store(simd::min(simd::max(albedo * stain * tyre * grain * fitting, 0.0), brightest), out);
   return out;
 }
 

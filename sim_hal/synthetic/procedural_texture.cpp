@@ -217,9 +217,8 @@ Float4 smooth_weight4(Float4 t) { return t * t * (3.f - 2.f * t); }
 }  // namespace
 
 ProceduralTexture::LaneFootprint::LaneFootprint(const std::array<double, 4>& footprint) : footprint_m(footprint) {
-  for (std::size_t k = 0; k < per_footprint.size(); ++k) {
-    per_footprint[k] = static_cast<float>(1.0 / std::max(footprint_m[k], kMinFilterWidthM));
-  }
+  const simd::Float4 per = simd::narrow(1.0 / simd::max(simd::load(footprint_m), kMinFilterWidthM));
+  per_footprint = {per[0], per[1], per[2], per[3]};
   // Float products are monotonic: the lane with the smallest footprint keeps octaves longest, the
   // one with the largest drops them first.
   most_per_footprint = *std::max_element(per_footprint.begin(), per_footprint.end());

@@ -47,7 +47,20 @@ inline Double4 operator-(double s, const Double4& a) { return {s - a.lo, s - a.h
 inline Double4 operator*(double s, const Double4& a) { return {s * a.lo, s * a.hi}; }
 inline Double4 operator/(double s, const Double4& a) { return {s / a.lo, s / a.hi}; }
 
+// std::max(a, s) and std::min(a, s) per lane (the same lane results, NaN aside).
+inline Double4 max(const Double4& a, double s) {
+  const Double2 b = {s, s};
+  return {a.lo < b ? b : a.lo, a.hi < b ? b : a.hi};
+}
+inline Double4 min(const Double4& a, double s) {
+  const Double2 b = {s, s};
+  return {b < a.lo ? b : a.lo, b < a.hi ? b : a.hi};
+}
+
 inline Double4 load(const std::array<double, kLanes>& a) { return {Double2{a[0], a[1]}, Double2{a[2], a[3]}}; }
+inline Double4 load(const std::array<float, kLanes>& a) {
+  return {Double2{a[0], a[1]}, Double2{a[2], a[3]}};  // float to double is exact
+}
 inline void store(const Double4& v, std::array<double, kLanes>& a) { a = {v.lo[0], v.lo[1], v.hi[0], v.hi[1]}; }
 // The float lanes widened to double.
 inline Double4 widen(const Float4& f) {
