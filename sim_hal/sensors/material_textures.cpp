@@ -205,50 +205,35 @@ double MaterialTextures::albedo(std::uint16_t material, const Eigen::Vector2d& u
                     std::min(1.0, kBrightestDeckPerAlbedo * m.albedo));
 }
 
-MaterialTextures::Lanes<double> MaterialTextures::albedo_lanes(std::uint16_t material,
-                                                               const Lanes<Eigen::Vector2d>& uv,
-                                                               const Lanes<SurfaceFootprint>& footprint,
-                                                               const AlbedoSplit& split,
-                                                               const Lanes<CoarseAlbedo>& coarse) const {
+simd::Double4 MaterialTextures::albedo_lanes(std::uint16_t material, const simd::Double4& uv_u,
+                                             const simd::Double4& uv_v, const FootprintLanes& footprint,
+                                             const AlbedoSplit& split, const Lanes<CoarseAlbedo>& coarse) const {
   const SurfaceMaterial& m = materials_[material];
-  Lanes<double> out;
-  if (m.texture_contrast <= 0.f) {
-    out.fill(m.albedo);
-    return out;
-  }
+  if (m.texture_contrast <= 0.f) return simd::Double4::all(m.albedo);
   // The same float coordinates and footprints the scalar path derives per sample.
-  ProceduralTexture::Lanes u, v, u_tyre, coarse_noise;
-  Lanes<double> footprint_m;
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    u[k] = static_cast<float>(uv[k].x());
-    v[k] = static_cast<float>(uv[k].y());
-    u_tyre[k] = static_cast<float>(uv[k].x() / kTyreStretch);
-    coarse_noise[k] = coarse[k].values[0];
-    footprint_m[k] = footprint[k].major_m;
-  }
-  const ProceduralTexture::LaneFootprint lane_footprint(footprint_m);  // shared by all layers
+  const simd::Float4 u = simd::narrow(uv_u), v = simd::narrow(uv_v);
+  const simd::Float4 u_tyre = simd::narrow(uv_u / kTyreStretch);
+  const simd::Float4 coarse_noise = {coarse[0].values[0], coarse[1].values[0], coarse[2].values[0], coarse[3].values[0]};
+  const ProceduralTexture::LaneFootprint lane_footprint(footprint.major_m);  // shared by all layers
   using simd::Double4;
   const ProceduralTexture& texture = textures_[material];
   Double4 albedo;
   if (texture.has_stripes()) {
-    albedo = simd::load(texture.albedo_lanes(u, v, lane_footprint, split.base_octaves, coarse_noise));
+    albedo = texture.albedo_lanes(u, v, lane_footprint, split.base_octaves, coarse_noise);
   } else {  // ProceduralTexture::albedo_lanes() without the stripes, inline; clamp as std::clamp
     const TextureOptions& o = texture.options();
-    const ProceduralTexture::Lanes fine = texture.fine_noise_lanes(u, v, lane_footprint, split.base_octaves);
-    albedo = simd::min(simd::max(o.mean_albedo + o.noise_amplitude * (simd::load(coarse_noise) + simd::load(fine)), 0.0), 1.0);
+    const simd::Float4 fine = texture.fine_noise_lanes(u, v, lane_footprint, split.base_octaves);
+    albedo = simd::min(simd::max(o.mean_albedo + o.noise_amplitude * (simd::widen(coarse_noise) + simd::widen(fine)), 0.0), 1.0);
   }
-  if (m.kind != SurfaceKind::kDeck) {
-    simd::store(albedo, out);
-    return out;
-  }
+  if (m.kind != SurfaceKind::kDeck) return albedo;
   // A wear layer's factor per lane: interpolated, or from its texture's albedo (mean + amplitude x
   // noise sum, clamped, as ProceduralTexture::albedo() gives it) through the blotch, as
   // stain_factor() and the others compute it.
   const DeckWearConfig& wear = config_.wear;
-  const auto blotch_lanes = [&](const ProceduralTexture& layer, const ProceduralTexture::Lanes& u_layer) {
+  const auto blotch_lanes = [&](const ProceduralTexture& layer, const simd::Float4& u_layer) {
     const TextureOptions& o = layer.options();
-    const ProceduralTexture::Lanes fine = layer.fine_noise_lanes(u_layer, v, lane_footprint, 0);
-    const Double4 n = simd::min(simd::max(o.mean_albedo + o.noise_amplitude * simd::load(fine), 0.0), 1.0);
+    const simd::Float4 fine = layer.fine_noise_lanes(u_layer, v, lane_footprint, 0);
+    const Double4 n = simd::min(simd::max(o.mean_albedo + o.noise_amplitude * simd::widen(fine), 0.0), 1.0);
     const Double4 x = simd::min(simd::max((n - 0.5) * kBlotchGain, -1.0), 1.0);
     return x * (1.5 - 0.5 * x * x);  // blotch()
   };
@@ -260,14 +245,13 @@ MaterialTextures::Lanes<double> MaterialTextures::albedo_lanes(std::uint16_t mat
   const Double4 tyre = split.tyre ? coarse_lanes(2)
                                   : 1.0 - wear.tyre_strength * simd::max(blotch_lanes(tyres_[material], u_tyre), 0.0);
   const Double4 grain = split.grain ? coarse_lanes(3) : 1.0 + wear.grain_strength * blotch_lanes(grains_[material], u);
-  Double4 fitting;
-  for (int k = 0; k < kLanes; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    fitting.set(k, 1.0 - wear.fitting_darkening * fitting_coverage(uv[i], footprint[i]));
-  }
+  const auto fitting = [&](int k) {
+    const SurfaceFootprint f{footprint.major_m[k], footprint.minor_m[k], {footprint.major_u[k], footprint.major_v[k]}};
+    return 1.0 - wear.fitting_darkening * fitting_coverage({uv_u[k], uv_v[k]}, f);
+  };
+  const Double4 fittings = {simd::Double2{fitting(0), fitting(1)}, simd::Double2{fitting(2), fitting(3)}};
   const double brightest = std::min(1.0, kBrightestDeckPerAlbedo * m.albedo);
-  simd::store(simd::min(simd::max(albedo * stain * tyre * grain * fitting, 0.0), brightest), out);
-  return out;
+  return simd::min(simd::max(albedo * stain * tyre * grain * fittings, 0.0), brightest);
 }
 
 }  // namespace deckloc::sim

@@ -109,8 +109,12 @@ class MaterialTextures {
   static constexpr int kLanes = ProceduralTexture::kLanes;
   template <typename T>
   using Lanes = std::array<T, kLanes>;
-  Lanes<double> albedo_lanes(std::uint16_t material, const Lanes<Eigen::Vector2d>& uv,
-                             const Lanes<SurfaceFootprint>& footprint, const AlbedoSplit& split,
+  // A SurfaceFootprint per lane, one register pair per field.
+  struct FootprintLanes {
+    simd::Double4 major_m, minor_m, major_u, major_v;  // major_u, major_v: major_direction_uv
+  };
+  simd::Double4 albedo_lanes(std::uint16_t material, const simd::Double4& u, const simd::Double4& v,
+                             const FootprintLanes& footprint, const AlbedoSplit& split,
                              const Lanes<CoarseAlbedo>& coarse) const;
 
  private:

@@ -181,8 +181,12 @@ void RadianceTracer::shade_planar_lanes(const Plane& plane, const BlockTexture& 
   static_assert(kLanes == simd::kLanes, "texture and shading lanes agree");
   // Per lane what shade_hit() computes for its pixel, in the same order of operations (Eigen's for
   // its 3-vectors), so each lane is bit for bit the scalar path's value.
-  Double4 px;
-  for (int k = 0; k < kLanes; ++k) px.set(k, x + std::min(k, count - 1));
+  using simd::Double2;
+  // Lanes are built from their four scalars at once, never written one by one and read back as a
+  // vector (that round trip through memory stalls on store forwarding).
+  const auto lanes = [](auto&& f) { return Double4{Double2{f(0), f(1)}, Double2{f(2), f(3)}}; };
+  const auto pixel_x = [&](int k) { return x + std::min(k, count - 1); };
+  const Double4 px = lanes([&](int k) { return static_cast<double>(pixel_x(k)); });
   const double yd = y;
   const simd::Vec3Lanes ray{ray_at_origin_px_.x() + px * ray_step_x_.x() + yd * ray_step_y_.x(),
                             ray_at_origin_px_.y() + px * ray_step_x_.y() + yd * ray_step_y_.y(),
@@ -193,11 +197,9 @@ void RadianceTracer::shade_planar_lanes(const Plane& plane, const BlockTexture& 
   const Double4 s = plane.origin_distance / n_ray;  // ray parameter
   const simd::Vec3Lanes point{origin_D_.x() + s * ray.x, origin_D_.y() + s * ray.y, origin_D_.z() + s * ray.z};
   const Double4 ray_sq = ray.x * ray.x + ray.y * ray.y + ray.z * ray.z;
-  Double4 ray_norm, norm_divisor;
-  for (int k = 0; k < kLanes; ++k) {
-    ray_norm.set(k, std::sqrt(ray_sq[k]));
-    norm_divisor.set(k, ray_sq[k] > 0.0 ? ray_norm[k] : 1.0);  // Eigen's normalized() leaves 0 alone
-  }
+  const Double4 ray_norm = lanes([&](int k) { return std::sqrt(ray_sq[k]); });
+  // Eigen's normalized() leaves a zero vector alone.
+  const Double4 norm_divisor = lanes([&](int k) { return ray_sq[k] > 0.0 ? ray_norm[k] : 1.0; });
   const Double4 range = s * ray_norm;
   const simd::Vec3Lanes dir{ray.x / norm_divisor, ray.y / norm_divisor, ray.z / norm_divisor};
   const Eigen::Matrix<double, 2, 3>& M = plane.uv_from_point;
@@ -209,30 +211,31 @@ void RadianceTracer::shade_planar_lanes(const Plane& plane, const BlockTexture& 
   const simd::Vec3Lanes along{dir.x - n_dir * n[0], dir.y - n_dir * n[1], dir.z - n_dir * n[2]};
   const Double4 major_u = M(0, 0) * along.x + M(0, 1) * along.y + M(0, 2) * along.z;
   const Double4 major_v = M(1, 0) * along.x + M(1, 1) * along.y + M(1, 2) * along.z;
-  const Double4 minor = range * footprint_per_range_;
-  MaterialTextures::Lanes<Eigen::Vector2d> uv;
-  MaterialTextures::Lanes<SurfaceFootprint> footprint;
-  MaterialTextures::Lanes<CoarseAlbedo> coarse;
-  for (int k = 0; k < kLanes; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    uv[i] = {u[k], v[k]};
-    const double cos_incidence = std::max(std::abs(n_dir[k]), config_.min_incidence_cos);
-    SurfaceFootprint& f = footprint[i];
-    f.minor_m = minor[k];
-    f.major_m = minor[k] / cos_incidence;
-    f.major_direction_uv = {major_u[k], major_v[k]};
-    if (f.major_direction_uv.squaredNorm() <= kMinAxisSquaredNorm) f = SurfaceFootprint::round(f.minor_m);
-    const int pxk = x + std::min(k, count - 1);
-    coarse[i] = texture.split.any()
-                    ? CoarseAlbedo::bilinear(texture.corners[0], texture.corners[1], texture.corners[2],
-                                             texture.corners[3], static_cast<float>(pxk - block_x0) * per_col, ty)
-                    : CoarseAlbedo{};
+  MaterialTextures::FootprintLanes footprint;
+  footprint.minor_m = range * footprint_per_range_;
+  const Double4 cos_incidence = lanes([&](int k) { return std::max(std::abs(n_dir[k]), config_.min_incidence_cos); });
+  footprint.major_m = footprint.minor_m / cos_incidence;
+  footprint.major_u = major_u;
+  footprint.major_v = major_v;
+  const Double4 axis_sq = major_u * major_u + major_v * major_v;
+  const bool any_round = axis_sq[0] <= kMinAxisSquaredNorm || axis_sq[1] <= kMinAxisSquaredNorm ||
+                         axis_sq[2] <= kMinAxisSquaredNorm || axis_sq[3] <= kMinAxisSquaredNorm;
+  if (any_round) {  // SurfaceFootprint::round(minor) where the view has no direction on the surface
+    const auto round = [&](int k) { return axis_sq[k] <= kMinAxisSquaredNorm; };
+    footprint.major_m = lanes([&](int k) { return round(k) ? footprint.minor_m[k] : footprint.major_m[k]; });
+    footprint.major_u = lanes([&](int k) { return round(k) ? 0.0 : major_u[k]; });
+    footprint.major_v = lanes([&](int k) { return round(k) ? 0.0 : major_v[k]; });
   }
-  const MaterialTextures::Lanes<double> albedo =
-      textures_.albedo_lanes(plane.material, uv, footprint, texture.split, coarse);
-  std::array<double, kLanes> range_m;
-  simd::store(range, range_m);
-  shader_.seen_on_plane(albedo, textures_.material(plane.material).specular, point, plane.normal, dir, range_m,
+  MaterialTextures::Lanes<CoarseAlbedo> coarse;
+  if (texture.split.any()) {
+    for (int k = 0; k < kLanes; ++k) {
+      coarse[static_cast<std::size_t>(k)] =
+          CoarseAlbedo::bilinear(texture.corners[0], texture.corners[1], texture.corners[2], texture.corners[3],
+                                 static_cast<float>(pixel_x(k) - block_x0) * per_col, ty);
+    }
+  }
+  const Double4 albedo = textures_.albedo_lanes(plane.material, u, v, footprint, texture.split, coarse);
+  shader_.seen_on_plane(albedo, textures_.material(plane.material).specular, point, plane.normal, dir, range,
                         count, out);
 }
 

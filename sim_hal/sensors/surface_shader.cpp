@@ -80,37 +80,37 @@ double SurfaceShader::sky(const Eigen::Vector3d& ray) const {
   return clear * sky_transmittance_ + light_.fog_radiance * (1.0 - sky_transmittance_) + veil(ray);
 }
 
-void SurfaceShader::seen_on_plane(const std::array<double, simd::kLanes>& albedo, float specular,
-                                  const simd::Vec3Lanes& point, const Eigen::Vector3d& normal_D,
-                                  const simd::Vec3Lanes& dir, const std::array<double, simd::kLanes>& range_m,
-                                  int count, float* out) const {
+void SurfaceShader::seen_on_plane(const simd::Double4& albedo, float specular, const simd::Vec3Lanes& point,
+                                  const Eigen::Vector3d& normal_D, const simd::Vec3Lanes& dir,
+                                  const simd::Double4& range_m, int count, float* out) const {
+  using simd::Double2;
   using simd::Double4;
+  // Lanes are built from their four scalars at once, never written one by one and read back as a
+  // vector (that round trip through memory stalls on store forwarding).
+  const auto lanes = [](auto&& f) { return Double4{Double2{f(0), f(1)}, Double2{f(2), f(3)}}; };
   const double n[3] = {normal_D.x(), normal_D.y(), normal_D.z()};
   const Eigen::Vector3d& sun_D = light_.toward_sun_D;
   // surface(), in its order of operations.
   const double n_sun = normal_D.dot(sun_D);
-  const double sunlit = light_.ambient + light_.sun * std::max(0.0, n_sun);
-  std::array<double, simd::kLanes> irradiance;
-  irradiance.fill(sunlit);
+  Double4 irradiance = Double4::all(light_.ambient + light_.sun * std::max(0.0, n_sun));
   for (const DeckLight& lamp : deck_lights_) {
     const simd::Vec3Lanes to_lamp{lamp.position_D.x() - point.x, lamp.position_D.y() - point.y,
                                   lamp.position_D.z() - point.z};
     const Double4 r2 = to_lamp.x * to_lamp.x + to_lamp.y * to_lamp.y + to_lamp.z * to_lamp.z;
     Double4 n_lamp;
     simd::dot(n, to_lamp, n_lamp);
-    for (int k = 0; k < count; ++k) {
-      if (n_lamp[k] > 0.0) irradiance[k] += lamp.intensity * n_lamp[k] / (r2[k] * std::sqrt(r2[k]));
-    }
+    const Double4 lit = lanes([&](int k) {
+      return n_lamp[k] > 0.0 ? lamp.intensity * n_lamp[k] / (r2[k] * std::sqrt(r2[k])) : 0.0;
+    });
+    // Adding 0 where the lamp is behind the surface leaves the sum as surface() has it.
+    irradiance = irradiance + lit;
   }
-  Double4 radiance = simd::load(albedo) * simd::load(irradiance);
+  Double4 radiance = albedo * irradiance;
   if (specular > 0.f && light_.sun > 0.0 && n_sun > 0.0) {
     // half = (toward_sun - ray).normalized(), as Eigen normalizes: divided by the norm when > 0.
     simd::Vec3Lanes half{sun_D.x() - dir.x, sun_D.y() - dir.y, sun_D.z() - dir.z};
     const Double4 half_sq = half.x * half.x + half.y * half.y + half.z * half.z;
-    Double4 half_norm = Double4::all(1.0);
-    for (int k = 0; k < simd::kLanes; ++k) {
-      if (half_sq[k] > 0.0) half_norm.set(k, std::sqrt(half_sq[k]));
-    }
+    const Double4 half_norm = lanes([&](int k) { return half_sq[k] > 0.0 ? std::sqrt(half_sq[k]) : 1.0; });
     half = {half.x / half_norm, half.y / half_norm, half.z / half_norm};
     Double4 n_half;
     simd::dot(n, half, n_half);
@@ -121,19 +121,19 @@ void SurfaceShader::seen_on_plane(const std::array<double, simd::kLanes>& albedo
         if (e & 1) highlight_v *= base;
       }
     } else {
-      for (int k = 0; k < simd::kLanes; ++k) highlight_v.set(k, std::pow(n_half[k], config_.specular_exponent));
+      highlight_v = lanes([&](int k) { return std::pow(n_half[k], config_.specular_exponent); });
     }
     const double peak = light_.specular_gain * specular * light_.sun;
-    for (int k = 0; k < count; ++k) {
-      if (n_half[k] > 0.0) radiance.set(k, radiance[k] + peak * highlight_v[k]);
-    }
+    const Double4 gloss = lanes([&](int k) { return n_half[k] > 0.0 ? peak * highlight_v[k] : 0.0; });
+    // Adding 0 to a radiance (>= 0) leaves it as surface() has it.
+    radiance = radiance + gloss;
   }
   // through_air() and veil().
   Double4 c;
   const double s[3] = {sun_D.x(), sun_D.y(), sun_D.z()};
   simd::dot(s, dir, c);
   for (int k = 0; k < count; ++k) {
-    const double t = std::exp(-light_.extinction_per_m * range_m[static_cast<std::size_t>(k)]);
+    const double t = std::exp(-light_.extinction_per_m * range_m[k]);
     const double veil_k = light_.veil <= 0.0 || c[k] < veil_cutoff_cos_
                               ? 0.0
                               : light_.veil * std::exp(-2.0 * (1.0 - c[k]) * veil_inv_two_width_sq_);

@@ -35,10 +35,9 @@ class SurfaceShader {
   // planar block), lane k seen along the unit ray dir[k] at range[k]: the same value per lane as
   // those two calls, with what depends on the normal alone computed once and the rest in SIMD
   // lanes. Writes out[0, count).
-  void seen_on_plane(const std::array<double, simd::kLanes>& albedo, float specular,
-                     const simd::Vec3Lanes& point, const Eigen::Vector3d& normal_D,
-                     const simd::Vec3Lanes& dir, const std::array<double, simd::kLanes>& range_m,
-                     int count, float* out) const;
+  void seen_on_plane(const simd::Double4& albedo, float specular, const simd::Vec3Lanes& point,
+                     const Eigen::Vector3d& normal_D, const simd::Vec3Lanes& dir,
+                     const simd::Double4& range_m, int count, float* out) const;
 
  private:
   double veil(const Eigen::Vector3d& ray) const;

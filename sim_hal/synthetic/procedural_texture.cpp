@@ -211,24 +211,21 @@ using simd::Double4;
 using simd::Float4;
 using simd::Int4;
 
-Float4 load(const ProceduralTexture::Lanes& a) { return Float4{a[0], a[1], a[2], a[3]}; }
-ProceduralTexture::Lanes store(Float4 v) { return {v[0], v[1], v[2], v[3]}; }
 Float4 smooth_weight4(Float4 t) { return t * t * (3.f - 2.f * t); }
 }  // namespace
 
-ProceduralTexture::LaneFootprint::LaneFootprint(const std::array<double, 4>& footprint) : footprint_m(footprint) {
-  const simd::Float4 per = simd::narrow(1.0 / simd::max(simd::load(footprint_m), kMinFilterWidthM));
-  per_footprint = {per[0], per[1], per[2], per[3]};
+ProceduralTexture::LaneFootprint::LaneFootprint(const simd::Double4& footprint)
+    : footprint_m(footprint),
+      per_footprint(simd::narrow(1.0 / simd::max(footprint, kMinFilterWidthM))) {
   // Float products are monotonic: the lane with the smallest footprint keeps octaves longest, the
   // one with the largest drops them first.
-  most_per_footprint = *std::max_element(per_footprint.begin(), per_footprint.end());
-  least_per_footprint = *std::min_element(per_footprint.begin(), per_footprint.end());
+  most_per_footprint = std::max(std::max(per_footprint[0], per_footprint[1]), std::max(per_footprint[2], per_footprint[3]));
+  least_per_footprint = std::min(std::min(per_footprint[0], per_footprint[1]), std::min(per_footprint[2], per_footprint[3]));
 }
 
-ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lanes, const Lanes& v_lanes,
-                                                             const LaneFootprint& footprint, int first) const {
-  const Float4 u = load(u_lanes), v = load(v_lanes);
-  const Float4 per_footprint = load(footprint.per_footprint);
+simd::Float4 ProceduralTexture::fine_noise_lanes(const simd::Float4& u, const simd::Float4& v,
+                                                 const LaneFootprint& footprint, int first) const {
+  const Float4 per_footprint = footprint.per_footprint;
   const float most_per_footprint = footprint.most_per_footprint;
   Float4 sum = {0.f, 0.f, 0.f, 0.f};
   const int end = octave_count();
@@ -282,27 +279,24 @@ ProceduralTexture::Lanes ProceduralTexture::fine_noise_lanes(const Lanes& u_lane
     const Float4 term = octave.amplitude * (2.f * n - 1.f);
     sum += whole ? term : weight * term;
   }
-  return store(sum);
+  return sum;
 }
 
-std::array<double, 4> ProceduralTexture::albedo_lanes(const Lanes& u, const Lanes& v,
-                                                     const LaneFootprint& footprint, int coarse_octaves,
-                                                     const Lanes& coarse_noise) const {
-  std::array<double, 4> out{};
+simd::Double4 ProceduralTexture::albedo_lanes(const simd::Float4& u, const simd::Float4& v,
+                                              const LaneFootprint& footprint, int coarse_octaves,
+                                              const simd::Float4& coarse_noise) const {
   if (has_stripes_) {  // not used by the renderer's materials: the scalar path per lane
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      out[k] = albedo(u[k], v[k], TextureFootprint::round(footprint.footprint_m[k]), coarse_octaves,
-                      coarse_noise[k]);
+    double out[kLanes];
+    for (int k = 0; k < kLanes; ++k) {
+      out[k] = albedo(u[k], v[k], TextureFootprint::round(footprint.footprint_m[k]), coarse_octaves, coarse_noise[k]);
     }
-    return out;
+    return {simd::Double2{out[0], out[1]}, simd::Double2{out[2], out[3]}};
   }
-  const Lanes fine = fine_noise_lanes(u, v, footprint, coarse_octaves);
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    const double base = options_.mean_albedo + options_.noise_amplitude * (static_cast<double>(coarse_noise[k]) +
-                                                                          static_cast<double>(fine[k]));
-    out[k] = std::clamp(base, 0.0, 1.0);
-  }
-  return out;
+  const Float4 fine = fine_noise_lanes(u, v, footprint, coarse_octaves);
+  // As albedo(): mean + amplitude (coarse + fine) in double, clamped as std::clamp does.
+  const simd::Double4 base =
+      options_.mean_albedo + options_.noise_amplitude * (simd::widen(coarse_noise) + simd::widen(fine));
+  return simd::min(simd::max(base, 0.0), 1.0);
 }
 
 }  // namespace deckloc::sim

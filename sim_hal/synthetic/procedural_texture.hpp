@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim_hal/synthetic/simd_lanes.hpp"
+
 namespace deckloc::sim {
 
 struct TextureOptions {
@@ -64,21 +66,22 @@ class ProceduralTexture {
   // Four samples at once (a renderer's row of a pixel block), each lane exactly what albedo() with
   // a round footprint of lane's size returns: the octaves are evaluated for the four lanes in
   // SIMD registers, and an octave that is filtered out in every lane is not evaluated at all.
-  using Lanes = std::array<float, 4>;
-  static constexpr int kLanes = 4;
+  static constexpr int kLanes = simd::kLanes;
   // The lanes' footprints as the band limit uses them, computed once for all the textures sampled
   // at the same four points (a deck pixel samples four).
   struct LaneFootprint {
-    std::array<double, 4> footprint_m;
-    Lanes per_footprint;      // 1 / footprint, in float as noise() has it
-    float most_per_footprint;   // over the lanes: the finest octave any lane keeps
-    float least_per_footprint;  // the finest octave every lane keeps whole
-    explicit LaneFootprint(const std::array<double, 4>& footprint);
+    simd::Double4 footprint_m;
+    simd::Float4 per_footprint;  // 1 / footprint, in float as noise() has it
+    float most_per_footprint;    // over the lanes: the finest octave any lane keeps
+    float least_per_footprint;   // the finest octave every lane keeps whole
+    explicit LaneFootprint(const simd::Double4& footprint);
   };
-  std::array<double, 4> albedo_lanes(const Lanes& u, const Lanes& v, const LaneFootprint& footprint,
-                                     int coarse_octaves, const Lanes& coarse_noise) const;
+  // u, v: the float coordinates noise() would convert the samples' uv to.
+  simd::Double4 albedo_lanes(const simd::Float4& u, const simd::Float4& v, const LaneFootprint& footprint,
+                             int coarse_octaves, const simd::Float4& coarse_noise) const;
   // The noise sum of octaves [first, octave_count()) per lane, as noise() would give.
-  Lanes fine_noise_lanes(const Lanes& u, const Lanes& v, const LaneFootprint& footprint, int first) const;
+  simd::Float4 fine_noise_lanes(const simd::Float4& u, const simd::Float4& v, const LaneFootprint& footprint,
+                                int first) const;
   bool has_stripes() const { return has_stripes_; }
   const TextureOptions& options() const { return options_; }
 
