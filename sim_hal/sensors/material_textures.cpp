@@ -15,6 +15,7 @@ constexpr double kContrastToSwing = 2.5;
 constexpr double kBrightestDeckPerAlbedo = 1.6;  // the deck's albedo is capped at this x mean
 constexpr double kTyreStretch = 8.0;  // tyre marks are this much longer along x than across
 constexpr double kMinFootprintM = 1e-9;  // below this a footprint is a point sample
+constexpr double kLaneIntegerLimit = 1073741824.0;  // 2^30: simd::nearest_integer is exact below
 constexpr std::uint64_t kStainStream = 0x57A1u, kTyreStream = 0x7F2Eu,
                         kGrainStream = 0x62A1u;
 
@@ -245,7 +246,23 @@ simd::Double4 MaterialTextures::albedo_lanes(std::uint16_t material, const simd:
   const Double4 tyre = split.tyre ? coarse_lanes(2)
                                   : 1.0 - wear.tyre_strength * simd::max(blotch_lanes(tyres_[material], u_tyre), 0.0);
   const Double4 grain = split.grain ? coarse_lanes(3) : 1.0 + wear.grain_strength * blotch_lanes(grains_[material], u);
+  // fitting_coverage()'s early out for the four lanes at once: most samples are nowhere near a
+  // fitting, and their factor is exactly 1 (1 - darkening x 0).
+  const double pitch = wear.fitting_pitch_m;
+  bool near_fitting[kLanes] = {false, false, false, false};
+  if (pitch > 0.0) {
+    const Double4 qu = uv_u / pitch, qv = uv_v / pitch;
+    const Double4 dx = uv_u - pitch * simd::nearest_integer(qu);
+    const Double4 dy = uv_v - pitch * simd::nearest_integer(qv);
+    const Double4 reach = wear.fitting_half_size_m + 0.5 * footprint.major_m;
+    for (int k = 0; k < kLanes; ++k) {
+      // Beyond the lanes' 32-bit rounding the scalar function decides.
+      const bool in_lane_range = std::abs(qu[k]) < kLaneIntegerLimit && std::abs(qv[k]) < kLaneIntegerLimit;
+      near_fitting[k] = !in_lane_range || !(std::abs(dx[k]) > reach[k] || std::abs(dy[k]) > reach[k]);
+    }
+  }
   const auto fitting = [&](int k) {
+    if (!near_fitting[k]) return 1.0;
     const SurfaceFootprint f{footprint.major_m[k], footprint.minor_m[k], {footprint.major_u[k], footprint.major_v[k]}};
     return 1.0 - wear.fitting_darkening * fitting_coverage({uv_u[k], uv_v[k]}, f);
   };

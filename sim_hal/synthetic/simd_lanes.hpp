@@ -57,6 +57,18 @@ inline Double4 min(const Double4& a, double s) {
   return {b < a.lo ? b : a.lo, b < a.hi ? b : a.hi};
 }
 
+// static_cast<long long>(x >= 0 ? x + 0.5 : x - 0.5) per lane, for |x| < 2^31 (the conversion
+// truncates to 32 bits in a lane): the nearest integer, halves away from zero.
+inline Double4 nearest_integer(const Double4& x) {
+  using Int2 = std::int32_t __attribute__((vector_size(8)));
+  const auto round2 = [](const Double2& v) {
+    const Double2 half = {0.5, 0.5}, zero = {0.0, 0.0};
+    const Double2 shifted = v >= zero ? v + half : v - half;
+    return __builtin_convertvector(__builtin_convertvector(shifted, Int2), Double2);
+  };
+  return {round2(x.lo), round2(x.hi)};
+}
+
 inline Double4 load(const std::array<double, kLanes>& a) { return {Double2{a[0], a[1]}, Double2{a[2], a[3]}}; }
 inline Double4 load(const std::array<float, kLanes>& a) {
   return {Double2{a[0], a[1]}, Double2{a[2], a[3]}};  // float to double is exact
