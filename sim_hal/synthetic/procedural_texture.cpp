@@ -121,6 +121,10 @@ ProceduralTexture::ProceduralTexture(const TextureOptions& options, std::uint64_
     cell *= 0.5;
   }
   for (Octave& octave : octaves_) octave.amplitude = static_cast<float>(octave.amplitude / amplitude_sum);
+  for (const Octave& o : octaves_) {
+    const auto all = [](float x) { return simd::Float4{x, x, x, x}; };
+    lane_octaves_.push_back({all(o.a), all(o.b), all(o.offset_u), all(o.offset_v), all(o.amplitude)});
+  }
 }
 
 
@@ -248,8 +252,9 @@ simd::Float4 ProceduralTexture::fine_noise_lanes(const simd::Float4& u, const si
     weight = simd::narrow(t * t * (3.0 - 2.0 * t));
     }
     // value_noise() for the four lanes.
-    const Float4 x = octave.a * u - octave.b * v + octave.offset_u;
-    const Float4 y = octave.b * u + octave.a * v + octave.offset_v;
+    const LaneOctave& lanes = lane_octaves_[static_cast<std::size_t>(i)];
+    const Float4 x = lanes.a * u - lanes.b * v + lanes.offset_u;
+    const Float4 y = lanes.b * u + lanes.a * v + lanes.offset_v;
     const Int4 tx = __builtin_convertvector(x, Int4), ty = __builtin_convertvector(y, Int4);
     // A true comparison is -1: adding it corrects truncation to floor.
     const Int4 fx = tx + (__builtin_convertvector(tx, Float4) > x);
@@ -276,7 +281,7 @@ simd::Float4 ProceduralTexture::fine_noise_lanes(const simd::Float4& u, const si
     const Float4 top = l00 + sx * (l10 - l00);
     const Float4 bottom = l01 + sx * (l11 - l01);
     const Float4 n = top + sy * (bottom - top);
-    const Float4 term = octave.amplitude * (2.f * n - 1.f);
+    const Float4 term = lanes.amplitude * (2.f * n - 1.f);
     sum += whole ? term : weight * term;
   }
   return sum;

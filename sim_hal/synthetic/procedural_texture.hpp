@@ -108,6 +108,11 @@ class ProceduralTexture {
   StripeFamily stripes_u_, stripes_v_;
   bool has_stripes_;  // false: albedo skips the (zero) stripe coverage
   std::vector<Octave> octaves_;
+  // The same octaves' lattice transform broadcast to the lanes once, not per sample.
+  struct LaneOctave {
+    simd::Float4 a, b, offset_u, offset_v, amplitude;
+  };
+  std::vector<LaneOctave> lane_octaves_;
 
   const float* lattice_;  // kLatticeSize^2 values in [0, 1], tiled; shared by all textures
   const float* padded_lattice_;  // the same, with a wrapped extra row and column (lane path)
