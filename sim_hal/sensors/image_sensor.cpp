@@ -32,11 +32,32 @@ double ImageSensor::gain(const ExposureConfig& exposure, double mean_radiance,
 
 void ImageSensor::expose_row(const float* radiance, int width, double gain,
                              std::uint64_t row_seed, std::uint8_t* gray) const {
+  using Double2 = double __attribute__((vector_size(16)));
   SplitMix64 rng(row_seed);
   const double well = config_.full_well_electrons;
   const double read_sq = config_.read_noise_electrons * config_.read_noise_electrons;
   const double gray_per_electron = gain * kFullScaleGray / well;
-  for (int x = 0; x < width; ++x) {
+  // Two pixels at a time in SIMD lanes, the noise drawn in pixel order: the same operations per
+  // pixel as the scalar loop below (clamps as std::clamp gives them), so the same gray levels.
+  const Double2 zero = {0.0, 0.0}, one = {1.0, 1.0}, full = {kFullScaleGray, kFullScaleGray};
+  const auto clamp2 = [](const Double2& v, const Double2& lo, const Double2& hi) {
+    const Double2 up = v < lo ? lo : v;
+    return hi < up ? hi : up;
+  };
+  int x = 0;
+  for (; x + 1 < width; x += 2) {
+    const double noise0 = normal_table_[rng.next() >> (64 - kNormalTableBits)];
+    const double noise1 = normal_table_[rng.next() >> (64 - kNormalTableBits)];
+    const Double2 r = {static_cast<double>(radiance[x]), static_cast<double>(radiance[x + 1])};
+    const Double2 mu = clamp2(r, zero, one) * well;
+    const Double2 shot_sq = mu + read_sq;
+    const Double2 sigma = {std::sqrt(shot_sq[0]), std::sqrt(shot_sq[1])};
+    const Double2 electrons = mu + sigma * Double2{noise0, noise1};
+    const Double2 level = clamp2(electrons * gray_per_electron, zero, full) + 0.5;
+    gray[x] = static_cast<std::uint8_t>(level[0]);
+    gray[x + 1] = static_cast<std::uint8_t>(level[1]);
+  }
+  for (; x < width; ++x) {
     // Light beyond the full well saturates the pixel before the noise is read out.
     const double mu = std::clamp(static_cast<double>(radiance[x]), 0.0, 1.0) * well;
     const double noise = normal_table_[rng.next() >> (64 - kNormalTableBits)];
