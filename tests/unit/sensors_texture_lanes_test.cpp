@@ -23,7 +23,7 @@ TEST(SensorsTextureLanes, EveryLaneEqualsTheScalarAlbedo) {
   textures.update(materials());
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> coordinate(-160.0, 160.0), unit(0.0, 1.0), log_footprint(-8.0, 1.0);
-  int compared = 0;
+  int compared = 0, near_fitting = 0;
   for (std::uint16_t material = 0; material < 3; ++material) {
     for (int trial = 0; trial < 4000; ++trial) {
       // Four nearby samples like a block row, with footprints spread around one scale.
@@ -58,10 +58,12 @@ TEST(SensorsTextureLanes, EveryLaneEqualsTheScalarAlbedo) {
         const double want = textures.albedo(material, uv[k], footprints[k], split, coarse[k]);
         ASSERT_EQ(got[k], want) << "material " << material << " lane " << k << " footprint " << major[k];
         ++compared;
+        near_fitting += material == 0 && textures.fitting_coverage(uv[k], footprints[k]) > 0.0;
       }
     }
   }
   EXPECT_EQ(compared, 3 * 4000 * 4);
+  EXPECT_GT(near_fitting, 100);  // the lanes' fitting early out was passed, not only taken
 }
 
 }  // namespace
