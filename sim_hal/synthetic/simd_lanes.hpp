@@ -47,14 +47,30 @@ inline Double4 operator-(double s, const Double4& a) { return {s - a.lo, s - a.h
 inline Double4 operator*(double s, const Double4& a) { return {s * a.lo, s * a.hi}; }
 inline Double4 operator/(double s, const Double4& a) { return {s / a.lo, s / a.hi}; }
 
-// std::max(a, s) and std::min(a, s) per lane (the same lane results, NaN aside).
+// std::max(a, s) and std::min(a, s) per lane, NaN handling included: x86's maxpd (x, y) is
+// x > y ? x : y and minpd (x, y) is x < y ? x : y, one instruction where the portable select
+// takes four without SSE4.1.
+inline Double2 max2(const Double2& a, const Double2& b) {  // (a < b) ? b : a
+#if defined(__SSE2__)
+  return __builtin_ia32_maxpd(b, a);
+#else
+  return a < b ? b : a;
+#endif
+}
+inline Double2 min2(const Double2& a, const Double2& b) {  // (b < a) ? b : a
+#if defined(__SSE2__)
+  return __builtin_ia32_minpd(b, a);
+#else
+  return b < a ? b : a;
+#endif
+}
 inline Double4 max(const Double4& a, double s) {
   const Double2 b = {s, s};
-  return {a.lo < b ? b : a.lo, a.hi < b ? b : a.hi};
+  return {max2(a.lo, b), max2(a.hi, b)};
 }
 inline Double4 min(const Double4& a, double s) {
   const Double2 b = {s, s};
-  return {b < a.lo ? b : a.lo, b < a.hi ? b : a.hi};
+  return {min2(a.lo, b), min2(a.hi, b)};
 }
 
 // static_cast<long long>(x >= 0 ? x + 0.5 : x - 0.5) per lane, for |x| < 2^31 (the conversion
