@@ -66,14 +66,10 @@ bool Registration::optimise(const Correspondences& c, const Eigen::Isometry3d* T
   problem.AddParameterBlock(pose, kPoseSize,
                             new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>());
   for (const LineCorrespondence& l : c.lines) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PointToLineCost, 3, kPoseSize>(
-                                 new PointToLineCost(l.src, l.a, l.b, match_.edge_weight)),
-                             &loss, pose);
+    problem.AddResidualBlock(new PointToLineAnalyticCost(l.src, l.a, l.b, match_.edge_weight), &loss, pose);
   }
   for (const PlaneCorrespondence& p : c.planes) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PointToPlaneCost, 1, kPoseSize>(
-                                 new PointToPlaneCost(p.src, p.point, p.normal)),
-                             &loss, pose);
+    problem.AddResidualBlock(new PointToPlaneAnalyticCost(p.src, p.point, p.normal), &loss, pose);
   }
   if (T_prior && match_.prior_translation_sigma_m > 0 && match_.prior_rotation_sigma_rad > 0) {
     const double w_t = match_.residual_sigma_m / match_.prior_translation_sigma_m;

@@ -1,13 +1,15 @@
 // Time per sweep of the lidar odometry (feature extraction, deskew, scan-to-scan, scan-to-map and
 // map update: one LidarOdometry::process call) on one core, on the sweeps of the simulator's
 // nominal scenario (32 x 360, generated in-process with the camera disabled). Sweeps are processed
-// in order, as the service does; the counters give the mean and the 99th percentile per sweep.
+// in order, as the service does; the counters give the mean and the 99th percentile per sweep, of
+// the wall time and of the thread's CPU time (cpu_*: what the sweep costs, whatever else runs).
 //   build/bin/bench_lidar_odometry
 //   build/bin/bench_lidar_odometry --benchmark_filter=Nominal/300   # 30 s of the run
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +22,26 @@ namespace deckloc {
 namespace {
 
 constexpr int kMaxSweeps = 1000;  // the whole 100 s nominal run
+
+// CPU time of the calling thread: on a shared machine the wall time per sweep also counts the
+// time other processes held the core; the "on one core" figure is this one.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+// Mean, 50th, 99th percentile and maximum of `ms` as benchmark counters named prefix + "_ms".
+void add_distribution(benchmark::State& state, const std::string& prefix, const std::vector<double>& ms) {
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0;
+  for (double v : ms) sum += v;
+  state.counters[prefix + "mean_ms"] = sum / static_cast<double>(ms.size());
+  state.counters[prefix + "p50_ms"] = sorted[sorted.size() / 2];
+  state.counters[prefix + "p99_ms"] = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+  state.counters[prefix + "max_ms"] = sorted.back();
+}
 
 struct Recording {
   std::vector<est::lo::LidarSweep> sweeps;
@@ -67,28 +89,26 @@ void BM_LidarOdometryNominal(benchmark::State& state) {
   est::lo::LidarOdometryConfig config;
   config.max_points = rec.max_points;
   config.rings.beams = 32;
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   ms.reserve(count);
+  cpu_ms.reserve(count);
   for (auto _ : state) {
     state.PauseTiming();
     est::lo::LidarOdometry lo(config);  // a fresh run each iteration: allocation is not timed
     ms.clear();
+    cpu_ms.clear();
     state.ResumeTiming();
     for (std::size_t i = 0; i < count; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_ms();
       benchmark::DoNotOptimize(lo.process(rec.sweeps[i]).T_map_lidar);
+      cpu_ms.push_back(thread_cpu_ms() - c0);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
   }
-  std::vector<double> sorted = ms;
-  std::sort(sorted.begin(), sorted.end());
-  double sum = 0;
-  for (double v : ms) sum += v;
   state.counters["sweeps"] = static_cast<double>(count);
-  state.counters["mean_ms"] = sum / static_cast<double>(ms.size());
-  state.counters["p50_ms"] = sorted[sorted.size() / 2];
-  state.counters["p99_ms"] = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
-  state.counters["max_ms"] = sorted.back();
+  add_distribution(state, "", ms);
+  add_distribution(state, "cpu_", cpu_ms);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(count));
 }
 BENCHMARK(BM_LidarOdometryNominal)->Arg(300)->Arg(kMaxSweeps)->Unit(benchmark::kMillisecond)->Iterations(1);
