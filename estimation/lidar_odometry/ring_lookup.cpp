@@ -20,18 +20,20 @@ void RingLookup::build(const std::vector<Feature>& features) {
   for (auto& r : by_ring_) r.clear();
   for (std::uint32_t i = 0; i < features.size(); ++i) {
     const Feature& f = features[i];
-    if (f.ring < by_ring_.size()) by_ring_[f.ring].push_back({std::atan2(f.p.y(), f.p.x()), i});
+    if (f.ring < by_ring_.size()) by_ring_[f.ring].push_back({azimuth_of(f.p), i});
   }
   for (auto& r : by_ring_) {
     std::sort(r.begin(), r.end(), [](const Entry& a, const Entry& b) { return a.azimuth < b.azimuth; });
   }
 }
 
-long RingLookup::nearest_on_ring(const Eigen::Vector3d& q, int ring, double max_distance_m, long exclude) const {
+double RingLookup::azimuth_of(const Eigen::Vector3d& q) { return std::atan2(q.y(), q.x()); }
+
+long RingLookup::nearest_on_ring(const Eigen::Vector3d& q, double az, int ring, double max_distance_m,
+                                 long exclude) const {
   if (ring < 0 || ring >= rings() || !features_) return -1;
   const std::vector<Entry>& r = by_ring_[static_cast<std::size_t>(ring)];
   if (r.empty()) return -1;
-  const double az = std::atan2(q.y(), q.x());
   const auto at = std::lower_bound(r.begin(), r.end(), az, [](const Entry& e, double a) { return e.azimuth < a; });
   const long n = static_cast<long>(r.size()), centre = static_cast<long>(at - r.begin());
   long best = -1;

@@ -20,13 +20,13 @@ void ScanMatcher::set_target(const FeatureSet& target) {
   plane_rings_.build(target.plane_targets);
 }
 
-long ScanMatcher::nearest_on_neighbour_ring(const RingLookup& rings, const Eigen::Vector3d& q, int ring,
-                                            double max_distance_m) const {
+long ScanMatcher::nearest_on_neighbour_ring(const RingLookup& rings, const Eigen::Vector3d& q, double azimuth,
+                                            int ring, double max_distance_m) const {
   long best = -1;
   double best_d2 = max_distance_m * max_distance_m;
   for (int step = 1; step <= config_.scan_ring_reach; ++step) {
     for (const int r : {ring - step, ring + step}) {
-      const long idx = rings.nearest_on_ring(q, r, max_distance_m);
+      const long idx = rings.nearest_on_ring(q, azimuth, r, max_distance_m);
       if (idx < 0) continue;
       const auto& targets = &rings == &edge_rings_ ? target_->edge_targets : target_->plane_targets;
       const double d2 = (targets[static_cast<std::size_t>(idx)].p - q).squaredNorm();
@@ -49,7 +49,7 @@ void ScanMatcher::match(const Eigen::Isometry3d& T, const FeatureSet& source, Co
     const Eigen::Vector3d q = T * f.p;
     if (edge_index_.knn(q, 1, &j, &d2) == 0 || d2 > max_d2) continue;
     const Feature& fj = target_->edge_targets[j];
-    const long l = nearest_on_neighbour_ring(edge_rings_, q, fj.ring, config_.scan_max_distance_m);
+    const long l = nearest_on_neighbour_ring(edge_rings_, q, RingLookup::azimuth_of(q), fj.ring, config_.scan_max_distance_m);
     if (l < 0) continue;
     const Eigen::Vector3d& xl = target_->edge_targets[static_cast<std::size_t>(l)].p;
     if ((fj.p - xl).norm() < 1e-3) continue;
@@ -59,8 +59,9 @@ void ScanMatcher::match(const Eigen::Isometry3d& T, const FeatureSet& source, Co
     const Eigen::Vector3d q = T * f.p;
     if (plane_index_.knn(q, 1, &j, &d2) == 0 || d2 > max_d2) continue;
     const Feature& fj = target_->plane_targets[j];
-    const long l = plane_rings_.nearest_on_ring(q, fj.ring, config_.scan_max_distance_m, static_cast<long>(j));
-    const long m = nearest_on_neighbour_ring(plane_rings_, q, fj.ring, config_.scan_adjacent_ring_distance_m);
+    const double azimuth = RingLookup::azimuth_of(q);
+    const long l = plane_rings_.nearest_on_ring(q, azimuth, fj.ring, config_.scan_max_distance_m, static_cast<long>(j));
+    const long m = nearest_on_neighbour_ring(plane_rings_, q, azimuth, fj.ring, config_.scan_adjacent_ring_distance_m);
     if (l < 0 || m < 0) continue;
     const Eigen::Vector3d u = fj.p - target_->plane_targets[static_cast<std::size_t>(l)].p;
     const Eigen::Vector3d v = fj.p - target_->plane_targets[static_cast<std::size_t>(m)].p;

@@ -21,7 +21,7 @@ class ScanMatcher : public Matcher {
              Correspondences& out) const override;
 
  private:
-  long nearest_on_neighbour_ring(const RingLookup& rings, const Eigen::Vector3d& q, int ring,
+  long nearest_on_neighbour_ring(const RingLookup& rings, const Eigen::Vector3d& q, double azimuth, int ring,
                                  double max_distance_m) const;
 
   MatchConfig config_;
