@@ -14,7 +14,7 @@ constexpr double kLineHalfLengthM = 0.1;  // X_j, X_l placed this far either sid
 bool neighbourhood(const PointIndex& index, const Eigen::Vector3d& q, std::size_t k, double max_distance_m,
                    Eigen::Vector3d& centroid, Eigen::Matrix3d& scatter, std::array<std::size_t, kMaxNeighbours>& ids) {
   std::array<double, kMaxNeighbours> d2{};
-  if (index.knn(q, k, ids.data(), d2.data()) < k || d2[k - 1] > max_distance_m * max_distance_m) return false;
+  if (index.knn_within(q, k, max_distance_m, ids.data(), d2.data()) < k) return false;
   centroid.setZero();
   for (std::size_t i = 0; i < k; ++i) centroid += index.point(ids[i]);
   centroid /= static_cast<double>(k);

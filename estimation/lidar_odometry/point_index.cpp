@@ -33,4 +33,14 @@ std::size_t PointIndex::knn(const Eigen::Vector3d& q, std::size_t k, std::size_t
   return tree_->index.knnSearch(q.data(), k, indices, squared_distances);
 }
 
+std::size_t PointIndex::knn_within(const Eigen::Vector3d& q, std::size_t k, double max_distance_m,
+                                   std::size_t* indices, double* squared_distances) const {
+  if (!tree_ || points_.empty() || k == 0) return 0;
+  nanoflann::KNNResultSet<double, std::size_t, std::size_t> result(k);
+  result.init(indices, squared_distances);
+  squared_distances[k - 1] = max_distance_m * max_distance_m;  // the worst distance a neighbour may have
+  tree_->index.findNeighbors(result, q.data(), nanoflann::SearchParams());
+  return result.size();
+}
+
 }  // namespace deckloc::est::lo

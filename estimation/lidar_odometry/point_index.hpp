@@ -28,6 +28,11 @@ class PointIndex {
   }
   // Up to k nearest neighbours of q, nearest first; returns how many were found.
   std::size_t knn(const Eigen::Vector3d& q, std::size_t k, std::size_t* indices, double* squared_distances) const;
+  // The same, counting only neighbours closer than max_distance_m: the bound prunes the tree
+  // search from the start (measured: the map's k-d tree queries were a quarter of a sweep's time),
+  // and whenever all k lie within it they are exactly those knn() returns.
+  std::size_t knn_within(const Eigen::Vector3d& q, std::size_t k, double max_distance_m, std::size_t* indices,
+                         double* squared_distances) const;
   const Eigen::Vector3d& point(std::size_t i) const { return points_[i]; }
   std::size_t size() const { return points_.size(); }
   std::size_t capacity() const { return points_.capacity(); }

@@ -7,6 +7,7 @@
 #include <ceres/product_manifold.h>
 
 #include "estimation/lidar_odometry/residuals.hpp"
+#include "estimation/lidar_odometry/robust_correspondence_cost.hpp"
 
 namespace deckloc::est::lo {
 namespace {
@@ -59,18 +60,10 @@ bool Registration::optimise(const Correspondences& c, const Eigen::Isometry3d* T
   const Eigen::Quaterniond q0(T.linear());
   double pose[kPoseSize] = {q0.x(), q0.y(), q0.z(), q0.w(), T.translation().x(), T.translation().y(),
                             T.translation().z()};
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  ceres::HuberLoss loss(match_.huber_loss_m);
+  ceres::Problem problem;
   problem.AddParameterBlock(pose, kPoseSize,
                             new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>());
-  for (const LineCorrespondence& l : c.lines) {
-    problem.AddResidualBlock(new PointToLineAnalyticCost(l.src, l.a, l.b, match_.edge_weight), &loss, pose);
-  }
-  for (const PlaneCorrespondence& p : c.planes) {
-    problem.AddResidualBlock(new PointToPlaneAnalyticCost(p.src, p.point, p.normal), &loss, pose);
-  }
+  problem.AddResidualBlock(new RobustCorrespondenceCost(c, match_.edge_weight, match_.huber_loss_m), nullptr, pose);
   if (T_prior && match_.prior_translation_sigma_m > 0 && match_.prior_rotation_sigma_rad > 0) {
     const double w_t = match_.residual_sigma_m / match_.prior_translation_sigma_m;
     const double w_r = match_.residual_sigma_m / match_.prior_rotation_sigma_rad;

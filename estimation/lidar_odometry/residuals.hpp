@@ -2,7 +2,6 @@
 // Ceres cost functors of eqs. 14 and 15. The pose block is 7 numbers [qx qy qz qw tx ty tz]
 // (Eigen quaternion order) mapping source points into the target: q = R p + t.
 #include <ceres/rotation.h>
-#include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -61,8 +60,8 @@ struct PointToPlaneCost {
 };
 
 // d(R p)/d[qx qy qz qw] of the unit-quaternion rotation R p = p + 2w (v x p) + 2 v x (v x p)
-// (q = [v; w]), the formula ceres::UnitQuaternionRotatePoint evaluates, so these Jacobians equal the
-// automatic ones of the functors above. Also returns R p.
+// (q = [v; w]), the formula ceres::UnitQuaternionRotatePoint evaluates, so Jacobians built on it
+// equal the automatic ones of the functors above. Also returns R p.
 inline Eigen::Matrix<double, 3, 4> rotated_point_jacobian(const double* pose, const Eigen::Vector3d& p,
                                                            Eigen::Vector3d& Rp) {
   const Eigen::Vector3d v(pose[0], pose[1], pose[2]);
@@ -77,62 +76,6 @@ inline Eigen::Matrix<double, 3, 4> rotated_point_jacobian(const double* pose, co
   D.col(3) = 2.0 * vxp;
   return D;
 }
-
-// Eq. 15 with hand-written Jacobians. Measured on the nominal run's sweeps: the automatic
-// derivatives (7-wide jets through the rotation) took about a fifth of the lidar odometry's time;
-// these give the same numbers (unit-tested against PointToPlaneCost) at a fraction of the cost.
-class PointToPlaneAnalyticCost : public ceres::SizedCostFunction<1, 7> {
- public:
-  PointToPlaneAnalyticCost(const Eigen::Vector3d& src, const Eigen::Vector3d& point, const Eigen::Vector3d& normal)
-      : src_(src), point_(point), normal_(normal) {}
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* pose = parameters[0];
-    Eigen::Vector3d Rp;
-    const Eigen::Matrix<double, 3, 4> D = rotated_point_jacobian(pose, src_, Rp);
-    const Eigen::Vector3d q = Rp + Eigen::Vector3d(pose[4], pose[5], pose[6]);
-    residuals[0] = normal_.dot(q - point_);
-    if (jacobians != nullptr && jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, 1, 7, Eigen::RowMajor>> J(jacobians[0]);
-      J.leftCols<4>() = normal_.transpose() * D;
-      J.rightCols<3>() = normal_.transpose();
-    }
-    return true;
-  }
-
- private:
-  Eigen::Vector3d src_, point_, normal_;
-};
-
-// Eq. 14 with hand-written Jacobians (same residual as PointToLineCost; see above for why).
-class PointToLineAnalyticCost : public ceres::SizedCostFunction<3, 7> {
- public:
-  PointToLineAnalyticCost(const Eigen::Vector3d& src, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                          double weight)
-      : src_(src), a_(a) {
-    const Eigen::Vector3d u = (a - b) / (a - b).norm();
-    // r = weight (q - a) x u = -weight [u]x (q - a)
-    minus_u_skew_ << 0, u.z(), -u.y(), -u.z(), 0, u.x(), u.y(), -u.x(), 0;
-    minus_u_skew_ *= weight;
-  }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* pose = parameters[0];
-    Eigen::Vector3d Rp;
-    const Eigen::Matrix<double, 3, 4> D = rotated_point_jacobian(pose, src_, Rp);
-    const Eigen::Vector3d d = Rp + Eigen::Vector3d(pose[4], pose[5], pose[6]) - a_;
-    Eigen::Map<Eigen::Vector3d> r(residuals);
-    r = minus_u_skew_ * d;
-    if (jacobians != nullptr && jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, 3, 7, Eigen::RowMajor>> J(jacobians[0]);
-      J.leftCols<4>() = minus_u_skew_ * D;
-      J.rightCols<3>() = minus_u_skew_;
-    }
-    return true;
-  }
-
- private:
-  Eigen::Vector3d src_, a_;
-  Eigen::Matrix3d minus_u_skew_;
-};
 
 // The motion prior: [(t - t_p) * w_t; 2 vec(q q_p^-1) * w_r] (the rotation part is the small
 // rotation from the prior to the estimate).

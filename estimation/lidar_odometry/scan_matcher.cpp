@@ -42,12 +42,11 @@ long ScanMatcher::nearest_on_neighbour_ring(const RingLookup& rings, const Eigen
 void ScanMatcher::match(const Eigen::Isometry3d& T, const FeatureSet& source, Correspondences& out) const {
   out.clear();
   if (!target_) return;
-  const double max_d2 = config_.scan_max_distance_m * config_.scan_max_distance_m;
   std::size_t j = 0;
   double d2 = 0;
   for (const Feature& f : source.edges) {
     const Eigen::Vector3d q = T * f.p;
-    if (edge_index_.knn(q, 1, &j, &d2) == 0 || d2 > max_d2) continue;
+    if (edge_index_.knn_within(q, 1, config_.scan_max_distance_m, &j, &d2) == 0) continue;
     const Feature& fj = target_->edge_targets[j];
     const long l = nearest_on_neighbour_ring(edge_rings_, q, RingLookup::azimuth_of(q), fj.ring, config_.scan_max_distance_m);
     if (l < 0) continue;
@@ -57,7 +56,7 @@ void ScanMatcher::match(const Eigen::Isometry3d& T, const FeatureSet& source, Co
   }
   for (const Feature& f : source.planes) {
     const Eigen::Vector3d q = T * f.p;
-    if (plane_index_.knn(q, 1, &j, &d2) == 0 || d2 > max_d2) continue;
+    if (plane_index_.knn_within(q, 1, config_.scan_max_distance_m, &j, &d2) == 0) continue;
     const Feature& fj = target_->plane_targets[j];
     const double azimuth = RingLookup::azimuth_of(q);
     const long l = plane_rings_.nearest_on_ring(q, azimuth, fj.ring, config_.scan_max_distance_m, static_cast<long>(j));
