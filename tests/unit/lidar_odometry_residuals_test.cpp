@@ -93,12 +93,6 @@ TEST(LidarResiduals, ResidualsAreTheDistances) {
   EXPECT_NEAR(r[3], 0.5, 1e-12);
 }
 
-}  // namespace
-}  // namespace deckloc::est::lo
-
-namespace deckloc::est::lo {
-namespace {
-
 // The batched, pre-robustified block: its squared residuals sum to sum rho(|r_i|^2) (eq. 16's
 // cost) and its Jacobian matches central differences, inside and beyond the Huber threshold.
 TEST(LidarResiduals, BatchedRobustCostIsTheHuberSumWithConsistentJacobian) {
