@@ -43,6 +43,7 @@ LocalBaProblem make_local_ba_problem(const LocalMap& map, const StereoIntrinsics
 
 LocalBaResult solve_local_ba(const LocalBaProblem& in, const LocalBaConfig& config) {
   LocalBaResult out;
+  out.snapshot = in.snapshot;
   out.keyframes = in.keyframes;
   out.points = in.points;
   out.point_inlier.assign(in.points.size(), 1);

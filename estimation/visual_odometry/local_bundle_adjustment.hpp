@@ -35,13 +35,24 @@ struct LocalBaPoint {
   Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
 };
 
+// Where a problem was taken from, so that its result is applied to the map it was computed on
+// (VisualOdometry::apply_local_ba): the map's version then (bumped whenever the map is replaced
+// or a BA result is applied), and the sequence of the newest keyframe then - keyframes inserted
+// later were tracked against the map before the BA and are carried along with its correction.
+struct LocalBaSnapshot {
+  std::uint64_t map_version = 0;
+  long newest_sequence = -1;
+};
+
 struct LocalBaProblem {
+  LocalBaSnapshot snapshot;
   StereoIntrinsics K;
   std::vector<LocalBaKeyframe> keyframes;
   std::vector<LocalBaPoint> points;
 };
 
 struct LocalBaResult {
+  LocalBaSnapshot snapshot;                // of the problem solved
   std::vector<LocalBaKeyframe> keyframes;  // poses after (observations left empty)
   std::vector<LocalBaPoint> points;        // positions after
   std::vector<char> point_inlier;          // per point: no chi-square outlier observation left

@@ -1,6 +1,7 @@
 #include "estimation/visual_odometry/visual_odometry.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <stdexcept>
@@ -134,19 +135,48 @@ void VisualOdometry::insert_keyframe(const StereoFrame& frame, const FrameMatche
   frames_since_keyframe_ = 0;
 }
 
-void VisualOdometry::initialise(VoFrameResult& r) {
+Eigen::Isometry3d VisualOdometry::predict(double stamp_s) const {
+  // Over a frame or two the last frame-to-frame velocity predicts best (it follows the shake the
+  // projection search must find); over a longer gap since the last tracked frame (frozen, dark or
+  // lost frames) that velocity extrapolated would turn the shake into metres and degrees, so the
+  // smoothed one carries on.
+  const double dt = std::max(0.0, stamp_s - last_stamp_s_);
+  const bool short_gap = stamp_s - last_tracked_stamp_s_ <= config_.motion.short_gap_s;  // since the last ok frame
+  return T_w_last_ * motion_over(short_gap ? velocity_ : smoothed_velocity_, dt);
+}
+
+void VisualOdometry::update_velocity(const Eigen::Isometry3d& T_prev_curr, double dt, bool smooth) {
+  if (dt <= 0.0) return;
+  velocity_ = velocity_of(T_prev_curr, dt);
+  if (!smooth) return;
+  // Exponential smoothing with time constant tau: weight 1 - exp(-dt / tau) for the new sample.
+  const double a = has_smoothed_velocity_ ? 1.0 - std::exp(-dt / config_.motion.smoothing_time_s) : 1.0;
+  smoothed_velocity_ += a * (velocity_ - smoothed_velocity_);
+  has_smoothed_velocity_ = true;
+}
+
+void VisualOdometry::initialise(VoFrameResult& r, const Eigen::Isometry3d& T_pred) {
   map_.clear();
+  ++map_version_;  // a BA of the old map has nothing left to apply to
   const bool first = frame_index_ == 0 || (!pose_hint_ && reference_kf_ < 0);
+  const bool hinted = pose_hint_.has_value();
   if (pose_hint_) {
     T_w_last_ = *pose_hint_;
     velocity_.setZero();  // unknown after a hint
+    smoothed_velocity_.setZero();
+    has_smoothed_velocity_ = false;
     pose_hint_.reset();
+  } else {
+    T_w_last_ = T_pred;  // after a loss: the new map starts where the motion model says we are
   }
   reference_kf_ = -1;
   matches_.reset(current_.size());
   insert_keyframe(current_, matches_, r.stamp_s);
   initialised_ = true;
-  r.health = first ? TrackingHealth::kOk : TrackingHealth::kWeak;
+  if (first || hinted) last_tracked_stamp_s_ = r.stamp_s;  // a known pose: nothing to bridge
+  // A new map carries no motion yet. At the start or at a pose hint the pose is known (ok, weak);
+  // after a loss it is dead-reckoned, so it stays lost until a frame is tracked against the map.
+  r.health = first ? TrackingHealth::kOk : hinted ? TrackingHealth::kWeak : TrackingHealth::kLost;
   r.reason = TrackingReason::kInitialised;
   r.T_w_c = T_w_last_;
   r.keyframe_inserted = true;
@@ -156,7 +186,12 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
   VoFrameResult r;
   r.frame_index = ++frame_index_;
   r.stamp_s = frame.stamp_s;
-  r.T_w_c = T_w_last_;
+  r.prev_stamp_s = last_stamp_s_;
+  const double dt = std::max(0.0, frame.stamp_s - last_stamp_s_);
+  const Eigen::Isometry3d T_pred = predict(frame.stamp_s);
+  // Whatever happens to this frame, the pose reported is at least the prediction (or the hint),
+  // so the trajectory coasts on with the motion instead of standing still and then jumping.
+  r.T_w_c = pose_hint_ ? *pose_hint_ : T_pred;
   if (frame.left.empty() || frame.left.type() != CV_8UC1 || frame.right.size() != frame.left.size() ||
       frame.right.type() != CV_8UC1) {
     r.reason = TrackingReason::kBadInput;
@@ -182,14 +217,11 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
       r.reason = TrackingReason::kLowTexture;
       return r;
     }
-    initialise(r);
+    initialise(r, T_pred);
     last_stamp_s_ = frame.stamp_s;
     return r;
   }
 
-  const double dt = std::max(0.0, frame.stamp_s - last_stamp_s_);
-  const Eigen::Isometry3d T_pred = T_w_last_ * motion_over(velocity_, dt);
-  r.T_w_c = T_pred;
   if (current_.stereo_count < hc.lost_min_stereo_points) {
     r.reason = TrackingReason::kLowTexture;
     return r;  // keep the map: the next textured frame predicts from the last tracked one
@@ -264,7 +296,11 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
   r.T_prev_curr = T_w_last_.inverse() * est.T_w_c;
   r.covariance = est.covariance;
   r.T_w_c = est.T_w_c;
-  if (dt > 0.0) velocity_ = velocity_of(r.T_prev_curr, dt);
+  // Only a well-tracked frame teaches the motion model what to coast on: a weak one (a few noisy
+  // night-time stereo points) moves the pose but would steer the dead-reckoning off course.
+  const bool ok = r.health == TrackingHealth::kOk;
+  update_velocity(r.T_prev_curr, dt, ok);
+  if (ok) last_tracked_stamp_s_ = frame.stamp_s;
   T_w_last_ = est.T_w_c;
   last_stamp_s_ = frame.stamp_s;
 
@@ -283,21 +319,45 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
 }
 
 LocalBaProblem VisualOdometry::local_ba_problem() const {
-  return make_local_ba_problem(map_, K_, config_.local_ba);
+  LocalBaProblem problem = make_local_ba_problem(map_, K_, config_.local_ba);
+  problem.snapshot.map_version = map_version_;
+  for (int k = 0; k < map_.keyframe_capacity(); ++k)
+    if (map_.keyframe(k).used) problem.snapshot.newest_sequence = std::max(problem.snapshot.newest_sequence, map_.keyframe(k).sequence);
+  return problem;
 }
 
-void VisualOdometry::apply_local_ba(const LocalBaResult& result) {
-  if (!result.usable) return;
+LocalBaOutcome VisualOdometry::apply_local_ba(const LocalBaResult& result) {
+  if (!result.usable) return LocalBaOutcome::kUnusable;
+  if (result.snapshot.map_version != map_version_) return LocalBaOutcome::kStale;
+  // The correction of the newest adjusted keyframe that still exists, T_after * T_before^-1 (the
+  // map's pose is still the one the problem was taken with: only a BA result moves keyframes).
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+  long corrected_sequence = -1;
   for (const LocalBaKeyframe& k : result.keyframes) {
     if (k.fixed || k.slot < 0 || k.slot >= map_.keyframe_capacity()) continue;
     Keyframe& kf = map_.keyframe(k.slot);
-    if (kf.used && kf.sequence == k.sequence) kf.T_w_c = k.T_w_c;
+    if (!kf.used || kf.sequence != k.sequence) continue;  // evicted while the BA ran
+    if (k.sequence > corrected_sequence) {
+      corrected_sequence = k.sequence;
+      correction = k.T_w_c * kf.T_w_c.inverse();
+    }
+    kf.T_w_c = k.T_w_c;
   }
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const LocalBaPoint& p = result.points[i];
     if (!map_.valid(p.slot, p.generation)) continue;  // evicted while the BA ran
     if (i < result.point_inlier.size() && result.point_inlier[i]) map_.point(p.slot).p_w = p.p_w;
   }
+  // Keyframes inserted since the snapshot, with the points they created, and the tracking pose.
+  for (int k = 0; k < map_.keyframe_capacity(); ++k) {
+    Keyframe& kf = map_.keyframe(k);
+    if (!kf.used || kf.sequence <= result.snapshot.newest_sequence) continue;
+    kf.T_w_c = correction * kf.T_w_c;
+    for (const int p : kf.created_points) map_.point(p).p_w = correction * map_.point(p).p_w;
+  }
+  T_w_last_ = correction * T_w_last_;
+  ++map_version_;
+  return LocalBaOutcome::kApplied;
 }
 
 }  // namespace deckloc::est::vo

@@ -7,6 +7,7 @@
 // and the clock; this class holds no threads and does no I/O. Local bundle adjustment (eq. 12)
 // is a separate pure function (local_bundle_adjustment.hpp) fed by local_ba_problem() and
 // applied with apply_local_ba(), so the service can run it on another thread.
+#include <cstdint>
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -35,6 +36,10 @@ struct VoFrameResult {
   // pose optimisation; the map is held fixed, so map-point uncertainty is not included. Zero
   // covariance when the frame was not tracked (health lost or initialised).
   Eigen::Isometry3d T_prev_curr = Eigen::Isometry3d::Identity();
+  // Capture time of the pose T_prev_curr starts from: the last frame that moved the odometry's
+  // state (tracked, coasted when lost, or initialised), not necessarily the previous frame - a
+  // frozen or textureless stretch in between changes nothing.
+  double prev_stamp_s = 0.0;
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   int features = 0;        // left ORB features
   int stereo_points = 0;   // with a valid depth
@@ -44,6 +49,13 @@ struct VoFrameResult {
   bool keyframe_inserted = false;
   // When a keyframe was inserted: motion since the previous keyframe.
   Eigen::Isometry3d T_prevkf_kf = Eigen::Isometry3d::Identity();
+};
+
+// What apply_local_ba() did with a result.
+enum class LocalBaOutcome {
+  kApplied,
+  kUnusable,  // the solver gave no usable solution: the map is unchanged
+  kStale,     // computed on a map that has been replaced or adjusted since: dropped
 };
 
 class VisualOdometry {
@@ -57,9 +69,17 @@ class VisualOdometry {
   // frame starts a new one at T_w_c.
   void reset_to(const Eigen::Isometry3d& T_w_c);
 
-  // Local BA hand-off: a copy of the window's keyframes and points (bounded), and the way back.
+  // Local BA hand-off, so that the BA can run elsewhere while tracking goes on: a copy of the
+  // window's keyframes and points (bounded by the pools), stamped with the map's version, and
+  // the way back. A result is applied only to the map version it was computed on (one BA in
+  // flight at a time, its result applied before the next problem is taken): keyframes and points
+  // evicted meanwhile are skipped (slot sequence / generation changed), and keyframes inserted
+  // after the snapshot, their new points and the tracking pose - all estimated against the map
+  // before the BA - move with the correction of the newest adjusted keyframe, so the map stays
+  // one rigid piece where the BA did not reach.
   LocalBaProblem local_ba_problem() const;
-  void apply_local_ba(const LocalBaResult& result);
+  LocalBaOutcome apply_local_ba(const LocalBaResult& result);
+  std::uint64_t map_version() const { return map_version_; }
 
   const LocalMap& map() const { return map_; }
   const StereoFrame& last_frame() const { return current_; }
@@ -67,7 +87,9 @@ class VisualOdometry {
 
  private:
   bool frozen(const StereoFrameView& frame);
-  void initialise(VoFrameResult& result);
+  Eigen::Isometry3d predict(double stamp_s) const;
+  void update_velocity(const Eigen::Isometry3d& T_prev_curr, double dt, bool smooth);
+  void initialise(VoFrameResult& result, const Eigen::Isometry3d& T_pred);
   void insert_keyframe(const StereoFrame& frame, const FrameMatches& matches, double stamp_s);
   std::vector<PoseObservation> observations(const StereoFrame& frame, const FrameMatches& matches) const;
 
@@ -85,11 +107,15 @@ class VisualOdometry {
   std::vector<std::uint8_t> last_left_, last_right_, sample_left_, sample_right_;
   cv::Size last_size_;
 
+  std::uint64_t map_version_ = 0;  // see LocalBaSnapshot
   bool initialised_ = false;
   std::optional<Eigen::Isometry3d> pose_hint_;
   Eigen::Isometry3d T_w_last_ = Eigen::Isometry3d::Identity();
-  double last_stamp_s_ = 0.0;
+  double last_stamp_s_ = 0.0;          // of the last frame that moved the state (see prev_stamp_s)
+  double last_tracked_stamp_s_ = 0.0;  // of the last frame tracked ok against the map
   Eigen::Matrix<double, 6, 1> velocity_ = Eigen::Matrix<double, 6, 1>::Zero();  // [ω; v] per s, in camera
+  Eigen::Matrix<double, 6, 1> smoothed_velocity_ = Eigen::Matrix<double, 6, 1>::Zero();  // see predict()
+  bool has_smoothed_velocity_ = false;
   int frame_index_ = -1;
   int reference_kf_ = -1;
   int frames_since_keyframe_ = 0;

@@ -18,6 +18,15 @@ struct ProjectionSearchConfig {
   double ratio = 0.9;             // best < ratio * second best
 };
 
+// The constant-velocity motion model (paper §3.1) and how it bridges untracked frames.
+struct MotionModelConfig {
+  // Gaps up to this long are predicted with the last frame-to-frame velocity; longer ones (a
+  // frozen camera, night, a loss) with the velocity smoothed over smoothing_time_s, which
+  // averages the airframe's shake (several Hz) out of the taxiing motion.
+  double short_gap_s = 0.1;       // 3 frames at 30 Hz
+  double smoothing_time_s = 1.0;  // time constant of the exponential smoothing
+};
+
 struct HealthConfig {
   int lost_min_stereo_points = 30;   // fewer stereo features: lost (low texture)
   int weak_min_stereo_points = 120;  // fewer: weak (low texture)
@@ -47,6 +56,7 @@ struct VisualOdometryConfig {
   StereoMatcherConfig stereo;
   ProjectionSearchConfig search;
   PoseOptimizerConfig pose;
+  MotionModelConfig motion;
   HealthConfig health;
   KeyframeConfig keyframe;
   LocalBaConfig local_ba;           // used by local_ba_problem()

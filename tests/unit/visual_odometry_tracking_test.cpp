@@ -4,103 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
-#include <vector>
 
 #include "estimation/geometry/rigid_transform.hpp"
 #include "estimation/visual_odometry/visual_odometry.hpp"
-#include "sim_hal/sensors/stereo_renderer.hpp"
-#include "sim_hal/sensors/test_support/flat_deck_world.hpp"
+#include "visual_odometry_rendered_deck.hpp"
 
 namespace deckloc::est::vo {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRate = 30.0;
-
-sim::StereoCameraModel small_camera() {  // the deck camera at 1/3 size (640x360): same field of view
-  return sim::StereoCameraModel{}.scaled(1.0 / 3.0);
-}
-
-StereoIntrinsics intrinsics_of(const sim::StereoCameraModel& c) {
-  StereoIntrinsics K;
-  K.fx = c.fx();
-  K.fy = c.fy();
-  K.cx = c.cx_px;
-  K.cy = c.cy_px;
-  K.baseline_m = c.baseline_m;
-  return K;
-}
-
-// Optical frame at `position` looking along heading `yaw` (from D's x), pitched down.
-Eigen::Isometry3d camera_pose(const Eigen::Vector3d& position, double yaw, double pitch_down) {
-  const Eigen::Vector3d forward(std::cos(yaw) * std::cos(pitch_down), std::sin(yaw) * std::cos(pitch_down),
-                                -std::sin(pitch_down));
-  const Eigen::Vector3d right(std::sin(yaw), -std::cos(yaw), 0.0);
-  Eigen::Matrix3d R;
-  R.col(0) = right;
-  R.col(2) = forward;
-  R.col(1) = forward.cross(right);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = position;
-  return T;
-}
-
-const sim::testing::FlatDeckWorld& world() {
-  static const sim::testing::FlatDeckWorld w = [] {
-    sim::testing::FlatDeckWorld deck;
-    std::mt19937 rng(21);
-    std::uniform_real_distribution<double> x(-20, 40), y(-15, 39.5), s(0.15, 0.6), a(0, kPi);
-    for (int i = 0; i < 150; ++i) deck.markers.push_back({{x(rng), y(rng)}, s(rng), a(rng)});
-    deck.add_box("crate_a", {14.0, -3.0, 0.0}, {15.5, -1.0, 1.5});
-    deck.add_box("crate_b", {20.0, 4.0, 0.0}, {21.0, 6.0, 2.0});
-    deck.add_box("crate_c", {18.0, 30.0, 0.0}, {19.0, 31.0, 1.2});
-    return deck;
-  }();
-  return w;
-}
-
-struct RenderedSequence {
-  std::vector<cv::Mat> left, right;
-  std::vector<Eigen::Isometry3d> T_D_c;
-};
-
-// `frames` pairs along a gentle curve at 2 m/s, starting at `start` with heading `yaw0`.
-RenderedSequence render(const Eigen::Vector3d& start, double yaw0, int frames,
-                        const sim::StereoCameraModel& camera = small_camera()) {
-  sim::StereoRenderer renderer(camera);
-  const std::size_t pixels = static_cast<std::size_t>(camera.width_px) * camera.height_px;
-  hal::ImageBuffer l(pixels), r(pixels);
-  RenderedSequence seq;
-  for (int k = 0; k < frames; ++k) {
-    const double t = k / kRate;
-    const double yaw = yaw0 + 0.05 * t;  // ~3 deg/s turn
-    const Eigen::Vector3d p = start + 2.0 * t * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0) +
-                              Eigen::Vector3d(0.0, 0.0, 0.01 * std::sin(20.0 * t));  // a little shake
-    const Eigen::Isometry3d T = camera_pose(p, yaw, 0.12 + 0.003 * std::sin(15.0 * t));
-    sim::SeaSurface sea;
-    sea.time_s = t;
-    renderer.render(world(), sea, T, sim::SceneLighting{}, 100 + static_cast<std::uint64_t>(k), l, r);
-    seq.left.push_back(cv::Mat(camera.height_px, camera.width_px, CV_8UC1, l.data()).clone());
-    seq.right.push_back(cv::Mat(camera.height_px, camera.width_px, CV_8UC1, r.data()).clone());
-    seq.T_D_c.push_back(T);
-  }
-  return seq;
-}
-
-const RenderedSequence& deck_run() {
-  static const RenderedSequence seq = render({0.0, 0.0, 2.5}, 0.0, 12);
-  return seq;
-}
-
-StereoFrameView view(const RenderedSequence& s, int k, double stamp) {
-  StereoFrameView v;
-  v.left = s.left[static_cast<std::size_t>(k)];
-  v.right = s.right[static_cast<std::size_t>(k)];
-  v.stamp_s = stamp;
-  return v;
-}
+using namespace test;  // NOLINT: the rendered deck's helpers
 
 double rotation_error_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return rotation_angle(a.inverse() * b) * 180.0 / kPi;
@@ -148,12 +60,21 @@ TEST(VisualOdometryTracking, FrozenFrameFlaggedAndTrackingResumesWithoutJump) {
     const VoFrameResult r = vo.process(view(seq, 2, k / kRate));
     EXPECT_EQ(r.health, TrackingHealth::kLost);
     EXPECT_EQ(r.reason, TrackingReason::kFrozenFrame);
+    // The pose reported meanwhile coasts on the motion, it does not stand still: a pose held at
+    // frame 2 would be 6.7 cm off at frame 3 and 20 cm at frame 5; coasting through the shake
+    // (1 cm at 20 rad/s) stays within 4 cm.
+    const Eigen::Isometry3d truth_k = seq.T_D_c[0].inverse() * seq.T_D_c[static_cast<std::size_t>(k)];
+    EXPECT_LT((r.T_w_c.translation() - truth_k.translation()).norm(), 0.04) << "frame " << k;
   }
-  // Frame 6 arrives: the prediction spans the gap and tracking goes on, the pose is right.
+  // Frame 6 arrives: the prediction spans the gap and tracking goes on, the pose is right, and
+  // the motion reported spans the gap too (from frame 2, the last one that moved the odometry).
   const VoFrameResult r = vo.process(view(seq, 6, 6 / kRate));
   EXPECT_EQ(r.health, TrackingHealth::kOk) << to_string(r.reason);
   const Eigen::Isometry3d truth = seq.T_D_c[0].inverse() * seq.T_D_c[6];
   EXPECT_LT((r.T_w_c.translation() - truth.translation()).norm(), 0.03);
+  EXPECT_DOUBLE_EQ(r.prev_stamp_s, 2 / kRate);
+  const Eigen::Isometry3d truth_gap = seq.T_D_c[2].inverse() * seq.T_D_c[6];
+  EXPECT_LT((r.T_prev_curr.translation() - truth_gap.translation()).norm(), 0.02);
 }
 
 TEST(VisualOdometryTracking, PoseHintReanchorsTheOdometry) {
