@@ -45,6 +45,10 @@ visual_odometry:
   # T_deck_body at the first frame (as for the lidar odometry below). The algorithm's parameters
   # are the documented defaults of estimation/visual_odometry/visual_odometry_config.hpp.
   initial_pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+  # Local bundle adjustment (eq. 12). thread: its own task, below tracking on the tracking core,
+  # so tracking never waits for it (in lockstep a result is taken at the next keyframe, which
+  # keeps runs deterministic); inline: after each keyframe inside the visual odometry task.
+  bundle_adjustment: {mode: thread, cpu: 1, priority: 5}
 
 lidar_odometry:
   enabled: true

@@ -39,6 +39,12 @@ inline const ChoiceTable<TaskTrigger>& trigger_choices() {
   return choices;
 }
 
+inline const ChoiceTable<BundleAdjustmentMode>& bundle_adjustment_mode_choices() {
+  static const ChoiceTable<BundleAdjustmentMode> choices = {{"thread", BundleAdjustmentMode::kThread},
+                                                            {"inline", BundleAdjustmentMode::kInline}};
+  return choices;
+}
+
 inline const ChoiceTable<SeaStateKind>& sea_state_choices() {
   static const ChoiceTable<SeaStateKind> choices = {{"calm", SeaStateKind::kCalm},
                                                     {"moderate", SeaStateKind::kModerate},

@@ -40,6 +40,9 @@ constexpr NumberRange kSensorQueueSize = NumberRange::closed(1, 1024);
 constexpr NumberRange kMessageQueueSize = NumberRange::closed(1, 65536);
 constexpr NumberRange kPoseRateHz = NumberRange::above(0, 1000);
 // lidar_odometry: (config_types.hpp, LidarOdometryTaskConfig)
+// visual_odometry: (config_types.hpp, VisualOdometryTaskConfig)
+constexpr NumberRange kThreadCpu = NumberRange::closed(-1, 255);
+constexpr NumberRange kThreadPriority = NumberRange::closed(0, 99);
 constexpr NumberRange kLoMapEveryN = NumberRange::closed(1, 100);
 constexpr NumberRange kLoEdgeThreshold = NumberRange::above(0, 1);
 constexpr NumberRange kLoEdgesPerSector = NumberRange::closed(0, 100);
@@ -190,6 +193,11 @@ void read_visual_odometry(FieldReader& top, VisualOdometryTaskConfig& vo) {
   FieldReader reader = top.section("visual_odometry");
   reader.read_flag("enabled", vo.enabled);
   read_transform(reader, "initial_pose", vo.initial_pose);
+  FieldReader ba = reader.section("bundle_adjustment");
+  ba.read_choice("mode", vo.bundle_adjustment.mode, bundle_adjustment_mode_choices());
+  ba.read_whole_number("cpu", vo.bundle_adjustment.cpu, kThreadCpu);
+  ba.read_whole_number("priority", vo.bundle_adjustment.priority, kThreadPriority);
+  ba.finish();
   reader.finish();
 }
 

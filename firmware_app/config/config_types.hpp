@@ -171,10 +171,24 @@ struct LidarOdometryTaskConfig {
 
 // Visual odometry (issue 5, paper section 3.1). The algorithm's parameters are the defaults of
 // estimation/visual_odometry/visual_odometry_config.hpp, which documents each one.
+enum class BundleAdjustmentMode { kThread, kInline };
+
+// Where the local bundle adjustment (eq. 12) runs. thread: its own task (local_ba_task.hpp) on
+// `cpu` at SCHED_FIFO `priority` (below tracking, so it only takes the time tracking leaves);
+// tracking never waits for it in real time, and in lock-step takes each result at the next
+// keyframe, so runs stay deterministic. inline: in the visual odometry task right after each
+// keyframe (tracking waits; for comparison and for a single-core target).
+struct BundleAdjustmentTaskConfig {
+  BundleAdjustmentMode mode = BundleAdjustmentMode::kThread;
+  int cpu = 1;       // [-1, 255]; -1 = no pinning
+  int priority = 5;  // [0, 99]; 0 = normal scheduling
+};
+
 struct VisualOdometryTaskConfig {
   bool enabled = true;
   // T_deck_body at the first frame, as for the lidar odometry. Default identity.
   TransformConfig initial_pose;
+  BundleAdjustmentTaskConfig bundle_adjustment;
 };
 
 struct OutputConfig {

@@ -173,6 +173,12 @@ void put_visual_odometry(YAML::Emitter& out, const VisualOdometryTaskConfig& vo)
   out << YAML::Key << "visual_odometry" << YAML::Value << YAML::BeginMap;
   put_flag(out, "enabled", vo.enabled);
   put_transform(out, "initial_pose", vo.initial_pose);
+  out << YAML::Key << "bundle_adjustment" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "mode" << YAML::Value
+      << choice_name(bundle_adjustment_mode_choices(), vo.bundle_adjustment.mode);
+  put_number(out, "cpu", vo.bundle_adjustment.cpu);
+  put_number(out, "priority", vo.bundle_adjustment.priority);
+  out << YAML::EndMap;
   out << YAML::EndMap;
 }
 

@@ -57,6 +57,9 @@ struct Pipeline {
   std::array<TaskWakeup, kTaskCount> wakeups;
   std::array<std::unique_ptr<TaskStats>, kTaskCount> stats;
   std::array<ThreadConfig, kTaskCount> thread_table;  // by TaskId
+  // The visual odometry's local bundle adjustment, one record per solve (local_ba_task.hpp): not
+  // a task of the table but a helper thread the visual odometry task owns.
+  TaskStats local_ba_stats{"vo_local_ba", 0};
   std::atomic<bool> stopping{false};
 
   // Hands a message to a task's queue and wakes the task. Real time: a full queue drops its

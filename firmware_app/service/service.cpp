@@ -121,6 +121,7 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
   report.wall_time_s = to_seconds(wall_time_ns() - wall_start);
 
   for (std::size_t i = 0; i < kTaskCount; ++i) report.tasks.push_back(p.stats[i]->summary());
+  report.tasks.push_back(p.local_ba_stats.summary());
   report.queues = {p.camera_queue.counters(), p.lidar_queue.counters(), p.imu_queue.counters(),
                    p.odometry_queue.counters(), p.output_queue.counters()};
   report.queue_names = {p.camera_queue.name(), p.lidar_queue.name(), p.imu_queue.name(),

@@ -1,17 +1,19 @@
 // The visual odometry task (declared in processing_tasks.hpp): stereo frames from the camera
 // queue through est::vo::VisualOdometry; frame-to-frame and keyframe motions with covariance to
 // fusion, T_deck_body to vo.tum, health changes (ok / weak / lost with the reason) to health.csv.
-// The local bundle adjustment runs in this task after each new keyframe for now: it is a pure
-// function of a copied problem, ready to move to its own task (issue 5).
+// The local bundle adjustment (eq. 12) after each keyframe runs in its own task (local_ba_task.hpp)
+// or, with visual_odometry.bundle_adjustment.mode: inline, here after the keyframe's frame.
 #include "firmware_app/service/processing_tasks.hpp"
 
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "estimation/visual_odometry/local_bundle_adjustment.hpp"
 #include "estimation/visual_odometry/visual_odometry.hpp"
 #include "firmware_app/config/transform_config.hpp"
+#include "firmware_app/service/local_ba_task.hpp"
 #include "firmware_app/service/task_loop.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
@@ -53,20 +55,32 @@ class VisualOdometryRunner {
       : p_(p),
         odometry_(intrinsics_of(camera)),
         T_body_camera_(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera))),
-        T_deck_world_(sim::isometry_from_pose(to_pose(p.config.visual_odometry.initial_pose)) * T_body_camera_) {}
+        T_deck_world_(sim::isometry_from_pose(to_pose(p.config.visual_odometry.initial_pose)) * T_body_camera_) {
+    const BundleAdjustmentTaskConfig& ba = p.config.visual_odometry.bundle_adjustment;
+    if (ba.mode == BundleAdjustmentMode::kThread) {
+      ba_task_ = std::make_unique<LocalBaTask>(ba, p.lock_step, odometry_.config().local_ba, p.local_ba_stats);
+      if (!ba_task_->placement().warning.empty())
+        std::fprintf(stderr, "thread local_bundle_adjustment: %s\n", ba_task_->placement().warning.c_str());
+    }
+  }
 
   void process(const hal::StereoFrame& frame) {
     const est::vo::StereoFrameView view = est::vo::StereoFrameView::wrap(
         frame.left.data(), frame.right.data(), frame.left.width(), frame.left.height(),
         frame.left.width(), to_seconds(frame.stamp));
+    // Real time: a finished BA is applied at the first frame that finds it (never waiting).
+    if (ba_task_ && !p_.lock_step) apply(ba_task_->take_ready());
     const est::vo::VoFrameResult r = odometry_.process(view);
-    if (r.keyframe_inserted) {
-      odometry_.apply_local_ba(est::vo::solve_local_ba(odometry_.local_ba_problem()));
-    }
+    ba_wanted_ = ba_wanted_ || r.keyframe_inserted;
+    if (ba_wanted_) bundle_adjust();
     staged_count_ = 0;
     const bool tracked = r.health != est::vo::TrackingHealth::kLost && r.covariance.trace() > 0.0;
-    if (tracked && last_stamp_) stage(OdometryMessage::Source::kVisualFrame, *last_stamp_, frame.stamp, r.T_prev_curr, r.covariance);
-    last_stamp_ = frame.stamp;
+    // The motion starts at the last frame that moved the odometry, which after a frozen or
+    // textureless stretch is not the previous frame.
+    if (tracked) {
+      stage(OdometryMessage::Source::kVisualFrame, from_seconds(r.prev_stamp_s), frame.stamp, r.T_prev_curr,
+            r.covariance);
+    }
 
     TrajectorySample pose;
     pose.stream = TrajectoryStream::kVisual;
@@ -83,6 +97,31 @@ class VisualOdometryRunner {
   }
 
  private:
+  // A new keyframe wants a BA of the window. Inline: solved here. Thread: lock-step first takes
+  // the previous keyframe's result (waiting for it: simulated time does not pass meanwhile), so
+  // every result lands at the same frame in every run; real time submits as soon as the BA task
+  // is idle (at this keyframe or a later frame), never waiting. Either way a problem is taken
+  // only after the previous result was applied, so it is computed on the current map version.
+  void bundle_adjust() {
+    if (ba_task_ && p_.lock_step) apply(ba_task_->take_blocking());
+    if (ba_task_ && !ba_task_->idle()) return;
+    ba_wanted_ = false;
+    est::vo::LocalBaProblem problem = odometry_.local_ba_problem();
+    if (problem.keyframes.size() < 2) return;  // a new map's first keyframe: nothing to adjust
+    if (ba_task_) {
+      ba_task_->submit(std::move(problem));
+      return;
+    }
+    const TimeNs wall0 = wall_time_ns(), cpu0 = thread_cpu_time_ns();
+    const est::vo::LocalBaResult result = est::vo::solve_local_ba(problem, odometry_.config().local_ba);
+    p_.local_ba_stats.record(wall_time_ns() - wall0, thread_cpu_time_ns() - cpu0);
+    apply(result);
+  }
+
+  void apply(const std::optional<est::vo::LocalBaResult>& result) {
+    if (result) odometry_.apply_local_ba(*result);
+  }
+
   void stage(OdometryMessage::Source source, TimeNs from, TimeNs to, const Eigen::Isometry3d& motion,
              const Eigen::Matrix<double, 6, 6>& covariance) {
     OdometryMessage& m = staged_[staged_count_++];
@@ -113,9 +152,10 @@ class VisualOdometryRunner {
 
   Pipeline& p_;
   est::vo::VisualOdometry odometry_;
+  std::unique_ptr<LocalBaTask> ba_task_;  // null in inline mode
+  bool ba_wanted_ = false;
   Eigen::Isometry3d T_body_camera_;
   Eigen::Isometry3d T_deck_world_;  // the odometry's world is the first frame's camera
-  std::optional<TimeNs> last_stamp_;
   std::array<OdometryMessage, 1> staged_{};
   std::size_t staged_count_ = 0;
   bool reported_ = false;
