@@ -24,3 +24,13 @@ set_tests_properties(scenario_lidar_odometry PROPERTIES LABELS scenario TIMEOUT 
 if(DECKLOC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# Visual odometry health around a degradation (visual_degraded, camera_freeze): the checker reads
+# a run's health.csv, vo.tum and groundtruth.tum (tests/scenario/visual_health_check.cpp).
+add_executable(visual_health_check ${CMAKE_CURRENT_SOURCE_DIR}/scenario/visual_health_check.cpp)
+target_link_libraries(visual_health_check PRIVATE deckloc_app deckloc_warnings)
+add_test(NAME scenario_visual_odometry
+  COMMAND ${CMAKE_COMMAND} -DDECKLOC=$<TARGET_FILE:deckloc> -DCHECK=$<TARGET_FILE:visual_health_check>
+          -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_visual_odometry
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/visual_odometry_scenario.cmake)
+set_tests_properties(scenario_visual_odometry PROPERTIES LABELS scenario TIMEOUT 600)
