@@ -103,7 +103,7 @@ class VisualOdometry {
   OrbFeatures right_;
   FrameMatches matches_;
   std::vector<int> candidates_;
-  // Decimated copies of the last pair, for the frozen-frame test.
+  // Every 8th row of the last pair, for the frozen-frame test.
   std::vector<std::uint8_t> last_left_, last_right_, sample_left_, sample_right_;
   cv::Size last_size_;
 
