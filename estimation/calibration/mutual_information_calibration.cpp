@@ -1,6 +1,7 @@
 #include "estimation/calibration/mutual_information_calibration.hpp"
 
 #include <limits>
+#include <utility>
 
 #include "estimation/calibration/mutual_information_objective.hpp"
 #include "estimation/calibration/pattern_search.hpp"

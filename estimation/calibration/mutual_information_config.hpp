@@ -39,7 +39,7 @@ struct PatternSearchConfig {
   double min_improvement = 1e-9;
 };
 
-// Defaults measured on the deck simulator (see mutual_information_calibration.hpp).
+// Defaults chosen by measurement: see default_search_levels() in mutual_information_calibration.cpp.
 std::vector<SearchLevel> default_search_levels();
 
 struct MutualInformationConfig {
