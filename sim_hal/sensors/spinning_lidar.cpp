@@ -13,6 +13,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kFullTurnDeg = 360.0;
+// A footprint at grazing incidence is capped at this cosine (~87 degrees): beyond it the beam's
+// patch would stretch without bound over a surface it barely lights.
+constexpr double kMinFootprintCosine = 0.05;
 }  // namespace
 
 int SpinningLidarConfig::columns() const {
@@ -46,6 +49,7 @@ void SpinningLidarConfig::validate() const {
   require(detection_threshold > 0.0, "detection_threshold");
   require(intensity_falloff_range_m > 0.0, "intensity_falloff_range_m");
   require(intensity_levels >= 2, "intensity_levels");
+  require(beam_divergence_rad > 0.0 && beam_divergence_rad < 0.1, "beam_divergence_rad");
 }
 
 SpinningLidar::SpinningLidar(const SpinningLidarConfig& config) : config_(config) {
@@ -58,6 +62,14 @@ double SpinningLidar::detection_probability(double received_power) const {
                                config_.detection_steepness));
 }
 
+double SpinningLidar::surface_reflectivity(const SurfaceMaterial& material, const RayHit& hit,
+                                           double cos_incidence, const MaterialTextures* textures) const {
+  if (textures == nullptr || material.albedo <= 0.0) return material.reflectivity;
+  const double footprint_m =
+      hit.range_m * config_.beam_divergence_rad / std::max(cos_incidence, kMinFootprintCosine);
+  return material.reflectivity * textures->albedo(hit.material, hit.surface_uv_m, footprint_m) / material.albedo;
+}
+
 float SpinningLidar::quantised_intensity(double reflectivity_cos, double range_m) const {
   const double falloff = range_m / config_.intensity_falloff_range_m;
   const double intensity = std::clamp(reflectivity_cos / (1.0 + falloff * falloff), 0.0, 1.0);
@@ -67,7 +79,8 @@ float SpinningLidar::quantised_intensity(double reflectivity_cos, double range_m
 
 LidarScanStats SpinningLidar::scan(const DeckWorld& world, const SeaSurface& sea,
                                    double sweep_start_s, const LidarPoseAt& T_D_lidar_at,
-                                   std::uint64_t seed, hal::LidarScan& out) const {
+                                   std::uint64_t seed, hal::LidarScan& out,
+                                   const MaterialTextures* textures) const {
   out.clear();
   out.stamp = from_seconds(sweep_start_s);
   out.sweep_duration = from_seconds(config_.sweep_duration_s());
@@ -91,8 +104,9 @@ LidarScanStats SpinningLidar::scan(const DeckWorld& world, const SeaSurface& sea
         ++stats.no_hit;
         continue;
       }
+      const double cos_incidence = std::abs(hit.normal_D.dot(dir_D));
       const double reflectivity_cos =
-          materials[hit.material].reflectivity * std::abs(hit.normal_D.dot(dir_D));
+          surface_reflectivity(materials[hit.material], hit, cos_incidence, textures) * cos_incidence;
       const double range_ratio = config_.detection_reference_range_m / hit.range_m;
       const double power = reflectivity_cos * range_ratio * range_ratio;
       // Draw both numbers whatever happens, so one return's fate does not shift the next's noise.

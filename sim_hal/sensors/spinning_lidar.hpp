@@ -14,6 +14,10 @@
 // A return is reported with probability 1 / (1 + (P0 / P)^k): 50 % at the detection threshold P0,
 // so water (low reflectivity, grazing, far) mostly gives nothing. Range noise is Gaussian.
 // Intensity = reflectivity cos(incidence) / (1 + (r / r_i)^2), 0..1, quantised to 8 bits.
+// Given the camera's material textures, a surface's reflectivity varies with the same pattern as
+// its albedo (stains, wear, tyre marks, fittings: at the lidar's wavelength paint, oil and rubber
+// differ as they do in gray level), averaged over the beam's footprint; without them it is one
+// value per material.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -21,6 +25,7 @@
 #include <Eigen/Geometry>
 
 #include "hal/messages.hpp"
+#include "sim_hal/sensors/material_textures.hpp"
 #include "sim_hal/world/deck_world.hpp"
 
 namespace deckloc::sim {
@@ -40,6 +45,9 @@ struct SpinningLidarConfig {
   double detection_steepness = 4.0;            // k: from 10 % to 90 % over a factor 3 in power
   double intensity_falloff_range_m = 80.0;     // r_i: the range where intensity has halved
   int intensity_levels = 256;                  // 8-bit intensity as a real sensor reports it
+  // Full beam divergence: the footprint on a surface is range x this / cos(incidence) across
+  // (a VLP-32C-class sensor: ~3 mrad).
+  double beam_divergence_rad = 0.003;
 
   int columns() const;
   std::size_t max_points() const { return static_cast<std::size_t>(beams) * columns(); }
@@ -67,15 +75,19 @@ class SpinningLidar {
   // Casts the sweep starting at sweep_start_s into `out` (cleared first; its capacity is never
   // grown: returns that do not fit are counted in dropped_full). Sets stamp and sweep_duration.
   // The same seed gives the same scan.
+  // `textures`, when given (updated with the world's materials), modulate each surface's
+  // reflectivity as they modulate its albedo.
   LidarScanStats scan(const DeckWorld& world, const SeaSurface& sea, double sweep_start_s,
-                      const LidarPoseAt& T_D_lidar_at, std::uint64_t seed,
-                      hal::LidarScan& out) const;
+                      const LidarPoseAt& T_D_lidar_at, std::uint64_t seed, hal::LidarScan& out,
+                      const MaterialTextures* textures = nullptr) const;
 
   const SpinningLidarConfig& config() const { return config_; }
 
  private:
   double detection_probability(double received_power) const;
   float quantised_intensity(double reflectivity_cos, double range_m) const;
+  double surface_reflectivity(const SurfaceMaterial& material, const RayHit& hit, double cos_incidence,
+                              const MaterialTextures* textures) const;
 
   SpinningLidarConfig config_;
 };

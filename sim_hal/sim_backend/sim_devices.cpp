@@ -78,7 +78,9 @@ hal::ReadStatus SimStereoCamera::read(hal::StereoFrame& out) {
 }
 
 SimLidar::SimLidar(std::shared_ptr<const SimWorldState> state)
-    : state_(std::move(state)), lidar_(state_->scenario().lidar) {}
+    : state_(std::move(state)), lidar_(state_->scenario().lidar) {
+  textures_.update(state_->world().materials());
+}
 
 hal::LidarInfo SimLidar::info() const {
   const SpinningLidarConfig& c = state_->scenario().lidar;
@@ -120,7 +122,7 @@ hal::ReadStatus SimLidar::read(hal::LidarScan& out) {
   const LidarScanStats stats = lidar_.scan(
       s.world(), s.sea_at(to_seconds(*stamp)), to_seconds(*stamp),
       [&s](double t) { return s.T_D_lidar(t); },
-      s.sample_seed(static_cast<std::uint64_t>(SeedStream::kLidar), sweep), out);
+      s.sample_seed(static_cast<std::uint64_t>(SeedStream::kLidar), sweep), out, &textures_);
   out.seq = sweep;
   if (stats.dropped_full > 0) {
     error_ = "lidar sweep " + std::to_string(sweep) + ": " + std::to_string(stats.dropped_full) +

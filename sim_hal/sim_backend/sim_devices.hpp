@@ -46,6 +46,7 @@ class SimLidar final : public hal::Lidar {
   void skip_dropped_sweeps();
   std::shared_ptr<const SimWorldState> state_;
   SpinningLidar lidar_;
+  MaterialTextures textures_;  // the camera's, so intensity and gray level share their patterns
   std::uint64_t next_sweep_ = 0;
   std::string error_;
 };

@@ -98,6 +98,8 @@ BENCHMARK(BM_StereoPair1080p_CarrierDeck)->Arg(4)->Arg(2)->Arg(1)->Unit(benchmar
 
 void scan_sweeps(benchmark::State& state, const DeckWorld& world) {
   const SpinningLidar lidar;
+  MaterialTextures textures;  // as the simulator's lidar device: reflectivity with the albedo's pattern
+  textures.update(world.materials());
   hal::LidarScan scan;
   scan.reserve(lidar.config().max_points());
   const LidarPoseAt pose_at = [](double t) {  // taxiing toward the bow at 5 m/s
@@ -108,7 +110,7 @@ void scan_sweeps(benchmark::State& state, const DeckWorld& world) {
   std::uint64_t seed = 0;
   LidarScanStats stats;
   for (auto _ : state) {
-    stats = lidar.scan(world, SeaSurface{}, 0.0, pose_at, ++seed, scan);
+    stats = lidar.scan(world, SeaSurface{}, 0.0, pose_at, ++seed, scan, &textures);
     benchmark::DoNotOptimize(scan.begin());
   }
   state.SetItemsProcessed(state.iterations());  // items = scans

@@ -192,16 +192,19 @@ TEST_F(SyntheticCorner, RefusesInvalidInput) {
 // NOT MET. Measured when written (sweep 50, the three starts below): errors up to 10 / 14 / 24 cm
 // (x, y, z, camera frame) and 1.6 / 7.5 / 3.3 degrees (about x, y, z) - worse than the start. The
 // optimiser is not what fails: it ends at MI 0.38-0.44, far above the 0.11 of the truth (finest
-// settings); two of the starts already have more MI (0.16-0.17) than the truth. Only ~250 of the sweep's ~3700 points land in the 39-degree view, most on the nearly
-// uniform dark deck; the few on the island carry a distinct intensity, and moving them onto the
-// uniform sky beside it makes gray a near-deterministic function of intensity - a higher MI than
-// the true alignment gives. The same held with the full-resolution image, with 8-16 bins, with
-// one level or three, and with 8 frames spread over the run aggregated (MI at the estimates
-// 0.12-0.24 against 0.10 at the truth). So this test asserts what was measured: the estimate's MI
-// exceeds the truth's (the objective's maximum is elsewhere), and the errors stay within the
-// measured figures - which are set by the search box (MutualInformationConfig::max_translation_
-// offset_m and max_rotation_offset_rad around the start), so they only guard the box. The
-// issue's bound (2 cm, 0.3 degrees) is the one to restore once the objective is fixed.
+// settings); two of the starts already have more MI (0.16-0.17) than the truth. Only ~250 of the
+// sweep's ~3700 points land in the 39-degree view, most on the nearly uniform dark deck; the few on
+// the island carry a distinct intensity, and moving them onto the uniform sky beside it makes gray
+// a near-deterministic function of intensity - a higher MI than the true alignment gives. The same
+// held with the full-resolution image, with 8-16 bins, with one level or three, and with 8 frames
+// spread over the run aggregated (MI at the estimates 0.12-0.24 against 0.10 at the truth). Since
+// the simulated lidar's reflectivity carries the albedo's wear pattern (as the camera sees it), the
+// truth's MI is 0.14 and the estimates' 0.41-0.44: still elsewhere. So this test asserts what was
+// measured: the estimate's MI exceeds the truth's (the objective's maximum is elsewhere), and the
+// errors stay within the measured figures - which are set by the search box
+// (MutualInformationConfig::max_translation_offset_m and max_rotation_offset_rad around the start),
+// so they only guard the box. The issue's bound (2 cm, 0.3 degrees) is the one to restore once the
+// objective is fixed.
 TEST(CalibrationOnSimulatedFrame, SingleFrameMeasuredAgainstTheIssueBound) {
   const test::SimCalibrationFrame sim = test::simulated_calibration_frame("nominal", kSimSweep, {"sim.camera_scale=0.5"});
   const std::vector<CalibrationFrame> frames = {sim.frame};

@@ -61,11 +61,13 @@ inline SimCalibrationFrame simulated_calibration_frame(const std::string& scenar
   hal::LidarScan scan;
   scan.reserve(sc.lidar.max_points());
   sim::SpinningLidar lidar(sc.lidar);
+  sim::MaterialTextures textures;  // as the simulator's lidar device: reflectivity follows the albedo pattern
+  textures.update(state.world().materials());
   lidar.scan(state.world(), state.sea_at(sweep_start_s), sweep_start_s,
              [&state](double t) { return state.T_D_lidar(t); },
              state.sample_seed(static_cast<std::uint64_t>(sim::SeedStream::kLidar),
                                static_cast<std::uint64_t>(sweep_index)),
-             scan);
+             scan, &textures);
 
   out.true_T_camera_lidar = state.T_camera_lidar(out.image_time_s);
   const Eigen::Isometry3d T_lidar_at_image_D = state.T_D_lidar(out.image_time_s).inverse();

@@ -1,6 +1,7 @@
 // The spinning lidar against the analytic FlatDeckWorld.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -136,6 +137,46 @@ TEST(SensorsSpinningLidar, PaintIsBrighterThanPlainDeck) {
   for (int r = 0; r < 32; ++r) {
     if (paint_n[r] == 0 || deck_n[r] == 0) continue;
     EXPECT_GT(paint_sum[r] / paint_n[r], deck_sum[r] / deck_n[r]) << "ring " << r;
+    ++compared;
+  }
+  EXPECT_GE(compared, 3);
+}
+
+// Given the camera's textures, the deck's lidar intensity carries the albedo's pattern (what the
+// mutual-information calibration correlates): within a ring (same range and incidence) it varies
+// from column to column, and it averages to what the untextured material gives.
+TEST(SensorsSpinningLidar, TexturedReflectivityFollowsTheAlbedoPatternAndKeepsItsMean) {
+  constexpr double kMinRelativeSpread = 0.1;
+  const FlatDeckWorld world;
+  MaterialTextures textures;
+  textures.update(world.materials());
+  const SpinningLidar lidar;
+  hal::LidarScan plain = make_scan(lidar.config()), textured = make_scan(lidar.config());
+  lidar.scan(world, SeaSurface{}, 0.0, standing_at({0, 0, kLidarHeightM}), 6, plain);
+  lidar.scan(world, SeaSurface{}, 0.0, standing_at({0, 0, kLidarHeightM}), 6, textured, &textures);
+  // Per ring: the spread of intensity across columns, and the mean, for both scans.
+  std::vector<double> sum_p(32), sum_t(32), sq_t(32), sq_p(32), n_p(32), n_t(32);
+  for (const hal::LidarPoint& p : plain) {
+    sum_p[p.ring] += p.intensity;
+    sq_p[p.ring] += p.intensity * p.intensity;
+    n_p[p.ring] += 1;
+  }
+  for (const hal::LidarPoint& p : textured) {
+    sum_t[p.ring] += p.intensity;
+    sq_t[p.ring] += p.intensity * p.intensity;
+    n_t[p.ring] += 1;
+  }
+  int compared = 0;
+  for (int r = 0; r < 32; ++r) {
+    if (n_p[r] < 100 || n_t[r] < 100) continue;  // rings that see the deck all around
+    const double mean_p = sum_p[r] / n_p[r], mean_t = sum_t[r] / n_t[r];
+    const double sd_p = std::sqrt(std::max(0.0, sq_p[r] / n_p[r] - mean_p * mean_p));
+    const double sd_t = std::sqrt(std::max(0.0, sq_t[r] / n_t[r] - mean_t * mean_t));
+    // The deck's wear swings its albedo by tens of per cent at the beam's scale; without
+    // textures only range and incidence vary within a ring (a few per cent).
+    EXPECT_GT(sd_t, kMinRelativeSpread * mean_t) << "ring " << r << ": the pattern shows in the intensity";
+    EXPECT_GT(sd_t, 3.0 * sd_p) << "ring " << r;
+    EXPECT_NEAR(mean_t, mean_p, 0.25 * mean_p) << "ring " << r << ": the pattern averages to the material's";
     ++compared;
   }
   EXPECT_GE(compared, 3);
