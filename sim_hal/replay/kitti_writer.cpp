@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
 
 #include "sim_hal/replay/kitti_layout.hpp"
 #include "sim_hal/replay/kitti_image_io.hpp"
@@ -168,11 +170,30 @@ void KittiWriter::write_stereo_frame(const hal::StereoFrame& frame) {
                              " a right image unlike the first frame; image_1/ would not match");
   }
   if (index == 0) create_sensor_folder(kLeftFolder);
-  write_gray_png(left.string(), frame.left);
-  if (has_right) {
+  if (!has_right) {
+    write_gray_png(left.string(), frame.left);
+  } else {
     if (index == 0) create_sensor_folder(kRightFolder);
-    write_gray_png((fs::path(options_.out_dir) / kRightFolder / frame_name(index, ".png")).string(),
-                   frame.right);
+    // The two PNGs are compressed at once: encoding a 1080p image is the recorder's largest serial
+    // step (measured: a 60 s nominal recording took 5:40 with them one after the other).
+    const std::string right = (fs::path(options_.out_dir) / kRightFolder / frame_name(index, ".png")).string();
+    std::exception_ptr right_error;
+    std::thread right_writer([&] {
+      try {
+        write_gray_png(right, frame.right);
+      } catch (...) {
+        right_error = std::current_exception();
+      }
+    });
+    std::exception_ptr left_error;
+    try {
+      write_gray_png(left.string(), frame.left);
+    } catch (...) {
+      left_error = std::current_exception();
+    }
+    right_writer.join();
+    if (left_error) std::rethrow_exception(left_error);
+    if (right_error) std::rethrow_exception(right_error);
   }
   image_times_.push_back(frame.stamp);
 }
