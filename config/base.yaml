@@ -65,6 +65,10 @@ lidar_odometry:
   max_range_m: 100.0         # farther returns are too sparse to fit lines and planes
   huber_loss_m: 0.05         # robust loss scale on each point-to-line / point-to-plane distance
   edge_weight: 1.0           # point-to-line weight (edges carry the along-deck constraint)
+  # Paint points: returns this many times brighter than their ring's surroundings (deck markings,
+  # 0 = off), matched point-to-line against the map's painted lines with this weight.
+  paint_contrast: 2.5
+  paint_weight: 1.0
   max_iterations: 10         # Ceres iterations per solve (3 re-associations)
   # A direction whose normal-matrix eigenvalue (rotation scaled at a 10 m lever) is below this is
   # degenerate: it keeps its prediction and the health says "degenerate along deck <axis>".

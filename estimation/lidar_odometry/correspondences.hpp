@@ -13,6 +13,7 @@ namespace deckloc::est::lo {
 struct LineCorrespondence {
   Eigen::Vector3d src;   // current sweep, sweep-start frame
   Eigen::Vector3d a, b;  // X_j, X_l in the target frame
+  double weight = 1.0;   // relative to MatchConfig::edge_weight (paint lines weigh less)
 };
 
 // Eq. 15: the source point should lie on the plane through X_j with unit normal

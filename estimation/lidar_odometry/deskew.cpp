@@ -24,6 +24,7 @@ void deskew(FeatureSet& set, const Eigen::Isometry3d& motion, double duration_s)
   deskew(set.planes, motion, duration_s);
   deskew(set.edge_targets, motion, duration_s);
   deskew(set.plane_targets, motion, duration_s);
+  deskew(set.paint_targets, motion, duration_s);
 }
 
 }  // namespace deckloc::est::lo

@@ -22,6 +22,7 @@ FeatureExtractor::FeatureExtractor(const FeatureConfig& config, int max_rings, s
   ring_.reserve(max_points);
   order_.reserve(max_points);
   steps_.reserve(max_points);
+  background_.reserve(2 * static_cast<std::size_t>(std::max(0, config.paint_half_window)));
 }
 
 void FeatureExtractor::extract(const std::vector<LidarPoint>& points, FeatureSet& out) {
@@ -52,6 +53,7 @@ void FeatureExtractor::extract_ring(std::uint16_t ring, FeatureSet& out) {
     if (rp.range < config_.min_range_m || rp.range > config_.max_range_m) continue;
     rp.azimuth = std::atan2(rp.x.y(), rp.x.x());
     rp.time_offset_s = pts[i].time_offset_s;
+    rp.intensity = pts[i].intensity;
     ring_.push_back(rp);
   }
   const std::size_t h = static_cast<std::size_t>(config_.half_window);
@@ -65,6 +67,7 @@ void FeatureExtractor::extract_ring(std::uint16_t ring, FeatureSet& out) {
 
   compute_smoothness(step);
   mark_guards(step);
+  if (config_.paint_contrast > 0) mark_paint(step);
 
   // Sectors of equal point count over the usable part [h, n - h) of the ring.
   const std::size_t first = h, last = ring_.size() - h;
@@ -73,6 +76,9 @@ void FeatureExtractor::extract_ring(std::uint16_t ring, FeatureSet& out) {
     const std::size_t b = first + (last - first) * s / sectors, e = first + (last - first) * (s + 1) / sectors;
     if (e > b) select_in_sector(b, e, ring, out);
   }
+  // Paint is not picked per sector: the local map and the scan-to-map source thin it on voxel
+  // grids. A paint return may also be a planar feature (the plane fixes height, the line the rest).
+  if (config_.paint_contrast > 0) collect_paint(step, ring, out);
 }
 
 void FeatureExtractor::compute_smoothness(double step) {
@@ -120,6 +126,62 @@ void FeatureExtractor::mark_guards(double step) {
   }
 }
 
+void FeatureExtractor::mark_paint(double step) {
+  const std::size_t h = static_cast<std::size_t>(std::max(1, config_.paint_half_window));
+  const double max_span = (2.0 * static_cast<double>(h) + config_.max_azimuth_gap_steps) * step;
+  for (std::size_t i = h; i + h < ring_.size(); ++i) {
+    RingPoint& rp = ring_[i];
+    if (rp.excluded || rp.c > config_.paint_max_smoothness) continue;
+    if (angle_between(ring_[i - h].azimuth, ring_[i + h].azimuth) > max_span) continue;
+    // The background leaves out the point's direct neighbours: a stripe crossed obliquely lights
+    // two or three columns.
+    background_.clear();
+    for (std::size_t j = i - h; j <= i + h; ++j) {
+      if (j + 1 < i || j > i + 1) background_.push_back(ring_[j].intensity);
+    }
+    const auto mid = background_.begin() + static_cast<long>(background_.size() / 2);
+    std::nth_element(background_.begin(), mid, background_.end());
+    const double background = *mid;
+    const double floor = std::max(background, config_.paint_min_step);
+    if (rp.intensity >= config_.paint_contrast * floor && rp.intensity - background >= config_.paint_min_step) {
+      rp.contrast = static_cast<float>(rp.intensity / floor);
+    }
+  }
+}
+
+void FeatureExtractor::collect_paint(double step, std::uint16_t ring, FeatureSet& out) {
+  // A ring crosses a stripe in a run of consecutive bright returns; the run's centroid is one
+  // point on the stripe's centre line. Keeping every return instead would let a line fit through
+  // the map's paint follow the ring across the stripe rather than the stripe itself.
+  const double max_gap = config_.max_azimuth_gap_steps * step;
+  for (std::size_t i = 0; i < ring_.size();) {
+    if (ring_[i].contrast <= 0) {
+      ++i;
+      continue;
+    }
+    std::size_t end = i + 1;
+    while (end < ring_.size() && ring_[end].contrast > 0 &&
+           angle_between(ring_[end].azimuth, ring_[end - 1].azimuth) <= max_gap) {
+      ++end;
+    }
+    Feature f;
+    double time = 0;
+    for (std::size_t j = i; j < end; ++j) {
+      f.raw += ring_[j].x;
+      time += ring_[j].time_offset_s;
+      f.contrast = std::max(f.contrast, ring_[j].contrast);
+      f.smoothness = std::max(f.smoothness, ring_[j].c);
+    }
+    const double n = static_cast<double>(end - i);
+    f.raw /= n;
+    f.p = f.raw;
+    f.time_offset_s = static_cast<float>(time / n);
+    f.ring = ring;
+    out.paint_targets.push_back(f);
+    i = end;
+  }
+}
+
 void FeatureExtractor::select_in_sector(std::size_t begin, std::size_t end, std::uint16_t ring,
                                         FeatureSet& out) {
   order_.clear();
@@ -135,6 +197,7 @@ void FeatureExtractor::select_in_sector(std::size_t begin, std::size_t end, std:
     f.ring = ring;
     return f;
   };
+
   // Picking a feature blocks its window, so features do not bunch on one surface patch.
   const auto block_window = [&](std::size_t i) {
     for (std::size_t j = i - h; j <= i + h; ++j) ring_[j].picked = true;

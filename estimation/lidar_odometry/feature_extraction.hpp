@@ -4,6 +4,7 @@
 // with the usual guards: points next to an occlusion boundary on its far side, and points on
 // surfaces nearly parallel to the beam, are never features; each ring is cut into sectors and each
 // sector gives at most a fixed number of edges and planar points, so features spread over the scan.
+// Flat returns much brighter than their ring's local background are paint points (deck markings).
 #include <cstdint>
 #include <vector>
 
@@ -26,12 +27,16 @@ class FeatureExtractor {
     Eigen::Vector3d x;
     double range = 0, azimuth = 0;
     float time_offset_s = 0;
+    float intensity = 0;
     float c = 0;
+    float contrast = 0;  // > 0: a paint point, intensity / local background
     bool excluded = false, picked = false;
   };
   void extract_ring(std::uint16_t ring, FeatureSet& out);
   void compute_smoothness(double step);
   void mark_guards(double step);
+  void mark_paint(double step);
+  void collect_paint(double step, std::uint16_t ring, FeatureSet& out);
   void select_in_sector(std::size_t begin, std::size_t end, std::uint16_t ring, FeatureSet& out);
 
   FeatureConfig config_;
@@ -39,6 +44,7 @@ class FeatureExtractor {
   std::vector<RingPoint> ring_;                           // scratch: the ring being processed
   std::vector<std::uint32_t> order_;                      // scratch: a sector sorted by c
   std::vector<double> steps_;                             // scratch: azimuth steps of the ring
+  std::vector<float> background_;                         // scratch: intensities around a point
   const std::vector<LidarPoint>* points_ = nullptr;
 };
 

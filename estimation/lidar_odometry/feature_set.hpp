@@ -1,7 +1,9 @@
 #pragma once
 // The features of one sweep: edge points E_k and planar points H_k (§3.2.1) chosen to be matched,
 // and the larger "target" sets (every edge or planar candidate) that the next sweep and the local
-// map match against.
+// map match against. Beyond the paper: paint points, returns much brighter than the surface around
+// them on their ring (deck markings). They lie on the painted lines, which a flat deck otherwise
+// hides from the geometry, and are matched point-to-line against the local map.
 #include <cstdint>
 #include <vector>
 
@@ -14,6 +16,7 @@ struct Feature {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();    // deskewed: lidar frame at the sweep start
   float time_offset_s = 0.f;
   float smoothness = 0.f;      // c of eq. 13
+  float contrast = 0.f;        // paint points: intensity over the ring's local background
   std::uint16_t ring = 0;
 };
 
@@ -22,11 +25,13 @@ struct FeatureSet {
   std::vector<Feature> planes;         // H_k: the flattest planar points per sector
   std::vector<Feature> edge_targets;   // every edge candidate
   std::vector<Feature> plane_targets;  // every planar candidate
+  std::vector<Feature> paint_targets;  // every paint candidate (the map's input and its source)
   void clear() {
     edges.clear();
     planes.clear();
     edge_targets.clear();
     plane_targets.clear();
+    paint_targets.clear();
   }
 };
 

@@ -13,11 +13,19 @@ Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& per_sweep, double dt_s, 
   return sweep_s > 0 ? interpolate_motion(per_sweep, dt_s / sweep_s) : per_sweep;
 }
 
+// diag(R, R): rotates both halves of a [dt; dtheta] tangent.
+Matrix6d block_rotation(const Eigen::Matrix3d& R) {
+  Matrix6d A = Matrix6d::Zero();
+  A.topLeftCorner<3, 3>() = R;
+  A.bottomRightCorner<3, 3>() = R;
+  return A;
+}
+
+Matrix6d inverse_of(const Matrix6d& M) { return M.ldlt().solve(Matrix6d::Identity()); }
+
 // [dt; dtheta] of a left perturbation in frame a, re-expressed in frame b = a rotated by R_a_b.
 Matrix6d rotate_covariance(const Matrix6d& cov, const Eigen::Matrix3d& R_b_a) {
-  Matrix6d A = Matrix6d::Zero();
-  A.topLeftCorner<3, 3>() = R_b_a;
-  A.bottomRightCorner<3, 3>() = R_b_a;
+  const Matrix6d A = block_rotation(R_b_a);
   return A * cov * A.transpose();
 }
 
@@ -44,11 +52,13 @@ LidarOdometry::LidarOdometry(const LidarOdometryConfig& config)
   points_.reserve(config.max_points);
   map_source_.edges.reserve(config.max_points);
   map_source_.planes.reserve(config.max_points);
+  map_source_.paint_targets.reserve(config.max_points);
   for (FeatureSet& f : features_) {
     f.edges.reserve(config.max_points / 4);
     f.planes.reserve(config.max_points / 4);
     f.edge_targets.reserve(config.max_points);
     f.plane_targets.reserve(config.max_points);
+    f.paint_targets.reserve(config.max_points);
   }
 }
 
@@ -84,11 +94,14 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
 
   // 3-4: deskew with the constant-velocity motion and register against the previous sweep.
   const double dt = sweep.stamp_s - last_stamp_s_;
+  const double sweeps = duration > 0 ? dt / duration : 1.0;  // > 1 when scans were dropped
   const Eigen::Isometry3d guess = scale_motion(velocity_, dt, duration);
   if (config_.deskew) deskew(cur, velocity_, duration);
   // The motion prior needs a velocity: none on the second sweep, whose guess is "standing still".
   const bool velocity_known = sweeps_ > 2;
-  step_.scan_result = registration_.solve(scan_matcher_, cur, guess, velocity_known ? &guess : nullptr);
+  const Matrix6d guess_covariance = predicted_motion_covariance(sweeps);
+  const MotionPrior scan_prior{guess, inverse_of(guess_covariance)};
+  step_.scan_result = registration_.solve(scan_matcher_, cur, guess, velocity_known ? &scan_prior : nullptr);
   const Eigen::Isometry3d motion = step_.scan_result.ok() ? step_.scan_result.T : guess;
   step_.has_motion = true;
   step_.scan_motion = motion;
@@ -105,8 +118,19 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
   // 6: refine against the local map.
   const Eigen::Isometry3d T_previous = T_map_lidar_;
   T_map_lidar_ = T_map_lidar_ * motion;
-  if (config_.map_every_n_scans <= 1 || sweeps_ % config_.map_every_n_scans == 0) run_scan_to_map(T_previous * guess, velocity_known);
+  const bool map_turn = config_.map_every_n_scans <= 1 || sweeps_ % config_.map_every_n_scans == 0;
+  if (map_turn) run_scan_to_map(T_previous, guess, velocity_known ? &guess_covariance : nullptr);
 
+  // What the sweep taught about its motion: the scene's information from the solve that set the
+  // pose (the map's, in the previous lidar frame, or the scan's), plus the prediction's.
+  Matrix6d information = velocity_known ? inverse_of(guess_covariance) : Matrix6d::Zero();
+  if (step_.map_refined) {
+    const Matrix6d A = block_rotation(T_previous.linear());
+    information += A.transpose() * registration_.measurement_information(step_.map_result) * A;
+  } else if (step_.scan_result.ok()) {
+    information += registration_.measurement_information(step_.scan_result);
+  }
+  update_velocity_covariance(information, sweeps);
   velocity_ = scale_motion(T_previous.inverse() * T_map_lidar_, duration, dt);
   step_.T_map_lidar = T_map_lidar_;
   if (map_.wants_keyframe(T_map_lidar_)) map_.insert(cur, T_map_lidar_);
@@ -116,12 +140,39 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
   return step_;
 }
 
-void LidarOdometry::run_scan_to_map(const Eigen::Isometry3d& T_predicted, bool use_prior) {
+Matrix6d LidarOdometry::predicted_motion_covariance(double sweeps) const {
+  // The motion over `sweeps` sweeps at the tracked velocity: its uncertainty scales with the span,
+  // and the velocity may have changed by a random walk of the configured size per sweep.
+  Vector6d change;
+  change << Eigen::Vector3d::Constant(config_.match.motion_change_translation_m),
+      Eigen::Vector3d::Constant(config_.match.motion_change_rotation_rad);
+  const double n = std::max(1.0, sweeps);
+  return sweeps * sweeps * velocity_covariance_ + Matrix6d(n * sweeps * sweeps * change.cwiseAbs2().asDiagonal());
+}
+
+void LidarOdometry::update_velocity_covariance(const Matrix6d& motion_information, double sweeps) {
+  // A direction neither the scene nor the prediction informs gets the degenerate variance.
+  const Matrix6d floor = Matrix6d::Identity() / config_.degeneracy.degenerate_variance;
+  const double n = std::max(1e-6, sweeps);
+  velocity_covariance_ = inverse_of(motion_information + floor) / (n * n);
+}
+
+void LidarOdometry::run_scan_to_map(const Eigen::Isometry3d& T_previous, const Eigen::Isometry3d& guess,
+                                    const Matrix6d* guess_covariance) {
   if (map_.empty()) return;
   const FeatureSet& cur = features_[current_];
   voxel_filter_.apply(cur.edge_targets, config_.map_source_voxel_m, map_source_.edges);
   voxel_filter_.apply(cur.plane_targets, config_.map_source_voxel_m, map_source_.planes);
-  step_.map_result = registration_.solve(map_matcher_, map_source_, T_map_lidar_, use_prior ? &T_predicted : nullptr);
+  voxel_filter_.apply(cur.paint_targets, config_.map_source_voxel_m, map_source_.paint_targets);
+  // The prediction T_previous * guess, its covariance carried from the previous lidar frame into
+  // the map frame (the solve perturbs the pose on the left in the map frame).
+  MotionPrior prior;
+  if (guess_covariance != nullptr) {
+    const Matrix6d A = block_rotation(T_previous.linear());
+    prior.T = T_previous * guess;
+    prior.information = inverse_of(A * *guess_covariance * A.transpose());
+  }
+  step_.map_result = registration_.solve(map_matcher_, map_source_, T_map_lidar_, guess_covariance ? &prior : nullptr);
   if (!step_.map_result.ok()) return;
   T_map_lidar_ = step_.map_result.T;
   step_.map_refined = true;
@@ -135,7 +186,10 @@ void LidarOdometry::run_scan_to_map(const Eigen::Isometry3d& T_predicted, bool u
 }
 
 void LidarOdometry::update_health() {
-  const bool map_ran = step_.map_result.lines + step_.map_result.planes > 0 || step_.map_refined;
+  // A scan-to-map solve refused for too few correspondences analysed nothing: the health then
+  // describes the scan-to-scan solve, whose motion was kept.
+  const bool map_ran = step_.map_refined || (step_.map_result.status != SolveStatus::kTooFewCorrespondences &&
+                                             step_.map_result.lines + step_.map_result.planes > 0);
   const RegistrationResult& r = map_ran ? step_.map_result : step_.scan_result;
   Health& h = step_.health;
   h.from_map = map_ran;

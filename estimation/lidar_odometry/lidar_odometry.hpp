@@ -72,7 +72,10 @@ class LidarOdometry {
   const LidarOdometryConfig& config() const { return config_; }
 
  private:
-  void run_scan_to_map(const Eigen::Isometry3d& T_predicted, bool use_prior);
+  void run_scan_to_map(const Eigen::Isometry3d& T_previous, const Eigen::Isometry3d& guess,
+                       const Matrix6d* guess_covariance);
+  Matrix6d predicted_motion_covariance(double sweeps) const;
+  void update_velocity_covariance(const Matrix6d& motion_information, double sweeps);
   void update_health();
 
   LidarOdometryConfig config_;
@@ -91,6 +94,8 @@ class LidarOdometry {
   long sweeps_ = 0;
   double last_stamp_s_ = 0, last_map_stamp_s_ = 0;
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // motion over one sweep
+  // Covariance of velocity_ in its tangent [dt; dtheta] (lidar frame at the sweep start).
+  Matrix6d velocity_covariance_ = Matrix6d::Zero();
   Eigen::Isometry3d T_map_lidar_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_map_last_refined_ = Eigen::Isometry3d::Identity();
   OdometryStep step_;

@@ -35,6 +35,17 @@ struct FeatureConfig {
   double max_azimuth_gap_steps = 2.5;
   double min_range_m = 1.0;          // closer returns (the airframe itself) are ignored
   double max_range_m = 100.0;        // farther returns are too sparse for a local fit
+  // Paint points (deck markings): a flat return (c below paint_max_smoothness) whose intensity is
+  // at least paint_contrast times the median of the paint_half_window returns either side of it,
+  // and at least paint_min_step above it (so two quantisation levels over a dark background are
+  // not paint). White deck paint reflects ~6x the non-skid around it; the non-skid's own wear
+  // pattern varies by ~35 % (the simulator's textured reflectivity). 0 switches paint off.
+  double paint_contrast = 2.5;
+  double paint_min_step = 0.012;     // intensity units (0..1); 8-bit sensors: 3 levels
+  double paint_max_smoothness = 0.01;
+  // The background window: wider than a stripe's crossing (a 0.45 m line spans 1-2 columns at
+  // 15 m), narrow enough to stay on the deck.
+  int paint_half_window = 5;
 };
 
 // Correspondences and residuals (eqs. 14 and 15).
@@ -60,18 +71,33 @@ struct MatchConfig {
   // a corner up to one column spacing (r * 0.017) away from the true edge, differently from sweep
   // to sweep, so edge residuals carry a bias of centimetres that planar ones do not.
   double edge_weight = 1.0;
+  // Weight of a paint point's point-to-line residual. A paint point is the centre of a ring's
+  // crossing of a stripe (0.3-1 m wide), a column spacing or so off the stripe's centre line, so
+  // its residual spreads more than an edge's; the Huber loss already caps what a far one pulls.
+  // Measured on the nominal run (with the tracked motion prior): 1.0 gives 0.04 m ATE over the
+  // first 20 s, 0.3 gives 0.07 m and leaves a painted floor without other structure degenerate
+  // along the deck (the unit test of a painted floor).
+  double paint_weight = 1.0;
+  // Paint lines in the map are fitted through this many nearest paint points within this reach:
+  // one keyframe holds one point per ring crossing of a stripe, and deck rings lie 1-4 m apart
+  // within 30 m of a 3 m high lidar (closer where keyframes overlap).
+  int paint_neighbours = 3;
+  double paint_max_neighbour_distance_m = 4.0;
   int max_iterations = 10;            // Ceres iterations per solve
   int outer_iterations = 3;           // re-associations per solve
   std::size_t min_correspondences = 30;  // fewer: the solve is refused (lost)
-  // Motion prior: a soft pull toward the constant-velocity prediction (eq. 16's initial guess), so
-  // a direction the scene barely constrains does not random-walk. Expressed as the spread of the
-  // per-sweep motion around the prediction; residual_sigma_m scales it to the other terms. Tighter
-  // values hold a wrong velocity too firmly (measured on the nominal run: 0.05 m / 0.005 rad gave
-  // 10 m ATE, 0.5 m / 0.05 rad 2.4 m RMS); 0 switches it off. The degeneracy analysis looks at the
-  // scene's information only, without this prior.
-  double prior_translation_sigma_m = 0.5;
-  double prior_rotation_sigma_rad = 0.05;
-  double residual_sigma_m = 0.03;       // typical point-to-plane residual of an inlier
+  // Motion prior: a pull toward the constant-velocity prediction (eq. 16's initial guess) as firm
+  // as the prediction is known. The odometry tracks the covariance of its per-sweep motion; each
+  // sweep it grows by this much change of the motion between two sweeps (1 sigma; 0.01 m per
+  // 0.1 s sweep is 1 m/s^2, a hard brake for a taxiing aircraft; 0.01 rad is 1 rad/s^2), and the
+  // scene's information shrinks it. A direction the scene barely constrains then keeps its
+  // velocity instead of random-walking; one it constrains follows the scene. (A fixed prior of
+  // 0.05 m / 0.005 rad held a wrong velocity too firmly, 0.5 m / 0.05 rad let degenerate
+  // directions wander: 10 m and 2.4 m ATE on the nominal run without paint.) The degeneracy
+  // analysis looks at the scene's information only, without this prior.
+  double motion_change_translation_m = 0.01;
+  double motion_change_rotation_rad = 0.01;
+  double residual_sigma_m = 0.03;       // typical point-to-plane residual of an inlier (prior units)
 };
 
 // Degeneracy (Zhang and Singh 2016) on the eigenvalues of the normal matrix J^T J.

@@ -15,10 +15,12 @@ LocalMap::LocalMap(const LocalMapConfig& config)
     : config_(config),
       ring_(config.keyframes),
       edge_index_(config.keyframes * config.max_points_per_keyframe),
-      plane_index_(config.keyframes * config.max_points_per_keyframe) {
+      plane_index_(config.keyframes * config.max_points_per_keyframe),
+      paint_index_(config.keyframes * config.max_points_per_keyframe) {
   for (Keyframe& k : ring_) {
     k.edges.reserve(config.max_points_per_keyframe);
     k.planes.reserve(config.max_points_per_keyframe);
+    k.paints.reserve(config.max_points_per_keyframe);
   }
   voxel_scratch_.reserve(config.max_points_per_keyframe * 4);
   all_scratch_.reserve(config.keyframes * config.max_points_per_keyframe);
@@ -50,17 +52,23 @@ void LocalMap::insert(const FeatureSet& features, const Eigen::Isometry3d& T) {
   Keyframe& k = ring_[next_];
   downsample_into(features.edge_targets, T, k.edges);
   downsample_into(features.plane_targets, T, k.planes);
+  downsample_into(features.paint_targets, T, k.paints);
   next_ = (next_ + 1) % ring_.size();
   stored_ = std::min(stored_ + 1, ring_.size());
   last_keyframe_ = T;
+  rebuild(&Keyframe::edges, edge_index_);
+  rebuild(&Keyframe::planes, plane_index_);
+  rebuild(&Keyframe::paints, paint_index_);
+}
 
+void LocalMap::rebuild(std::vector<Eigen::Vector3d> Keyframe::*member, PointIndex& index) {
   const auto identity = [](const Eigen::Vector3d& p) { return p; };
   all_scratch_.clear();
-  for (std::size_t i = 0; i < stored_; ++i) all_scratch_.insert(all_scratch_.end(), ring_[i].edges.begin(), ring_[i].edges.end());
-  edge_index_.build(all_scratch_, identity);
-  all_scratch_.clear();
-  for (std::size_t i = 0; i < stored_; ++i) all_scratch_.insert(all_scratch_.end(), ring_[i].planes.begin(), ring_[i].planes.end());
-  plane_index_.build(all_scratch_, identity);
+  for (std::size_t i = 0; i < stored_; ++i) {
+    const std::vector<Eigen::Vector3d>& points = ring_[i].*member;
+    all_scratch_.insert(all_scratch_.end(), points.begin(), points.end());
+  }
+  index.build(all_scratch_, identity);
 }
 
 }  // namespace deckloc::est::lo

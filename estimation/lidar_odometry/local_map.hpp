@@ -28,14 +28,19 @@ class LocalMap {
   std::size_t keyframes() const { return stored_; }
   std::size_t edge_points() const { return edge_index_.size(); }
   std::size_t plane_points() const { return plane_index_.size(); }
-  std::size_t point_capacity() const { return edge_index_.capacity() + plane_index_.capacity(); }
+  std::size_t paint_points() const { return paint_index_.size(); }
+  std::size_t point_capacity() const {
+    return edge_index_.capacity() + plane_index_.capacity() + paint_index_.capacity();
+  }
   const PointIndex& edges() const { return edge_index_; }
   const PointIndex& planes() const { return plane_index_; }
+  const PointIndex& paints() const { return paint_index_; }
 
  private:
   struct Keyframe {
-    std::vector<Eigen::Vector3d> edges, planes;
+    std::vector<Eigen::Vector3d> edges, planes, paints;
   };
+  void rebuild(std::vector<Eigen::Vector3d> Keyframe::*member, PointIndex& index);
   void downsample_into(const std::vector<Feature>& in, const Eigen::Isometry3d& T, std::vector<Eigen::Vector3d>& out);
 
   LocalMapConfig config_;
@@ -44,7 +49,7 @@ class LocalMap {
   Eigen::Isometry3d last_keyframe_ = Eigen::Isometry3d::Identity();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> voxel_scratch_;
   std::vector<Eigen::Vector3d> all_scratch_;
-  PointIndex edge_index_, plane_index_;
+  PointIndex edge_index_, plane_index_, paint_index_;
 };
 
 }  // namespace deckloc::est::lo

@@ -44,6 +44,18 @@ void MapMatcher::match(const Eigen::Isometry3d& T, const FeatureSet& source, Cor
     const Eigen::Vector3d u = eig.eigenvectors().col(2);
     out.lines.push_back({f.p, c + kLineHalfLengthM * u, c - kLineHalfLengthM * u});
   }
+  // Paint points against the painted lines of the map: eq. 14 again, down-weighted (a paint point
+  // lies anywhere across its stripe). Where paint is not a line (a filled mark, a digit's corner)
+  // the eigenvalue test refuses it.
+  const std::size_t k_paint = std::min<std::size_t>(kMaxNeighbours, static_cast<std::size_t>(config_.paint_neighbours));
+  for (const Feature& f : source.paint_targets) {
+    if (!neighbourhood(map_.paints(), T * f.p, k_paint, config_.paint_max_neighbour_distance_m, c, S, ids)) continue;
+    eig.computeDirect(S);
+    const Eigen::Vector3d lambda = eig.eigenvalues();
+    if (lambda(2) < config_.line_eigen_ratio * lambda(1)) continue;
+    const Eigen::Vector3d u = eig.eigenvectors().col(2);
+    out.lines.push_back({f.p, c + kLineHalfLengthM * u, c - kLineHalfLengthM * u, config_.paint_weight});
+  }
   for (const Feature& f : source.planes) {
     if (!neighbourhood(map_.planes(), T * f.p, k, config_.max_neighbour_distance_m, c, S, ids)) continue;
     eig.computeDirect(S);

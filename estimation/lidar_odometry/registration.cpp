@@ -56,7 +56,7 @@ Eigen::Isometry3d retract(const Eigen::Isometry3d& T_guess, const Vector6d& delt
 Registration::Registration(const MatchConfig& match, const DegeneracyConfig& degeneracy)
     : match_(match), degeneracy_(degeneracy) {}
 
-bool Registration::optimise(const Correspondences& c, const Eigen::Isometry3d* T_prior, Eigen::Isometry3d& T) const {
+bool Registration::optimise(const Correspondences& c, const MotionPrior* prior, Eigen::Isometry3d& T) const {
   const Eigen::Quaterniond q0(T.linear());
   double pose[kPoseSize] = {q0.x(), q0.y(), q0.z(), q0.w(), T.translation().x(), T.translation().y(),
                             T.translation().z()};
@@ -64,12 +64,16 @@ bool Registration::optimise(const Correspondences& c, const Eigen::Isometry3d* T
   problem.AddParameterBlock(pose, kPoseSize,
                             new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>());
   problem.AddResidualBlock(new RobustCorrespondenceCost(c, match_.edge_weight, match_.huber_loss_m), nullptr, pose);
-  if (T_prior && match_.prior_translation_sigma_m > 0 && match_.prior_rotation_sigma_rad > 0) {
-    const double w_t = match_.residual_sigma_m / match_.prior_translation_sigma_m;
-    const double w_r = match_.residual_sigma_m / match_.prior_rotation_sigma_rad;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 6, kPoseSize>(new PosePriorCost(
-                                 Eigen::Quaterniond(T_prior->linear()), T_prior->translation(), w_t, w_r)),
-                             nullptr, pose);
+  if (prior != nullptr) {
+    // Whitened in the correspondences' units: sum r^2 + sigma_r^2 d^T Lambda d is sigma_r^2 times
+    // the negative log-likelihood of both. W = sigma_r L^T with Lambda = L L^T.
+    const Eigen::LLT<Matrix6d> llt(prior->information);
+    if (llt.info() == Eigen::Success) {
+      const Matrix6d W = match_.residual_sigma_m * Matrix6d(llt.matrixU());
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePriorCost, 6, kPoseSize>(new PosePriorCost(
+                                   Eigen::Quaterniond(prior->T.linear()), prior->T.translation(), W)),
+                               nullptr, pose);
+    }
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 6 unknowns: J^T J is tiny
@@ -88,7 +92,7 @@ bool Registration::optimise(const Correspondences& c, const Eigen::Isometry3d* T
 
 // H = sum w J^T J with J the residual's Jacobian in [dt; dtheta] at T (left perturbation):
 // plane r = n.(R p + t - X_j):   J = [n^T, ((R p) x n)^T];
-// line  r = w_e (R p + t - X_j) x u: J = w_e [-[u]x, [u]x [R p]x].
+// line  r = w_e (R p + t - X_j) x u: J = w_e [-[u]x, [u]x [R p]x] (w_e: edge or paint weight).
 void Registration::normal_matrix(const Correspondences& c, const Eigen::Isometry3d& T,
                                  RegistrationResult& out) const {
   Matrix6d H = Matrix6d::Zero();
@@ -106,11 +110,12 @@ void Registration::normal_matrix(const Correspondences& c, const Eigen::Isometry
   for (const LineCorrespondence& l : c.lines) {
     const Eigen::Vector3d v = T.linear() * l.src;
     const Eigen::Vector3d u = (l.a - l.b).normalized();
-    const Eigen::Vector3d r = match_.edge_weight * (v + T.translation() - l.a).cross(u);
+    const double edge_weight = match_.edge_weight * l.weight;
+    const Eigen::Vector3d r = edge_weight * (v + T.translation() - l.a).cross(u);
     const double w = huber_weight(r.norm(), match_.huber_loss_m);
     Eigen::Matrix<double, 3, 6> J;
-    J.leftCols<3>() = -match_.edge_weight * skew(u);
-    J.rightCols<3>() = match_.edge_weight * skew(u) * skew(v);
+    J.leftCols<3>() = -edge_weight * skew(u);
+    J.rightCols<3>() = edge_weight * skew(u) * skew(v);
     H += w * J.transpose() * J;
     sum_w_r2 += w * r.squaredNorm();
     sum_w += w;
@@ -124,8 +129,12 @@ void Registration::normal_matrix(const Correspondences& c, const Eigen::Isometry
   out.covariance = covariance_from_information(H, sigma2, degeneracy_);
 }
 
+Matrix6d Registration::measurement_information(const RegistrationResult& result) const {
+  return result.information / (match_.residual_sigma_m * match_.residual_sigma_m);
+}
+
 RegistrationResult Registration::solve(const Matcher& matcher, const FeatureSet& source,
-                                       const Eigen::Isometry3d& T_guess, const Eigen::Isometry3d* T_prior) {
+                                       const Eigen::Isometry3d& T_guess, const MotionPrior* prior) {
   RegistrationResult out;
   out.T = T_guess;
   Eigen::Isometry3d T = T_guess;
@@ -137,7 +146,7 @@ RegistrationResult Registration::solve(const Matcher& matcher, const FeatureSet&
       out.planes = correspondences_.planes.size();
       return out;
     }
-    if (!optimise(correspondences_, T_prior, T)) {
+    if (!optimise(correspondences_, prior, T)) {
       out.status = SolveStatus::kSolverFailed;
       return out;
     }
@@ -150,8 +159,9 @@ RegistrationResult Registration::solve(const Matcher& matcher, const FeatureSet&
     return out;
   }
   normal_matrix(correspondences_, T, out);
-  // Solution remapping: degenerate directions keep the guess.
-  out.T = out.degeneracy.degenerate() ? retract(T_guess, out.degeneracy.projection * tangent_between(T_guess, T)) : T;
+  // Solution remapping: degenerate directions keep the prediction (the guess when there is none).
+  const Eigen::Isometry3d& T_keep = prior != nullptr ? prior->T : T_guess;
+  out.T = out.degeneracy.degenerate() ? retract(T_keep, out.degeneracy.projection * tangent_between(T_keep, T)) : T;
   out.status = out.rms_residual_m > degeneracy_.max_rms_residual_m ? SolveStatus::kLargeResidual : SolveStatus::kOk;
   return out;
 }

@@ -27,16 +27,27 @@ struct RegistrationResult {
   bool ok() const { return status == SolveStatus::kOk; }
 };
 
+// The constant-velocity prediction of the solved pose and its information (the inverse of its
+// covariance) in the solve's tangent [dt; dtheta] (left perturbation in the target frame).
+struct MotionPrior {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Matrix6d information = Matrix6d::Zero();
+};
+
 class Registration {
  public:
   Registration(const MatchConfig& match, const DegeneracyConfig& degeneracy);
-  // T_guess starts the solve and is what degenerate directions keep; T_prior (the
-  // constant-velocity prediction), when given, anchors the motion prior.
+  // T_guess starts the solve; the prior, when given, pulls the solution toward the prediction as
+  // firmly as the prediction is known. Degenerate directions keep the prior's pose (T_guess
+  // without a prior).
   RegistrationResult solve(const Matcher& matcher, const FeatureSet& source, const Eigen::Isometry3d& T_guess,
-                           const Eigen::Isometry3d* T_prior);
+                           const MotionPrior* prior);
+  // The information the correspondences of a solve carry about its pose: result.information
+  // over the residual variance, in the prior's units.
+  Matrix6d measurement_information(const RegistrationResult& result) const;
 
  private:
-  bool optimise(const Correspondences& c, const Eigen::Isometry3d* T_prior, Eigen::Isometry3d& T) const;
+  bool optimise(const Correspondences& c, const MotionPrior* prior, Eigen::Isometry3d& T) const;
   void normal_matrix(const Correspondences& c, const Eigen::Isometry3d& T, RegistrationResult& out) const;
 
   MatchConfig match_;

@@ -77,27 +77,32 @@ inline Eigen::Matrix<double, 3, 4> rotated_point_jacobian(const double* pose, co
   return D;
 }
 
-// The motion prior: [(t - t_p) * w_t; 2 vec(q q_p^-1) * w_r] (the rotation part is the small
-// rotation from the prior to the estimate).
+// The motion prior: W [t - t_p; 2 vec(q q_p^-1)], the difference from the predicted pose in the
+// solve's own tangent (translation, then the small rotation from the prediction to the estimate,
+// both in the target frame), whitened by W (W^T W = the prediction's information, scaled to the
+// correspondences' residual units).
 struct PosePriorCost {
-  PosePriorCost(const Eigen::Quaterniond& q_prior, const Eigen::Vector3d& t_prior, double w_t, double w_r)
-      : q_inv_(q_prior.conjugate()), t_(t_prior), w_t_(w_t), w_r_(w_r) {}
+  PosePriorCost(const Eigen::Quaterniond& q_prior, const Eigen::Vector3d& t_prior, const Eigen::Matrix<double, 6, 6>& W)
+      : q_inv_(q_prior.conjugate()), t_(t_prior), W_(W) {}
   template <typename T>
   bool operator()(const T* pose, T* residual) const {
     const Eigen::Quaternion<T> q(pose[3], pose[0], pose[1], pose[2]);
     const Eigen::Quaternion<T> d = q * q_inv_.cast<T>();
     const T sign = d.w() < T(0) ? T(-1) : T(1);
+    Eigen::Matrix<T, 6, 1> delta;
     for (int i = 0; i < 3; ++i) {
-      residual[i] = T(w_t_) * (pose[4 + i] - T(t_[i]));
-      residual[3 + i] = T(2.0 * w_r_) * sign * d.vec()[i];
+      delta(i) = pose[4 + i] - T(t_[i]);
+      delta(3 + i) = T(2.0) * sign * d.vec()[i];
     }
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> out(residual);
+    out = W_.cast<T>() * delta;
     return true;
   }
 
  private:
   Eigen::Quaterniond q_inv_;
   Eigen::Vector3d t_;
-  double w_t_, w_r_;
+  Eigen::Matrix<double, 6, 6> W_;
 };
 
 }  // namespace deckloc::est::lo

@@ -44,7 +44,7 @@ bool RobustCorrespondenceCost::Evaluate(double const* const* parameters, double*
     const Eigen::Vector3d u = (l.a - l.b).normalized();
     Eigen::Matrix3d minus_u_skew;  // r = w (q - a) x u = -w [u]x (q - a)
     minus_u_skew << 0, u.z(), -u.y(), -u.z(), 0, u.x(), u.y(), -u.x(), 0;
-    minus_u_skew *= edge_weight_;
+    minus_u_skew *= edge_weight_ * l.weight;
     const Eigen::Vector3d r = minus_u_skew * (Rp + t - l.a);
     double scale = 1, dscale = 0;
     huber_scale(r.squaredNorm(), huber_loss_m_, scale, dscale);

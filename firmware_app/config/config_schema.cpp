@@ -51,6 +51,7 @@ constexpr NumberRange kLoMinRangeM = NumberRange::closed(0, 50);
 constexpr double kLoFarthestRangeM = 1000;
 constexpr NumberRange kLoLossScaleM = NumberRange::above(0, 10);
 constexpr NumberRange kLoEdgeWeight = NumberRange::above(0, 10);
+constexpr NumberRange kLoPaintContrast = NumberRange::closed(0, 100);
 constexpr NumberRange kLoIterations = NumberRange::closed(1, 100);
 constexpr NumberRange kLoEigenvalue = NumberRange::above(0, 1e6);
 constexpr NumberRange kLoKeyframes = NumberRange::closed(1, 200);
@@ -216,6 +217,8 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   reader.read_number("max_range_m", lo.max_range_m, NumberRange::closed(0, kLoFarthestRangeM));
   reader.read_number("huber_loss_m", lo.huber_loss_m, kLoLossScaleM);
   reader.read_number("edge_weight", lo.edge_weight, kLoEdgeWeight);
+  reader.read_number("paint_contrast", lo.paint_contrast, kLoPaintContrast);
+  reader.read_number("paint_weight", lo.paint_weight, kLoEdgeWeight);
   reader.read_whole_number("max_iterations", lo.max_iterations, kLoIterations);
   reader.read_number("degenerate_eigenvalue", lo.degenerate_eigenvalue, kLoEigenvalue);
   reader.read_whole_number("map_keyframes", lo.map_keyframes, kLoKeyframes);

@@ -158,6 +158,10 @@ struct LidarOdometryTaskConfig {
   double max_range_m = 100.0;         // (min_range_m, 1000]
   double huber_loss_m = 0.05;         // (0, 10]; robust loss scale on each residual
   double edge_weight = 1.0;           // (0, 10]; point-to-line relative to point-to-plane
+  // Paint points (deck markings seen in the intensity): [0, 100], 0 switches them off; and the
+  // weight of their point-to-line residuals, (0, 10].
+  double paint_contrast = 2.5;
+  double paint_weight = 1.0;
   int max_iterations = 10;            // [1, 100]; Ceres iterations per solve
   // Degeneracy: a direction with less information than this (scaled normal-matrix eigenvalue,
   // ~ the number of perfectly aligned constraints) is degenerate and keeps its prediction.

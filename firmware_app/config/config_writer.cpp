@@ -196,6 +196,8 @@ void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
   put_number(out, "max_range_m", lo.max_range_m);
   put_number(out, "huber_loss_m", lo.huber_loss_m);
   put_number(out, "edge_weight", lo.edge_weight);
+  put_number(out, "paint_contrast", lo.paint_contrast);
+  put_number(out, "paint_weight", lo.paint_weight);
   put_number(out, "max_iterations", lo.max_iterations);
   put_number(out, "degenerate_eigenvalue", lo.degenerate_eigenvalue);
   put_number(out, "map_keyframes", lo.map_keyframes);

@@ -32,6 +32,8 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   c.features.max_range_m = std::min(t.max_range_m, cfg.sensors.lidar.max_range_m);
   c.match.huber_loss_m = t.huber_loss_m;
   c.match.edge_weight = t.edge_weight;
+  c.features.paint_contrast = t.paint_contrast;
+  c.match.paint_weight = t.paint_weight;
   c.match.max_iterations = t.max_iterations;
   c.degeneracy.min_eigenvalue = t.degenerate_eigenvalue;
   c.map.keyframes = static_cast<std::size_t>(t.map_keyframes);

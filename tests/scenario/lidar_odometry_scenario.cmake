@@ -1,13 +1,14 @@
 # Scenario check of the lidar odometry (label "scenario", not part of -L unit; ~10 s):
 #   1. the first 20 s of `nominal` with the camera disabled: lo.tum against ground truth, SE(3)-
-#      aligned ATE RMSE and drift per 10 m within regression bounds (measured 0.28 m and 3.0 %
-#      when written; the issue's targets, 0.10 m and 0.5 % over the whole run, are not met yet);
+#      aligned ATE RMSE and drift per 10 m within regression bounds (measured 0.043 m and 0.71 %
+#      with paint points and the tracked motion prior; 0.28 m and 3.0 % before them; the issue's
+#      targets, 0.10 m and 0.5 % over the whole run, are not met yet: the whole run gives 3.6 m);
 #   2. the first 5 s of `lidar_degenerate`: health.csv must report lidar_odometry degenerate or
 #      lost within the first second (the cleared deck leaves the along-deck motion unconstrained).
 # Run: ctest --test-dir BUILD -L scenario
 # Inputs: -DDECKLOC=path/to/deckloc -DSOURCE_DIR=repo -DOUT_DIR=scratch directory
-set(kMaxAteRmseM 0.5)
-set(kMaxDriftPercent 6.0)
+set(kMaxAteRmseM 0.10)
+set(kMaxDriftPercent 2.0)
 set(kMaxFlagDelayS 1.0)
 
 function(run_deckloc out scenario duration_s)

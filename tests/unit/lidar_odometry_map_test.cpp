@@ -21,6 +21,7 @@ TEST(LidarOdometryMap, CapacityNeverExceeded) {
     e.p = Eigen::Vector3d(0.05 * i, 0.3 * (i % 7), 0.2 * (i % 11));
     f.edge_targets.push_back(e);
     f.plane_targets.push_back(e);
+    f.paint_targets.push_back(e);
   }
   std::size_t most = 0;
   for (int k = 0; k < 200; ++k) {
@@ -29,9 +30,10 @@ TEST(LidarOdometryMap, CapacityNeverExceeded) {
     ASSERT_TRUE(map.wants_keyframe(T));
     map.insert(f, T);
     ASSERT_LE(map.keyframes(), config.keyframes);
-    ASSERT_LE(map.edge_points() + map.plane_points(), capacity);
+    const std::size_t points = map.edge_points() + map.plane_points() + map.paint_points();
+    ASSERT_LE(points, capacity);
     ASSERT_EQ(map.point_capacity(), capacity);
-    most = std::max(most, map.edge_points() + map.plane_points());
+    most = std::max(most, points);
   }
   EXPECT_EQ(most, capacity);  // the cap binds: the test did fill the map
 }
