@@ -75,6 +75,14 @@ lidar_odometry:
   keyframe_distance_m: 2.0   # a new keyframe after this much travel...
   keyframe_angle_deg: 5.0    # ...or this much rotation
 
+# Camera-lidar calibration (paper section 2; estimation/calibration/), used by `deckloc calibrate`.
+# Ranges in firmware_app/config/config_types.hpp (CalibrationConfig).
+calibration:
+  max_frames: 5                   # scans (with their nearest images) in one MI histogram
+  max_translation_offset_m: 0.20  # MI search box around the initial guess, per axis...
+  max_rotation_offset_deg: 6.0    # ...and per rotation axis
+  min_projected_points: 150       # fewer lidar points in the camera's view and MI refuses
+
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate
   write_groundtruth: true   # groundtruth.tum, when the input knows it

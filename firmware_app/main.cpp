@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware_app/commands/calibrate_command.hpp"
 #include "firmware_app/commands/eval_command.hpp"
 #include "firmware_app/commands/record_command.hpp"
 #include "firmware_app/commands/run_command.hpp"
@@ -33,8 +34,13 @@ usage:
         deckloc record --config config/scenarios/nominal.yaml --out out/nominal_dataset
         deckloc run --config config/scenarios/nominal.yaml --set backend=replay \
             --set replay.sequence_dir=out/nominal_dataset --out out/nominal_replayed
-  deckloc calibrate --config FILE --set replay.sequence_dir=DIR --out OUT
-      Not built yet: needs the online calibration.
+  deckloc calibrate --config FILE --set replay.sequence_dir=DIR [--set key.path=value]... --out OUT
+      The camera-lidar extrinsic of a KITTI-layout sequence (image_0/, velodyne/, calib.txt with
+      P0 and Tr as the initial guess) by mutual information over up to calibration.max_frames
+      scans, each with its nearest image. Writes OUT/extrinsic.yaml (also as KITTI's Tr line) and
+      OUT/overlay.png (the lidar points coloured by intensity on the image, projected with the
+      estimate). Example:
+        deckloc calibrate --config config/kitti.yaml --set replay.sequence_dir=PATH/00 --out out/cal
   deckloc synth-sequence --out DIR [--frames N] [--seed S]
       Writes a small synthetic KITTI-layout sequence (analytic scene, no simulator), used by
       the tests.
@@ -64,10 +70,7 @@ int main(int argc, char** argv) {
     return deckloc::app::run_synth_sequence_command(rest, std::cout, std::cerr);
   }
   if (cmd == "record") return deckloc::app::run_record_command(rest, std::cout, std::cerr);
-  if (cmd == "calibrate") {
-    std::cerr << "deckloc calibrate: not built yet (needs the online camera-lidar calibration)\n";
-    return 2;
-  }
+  if (cmd == "calibrate") return deckloc::app::run_calibrate_command(rest, std::cout, std::cerr);
   std::cerr << "deckloc: unknown command '" << cmd << "' (see deckloc --help)\n";
   return 2;
 }

@@ -58,6 +58,11 @@ constexpr NumberRange kLoPointsPerKeyframe = NumberRange::closed(100, 200000);
 constexpr NumberRange kLoVoxelM = NumberRange::above(0, 10);
 constexpr NumberRange kLoKeyframeDistanceM = NumberRange::above(0, 100);
 constexpr NumberRange kLoKeyframeAngleDeg = NumberRange::above(0, 180);
+// calibration: (config_types.hpp, CalibrationConfig)
+constexpr NumberRange kCalibMaxFrames = NumberRange::closed(1, 50);
+constexpr NumberRange kCalibMaxTranslationM = NumberRange::above(0, 2);
+constexpr NumberRange kCalibMaxRotationDeg = NumberRange::above(0, 45);
+constexpr NumberRange kCalibMinPoints = NumberRange::closed(10, 10000000);
 // A sensor mount lies on the airframe: within 100 m of the body origin. Pitch stays within
 // +-90 degrees so that every rotation has one spelling (the one rpy_from_rotation returns).
 constexpr NumberRange kMountOffsetM = NumberRange::closed(-100, 100);
@@ -236,6 +241,15 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   }
 }
 
+void read_calibration(FieldReader& top, CalibrationConfig& c) {
+  FieldReader reader = top.section("calibration");
+  reader.read_whole_number("max_frames", c.max_frames, kCalibMaxFrames);
+  reader.read_number("max_translation_offset_m", c.max_translation_offset_m, kCalibMaxTranslationM);
+  reader.read_number("max_rotation_offset_deg", c.max_rotation_offset_deg, kCalibMaxRotationDeg);
+  reader.read_whole_number("min_projected_points", c.min_projected_points, kCalibMinPoints);
+  reader.finish();
+}
+
 void read_output(FieldReader& top, OutputConfig& output) {
   FieldReader reader = top.section("output");
   reader.read_number("pose_rate_hz", output.pose_rate_hz, kPoseRateHz);
@@ -273,6 +287,7 @@ ServiceConfig read_service_config(const ConfigTree& tree, const std::string& sou
       "threads", Need::kRequired, "a sequence with one entry per task: " + describe_task_names());
   read_visual_odometry(top, config.visual_odometry);
   read_lidar_odometry(top, config.lidar_odometry);
+  read_calibration(top, config.calibration);
   read_output(top, config.output);
   top.finish();
   config.threads = read_thread_table(tree, *threads, "threads");

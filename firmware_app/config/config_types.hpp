@@ -191,6 +191,18 @@ struct VisualOdometryTaskConfig {
   BundleAdjustmentTaskConfig bundle_adjustment;
 };
 
+// Camera-lidar calibration (issue 6, paper section 2; estimation/calibration/). Used by the offline
+// `deckloc calibrate`; the MI algorithm's other parameters are the documented defaults of
+// estimation/calibration/mutual_information_config.hpp.
+struct CalibrationConfig {
+  // [1, 50]; lidar scans (each with its nearest image) aggregated into one MI histogram, spread
+  // evenly over the sequence. More frames, more points in the camera's view.
+  int max_frames = 5;
+  double max_translation_offset_m = 0.20;  // (0, 2]; MI search box around the initial guess, per axis
+  double max_rotation_offset_deg = 6.0;    // (0, 45]
+  int min_projected_points = 150;          // [10, 10000000]; fewer in view and MI refuses
+};
+
 struct OutputConfig {
   double pose_rate_hz = 50.0;    // (0, 1000]; rate of the forward-predicted pose output
   bool write_groundtruth = true;
@@ -198,7 +210,7 @@ struct OutputConfig {
 };
 
 // Top-level YAML keys: include (config_include.hpp), backend, loop, sensors, replay, sim, capacity,
-// threads, visual_odometry, lidar_odometry, output. At least one of the camera and the lidar must be enabled.
+// threads, visual_odometry, lidar_odometry, calibration, output. At least one of the camera and the lidar must be enabled.
 struct ServiceConfig {
   std::string source_file;  // the YAML file this came from (for messages); not a YAML key
   BackendKind backend = BackendKind::kReplay;  // required: replay|sim|hardware
@@ -210,6 +222,7 @@ struct ServiceConfig {
   std::vector<ThreadConfig> threads;  // required: every task exactly once
   VisualOdometryTaskConfig visual_odometry;
   LidarOdometryTaskConfig lidar_odometry;
+  CalibrationConfig calibration;
   OutputConfig output;
 };
 

@@ -206,6 +206,15 @@ void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
   out << YAML::EndMap;
 }
 
+void put_calibration(YAML::Emitter& out, const CalibrationConfig& c) {
+  out << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap;
+  put_number(out, "max_frames", c.max_frames);
+  put_number(out, "max_translation_offset_m", c.max_translation_offset_m);
+  put_number(out, "max_rotation_offset_deg", c.max_rotation_offset_deg);
+  put_number(out, "min_projected_points", c.min_projected_points);
+  out << YAML::EndMap;
+}
+
 void put_output(YAML::Emitter& out, const OutputConfig& output) {
   out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   put_number(out, "pose_rate_hz", output.pose_rate_hz);
@@ -232,6 +241,7 @@ std::string to_yaml(const ServiceConfig& cfg) {
   put_threads(out, cfg.threads);
   put_visual_odometry(out, cfg.visual_odometry);
   put_lidar_odometry(out, cfg.lidar_odometry);
+  put_calibration(out, cfg.calibration);
   put_output(out, cfg.output);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

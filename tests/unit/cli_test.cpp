@@ -44,7 +44,7 @@ TEST(Cli, HelpDocumentsEveryCommand) {
   for (const char* cmd : {"deckloc run", "deckloc record", "deckloc eval", "deckloc calibrate"}) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
   }
-  EXPECT_NE(r.out.find("Not built yet"), std::string::npos);  // calibrate
+  EXPECT_NE(r.out.find("overlay.png"), std::string::npos);  // calibrate's outputs
 }
 
 TEST(Cli, BadConfigPrintsOneLineAndExitsNonZero) {
@@ -79,11 +79,11 @@ TEST(Cli, MissingSequenceNamesTheFile) {
   EXPECT_NE(r.err.find("/nonexistent/seq"), std::string::npos) << r.err;
 }
 
-TEST(Cli, UnknownCommandAndNotYetBuiltCommandsSaySo) {
+TEST(Cli, UnknownCommandAndMissingConfigsSaySo) {
   EXPECT_EQ(run_deckloc("fly").status, 2);
-  const Result r = run_deckloc("calibrate --config x --out y");
+  const Result r = run_deckloc("calibrate --config /nonexistent/c.yaml --out /tmp/deckloc_cli_unused");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("not built yet"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/c.yaml"), std::string::npos) << r.err;
   // record exists: a missing config is a config error naming the file.
   const Result rec = run_deckloc("record --config /nonexistent/x.yaml --out /tmp/deckloc_cli_unused");
   EXPECT_EQ(rec.status, 2);

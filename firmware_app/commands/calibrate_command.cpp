@@ -1,0 +1,114 @@
+#include "firmware_app/commands/calibrate_command.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+
+#include "estimation/calibration/mutual_information_calibration.hpp"
+#include "estimation/calibration/mutual_information_covariance.hpp"
+#include "firmware_app/commands/calibrate_command_inputs.hpp"
+#include "firmware_app/commands/calibrate_command_outputs.hpp"
+#include "firmware_app/commands/run_arguments.hpp"
+#include "firmware_app/config/config_loader.hpp"
+#include "firmware_app/config/transform_config.hpp"
+#include "sim_hal/replay/pose_conversions.hpp"
+
+namespace deckloc::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: deckloc calibrate --config FILE --set replay.sequence_dir=DIR [--set key.path=value]... --out OUT";
+constexpr double kDegToRad = M_PI / 180.0;
+
+est::calib::MutualInformationConfig mi_config_of(const CalibrationConfig& c) {
+  est::calib::MutualInformationConfig mi;
+  mi.min_projected_points = c.min_projected_points;
+  mi.max_translation_offset_m = c.max_translation_offset_m;
+  mi.max_rotation_offset_rad = c.max_rotation_offset_deg * kDegToRad;
+  return mi;
+}
+
+void print_difference(std::ostream& out, const char* what, const est::Isometry3& T, const est::Isometry3& T_ref) {
+  const est::calib::Vector6 d = est::calib::extrinsic_difference(T, T_ref);
+  out << what << std::fixed << std::setprecision(4) << ": t [" << d[0] << ", " << d[1] << ", " << d[2] << "] m, r ["
+      << std::setprecision(3) << d[3] / kDegToRad << ", " << d[4] / kDegToRad << ", " << d[5] / kDegToRad
+      << "] deg (camera frame)\n";
+}
+
+}  // namespace
+
+int run_calibrate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  RunArguments a;
+  if (const std::string e = parse_run_arguments(args, a); !e.empty() || a.config_path.empty()) {
+    err << "deckloc calibrate: " << (e.empty() ? "--config FILE is required" : e) << "\n" << kUsage << "\n";
+    return 2;
+  }
+  ServiceConfig cfg;
+  try {
+    cfg = load_config(a.config_path, a.overrides);
+  } catch (const ConfigError& e) {
+    err << "deckloc: config error: " << e.what() << "\n";
+    return 2;
+  }
+  if (cfg.replay.sequence_dir.empty()) {
+    err << "deckloc calibrate: replay.sequence_dir is required (--set replay.sequence_dir=DIR)\n" << kUsage << "\n";
+    return 2;
+  }
+
+  CalibrationReport report;
+  report.sequence_dir = cfg.replay.sequence_dir;
+  CalibrationInputs inputs;
+  const est::calib::MutualInformationConfig mi = mi_config_of(cfg.calibration);
+  try {
+    std::filesystem::create_directories(a.out_dir);
+    const est::Isometry3 fallback = sim::isometry_from_pose(to_pose(cfg.sensors.camera.T_body_camera)).inverse() *
+                                    sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
+    inputs = read_calibration_inputs(cfg.replay.sequence_dir, cfg.calibration.max_frames, fallback);
+    report.inputs = &inputs;
+    for (const std::string& n : inputs.notices) out << "notice: " << n << "\n";
+    out << "calibrating " << cfg.replay.sequence_dir << ": " << inputs.frames.size() << " frame(s), "
+        << inputs.frames.front().gray.cols << "x" << inputs.frames.front().gray.rows << ", initial guess from "
+        << inputs.initial_guess_source << "\n";
+
+    report.result = est::calib::calibrate_by_mutual_information(inputs.frames, inputs.intrinsics,
+                                                                inputs.initial_T_camera_lidar, mi);
+    if (report.result.ok()) {
+      report.covariance = est::calib::mutual_information_covariance(inputs.frames, inputs.intrinsics,
+                                                                    report.result.T_camera_lidar, mi);
+    }
+    const CalibrationFrameSource& first = inputs.sources.front();
+    report.recorded_truth =
+        read_recorded_extrinsic_truth(cfg.replay.sequence_dir, to_seconds(first.scan_time) + first.image_offset_s);
+
+    const std::string yaml_path = a.out_dir + "/extrinsic.yaml", overlay_path = a.out_dir + "/overlay.png";
+    write_extrinsic_yaml(yaml_path, report);
+    write_overlay_png(overlay_path, inputs.frames.front(), inputs.intrinsics, report.result.T_camera_lidar,
+                      mi.min_depth_m);
+
+    const est::calib::MutualInformationResult& r = report.result;
+    out << "mutual information: " << est::calib::to_string(r.status) << (r.message.empty() ? "" : ": " + r.message)
+        << "; " << r.points_used << " points in view, MI " << std::setprecision(4) << r.initial_mutual_information
+        << " -> " << r.mutual_information << ", " << r.evaluations << " evaluations\n";
+    print_difference(out, "change from the initial guess", r.T_camera_lidar, inputs.initial_T_camera_lidar);
+    if (report.recorded_truth) {
+      print_difference(out, "error against the recorded truth", r.T_camera_lidar, *report.recorded_truth);
+      print_difference(out, "initial error against the recorded truth", inputs.initial_T_camera_lidar,
+                       *report.recorded_truth);
+    }
+    out << "wrote " << yaml_path << " and " << overlay_path << "\n";
+    if (r.status == est::calib::CalibrationStatus::kIterationLimit) {
+      err << "deckloc calibrate: warning: the search stopped at its iteration limit; the estimate may not be the "
+             "maximum\n";
+    }
+    if (!r.ok()) {
+      err << "deckloc calibrate: no estimate: " << r.message << " (extrinsic.yaml and overlay.png hold the initial guess)\n";
+      return 1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    err << "deckloc calibrate: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace deckloc::app
