@@ -34,3 +34,11 @@ add_test(NAME scenario_visual_odometry
           -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_visual_odometry
           -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/visual_odometry_scenario.cmake)
 set_tests_properties(scenario_visual_odometry PROPERTIES LABELS scenario TIMEOUT 600)
+
+# deckloc calibrate on a simulated recording with Tr 10 cm / 3 degrees off (~10 s on two cores;
+# tests/scenario/calibrate_check.cpp).
+add_executable(calibrate_check ${CMAKE_CURRENT_SOURCE_DIR}/scenario/calibrate_check.cpp)
+target_link_libraries(calibrate_check PRIVATE deckloc_app deckloc_warnings)
+add_test(NAME scenario_calibrate
+  COMMAND calibrate_check $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} ${CMAKE_BINARY_DIR}/test_output/scenario_calibrate)
+set_tests_properties(scenario_calibrate PROPERTIES LABELS scenario TIMEOUT 600)
