@@ -1,8 +1,14 @@
 #include "estimation/calibration/calibration_fusion.hpp"
 
-#include "estimation/calibration/mutual_information_calibration.hpp"
-
 namespace deckloc::est::calib {
+
+ExtrinsicEstimate estimate_of(const HandEyeResult& hand_eye) {
+  return {hand_eye.T_camera_lidar, hand_eye.covariance, hand_eye.ok()};
+}
+
+ExtrinsicEstimate estimate_of(const MutualInformationResult& mutual_information, const Matrix6& covariance) {
+  return {mutual_information.T_camera_lidar, covariance, mutual_information.ok()};
+}
 
 double paper_alpha(int image_features, const PaperFusionConfig& config) {
   return image_features > config.feature_threshold ? config.alpha_with_features : 0.0;

@@ -13,6 +13,8 @@
 // the yaw axis unobserved (huge variance there), so that direction comes from MI, while the
 // directions hand-eye observes over many motions outweigh a single frame's MI.
 #include "estimation/calibration/extrinsic_estimate.hpp"
+#include "estimation/calibration/hand_eye_calibration.hpp"
+#include "estimation/calibration/mutual_information_calibration.hpp"
 
 namespace deckloc::est::calib {
 
@@ -20,6 +22,11 @@ struct PaperFusionConfig {
   int feature_threshold = 100;  // delta of eq. 9: image features above which alpha = 0.5
   double alpha_with_features = 0.5;
 };
+
+// The two methods' results as fusion inputs; not valid when the method gave no estimate. The MI
+// covariance comes from mutual_information_covariance() (its caller has the frames).
+ExtrinsicEstimate estimate_of(const HandEyeResult& hand_eye);
+ExtrinsicEstimate estimate_of(const MutualInformationResult& mutual_information, const Matrix6& covariance);
 
 // eq. 9.
 double paper_alpha(int image_features, const PaperFusionConfig& config = {});

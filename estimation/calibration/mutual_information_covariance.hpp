@@ -7,8 +7,10 @@
 // perturbed_extrinsic()'s parametrisation with the finest search level's settings. Off-diagonal
 // terms are not measured (the covariance is diagonal). An axis along which MI is not curved down
 // (flat, or not a maximum) carries no information: its variance is `unobserved_variance`.
-// This is an approximation: the smoothed histogram and the few hundred points of a deck frame make
-// the peak's shape, and so the variance, uncertain by a factor of a few.
+// This is an approximation, and it measures how sharp the peak is, not whether the peak is at the
+// truth: on a simulated deck frame (~250 points in view) it gave 1-1.6 cm and 0.05-0.12 degrees
+// while the peak itself was 14 cm and 4 degrees from the true extrinsic. Fusion that trusts it
+// must first have MI's maximum in the right place.
 #include <vector>
 
 #include "estimation/calibration/calibration_frame.hpp"

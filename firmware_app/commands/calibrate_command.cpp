@@ -96,6 +96,19 @@ int run_calibrate_command(const std::vector<std::string>& args, std::ostream& ou
                        *report.recorded_truth);
     }
     out << "wrote " << yaml_path << " and " << overlay_path << "\n";
+    // An estimate on the search box's edge is not a maximum inside the box: MI kept rising that way.
+    const est::calib::Vector6 change = est::calib::extrinsic_difference(r.T_camera_lidar, inputs.initial_T_camera_lidar);
+    static const char* kAxes[6] = {"tx", "ty", "tz", "rx", "ry", "rz"};
+    for (int i = 0; r.ok() && i < 6; ++i) {
+      const double limit = i < 3 ? mi.max_translation_offset_m : mi.max_rotation_offset_rad;
+      const double final_step =
+          i < 3 ? mi.levels.back().final_translation_step_m : mi.levels.back().final_rotation_step_rad;
+      if (std::abs(change[i]) >= limit - final_step) {
+        err << "deckloc calibrate: warning: " << kAxes[i] << " ended on the edge of the search box (calibration."
+            << (i < 3 ? "max_translation_offset_m" : "max_rotation_offset_deg")
+            << "): MI still rises beyond it, the estimate is not a maximum inside the box\n";
+      }
+    }
     if (r.status == est::calib::CalibrationStatus::kIterationLimit) {
       err << "deckloc calibrate: warning: the search stopped at its iteration limit; the estimate may not be the "
              "maximum\n";

@@ -10,6 +10,7 @@
 #include "calibration_test_scene.hpp"
 #include "estimation/calibration/calibration_fusion.hpp"
 #include "estimation/calibration/extrinsic_tracker.hpp"
+#include "estimation/calibration/hand_eye_calibration.hpp"
 #include "estimation/calibration/mutual_information_calibration.hpp"
 #include "estimation/calibration/mutual_information_covariance.hpp"
 
@@ -72,6 +73,42 @@ TEST(InformationFusion, EachAxisComesFromTheMethodThatObservesIt) {
   // The paper's fixed alpha = 0.5 takes half of hand-eye's 30 cm error on that axis.
   const Vector6 e_paper = extrinsic_difference(fuse_paper(he, mi, 0.5).T_camera_lidar, X);
   EXPECT_GT(std::abs(e_paper[1]), 0.1);
+}
+
+TEST(InformationFusion, PlanarHandEyeTakesTheYawAxisHeightFromMutualInformation) {
+  // Hand-eye from planar taxiing (the height along the lidar's yaw axis unobserved, held by its
+  // 50 cm prior from a guess 5 cm off there) fused with an MI estimate that knows the height to
+  // 1 cm but is 1 degree off in rotation: the fused estimate takes each from the one that knows it.
+  const Isometry3 X = test::example_T_camera_lidar();
+  test::MotionSpec spec;
+  spec.planar = true;
+  spec.pairs = 60;
+  spec.max_yaw_rad = 0.4;
+  const test::MotionNoise noise;
+  HandEyeConfig c;
+  c.rotation_sigma_rad = std::sqrt(2.0) * noise.rotation_sigma_rad;
+  c.translation_sigma_m = std::sqrt(2.0) * noise.translation_sigma_m;
+  const Eigen::Vector3d up_camera = X.linear() * Eigen::Vector3d::UnitZ();
+  Vector6 guess_off = Vector6::Zero();
+  guess_off.head<3>() = 0.05 * up_camera;
+  const HandEyeResult he = calibrate_hand_eye(test::synthetic_motion_pairs(X, spec, noise), perturbed_extrinsic(X, guess_off), c);
+  ASSERT_TRUE(he.ok());
+  ASSERT_TRUE(he.observability.any_weak());
+  Vector6 mi_off;
+  mi_off << 0.004, -0.006, 0.005, 0.6 * kDeg, -0.6 * kDeg, 0.6 * kDeg;
+  MutualInformationResult mi;
+  mi.status = CalibrationStatus::kConverged;
+  mi.T_camera_lidar = perturbed_extrinsic(X, mi_off);
+  const ExtrinsicEstimate fused =
+      fuse_by_information(estimate_of(he), estimate_of(mi, diag_cov(vec6(0.01, 0.01, 0.01, 0.01, 0.01, 0.01))));
+  const Vector6 e = extrinsic_difference(fused.T_camera_lidar, X);
+  const Vector6 e_he = extrinsic_difference(he.T_camera_lidar, X);
+  std::printf("height error: hand-eye %.4f m, fused %.4f m; rotation error: MI %.3f deg, fused %.3f deg\n",
+              e_he.head<3>().dot(up_camera), e.head<3>().dot(up_camera), mi_off.tail<3>().norm() / kDeg,
+              e.tail<3>().norm() / kDeg);
+  EXPECT_LT(std::abs(e.head<3>().dot(up_camera)), 0.012);
+  EXPECT_LT(e.head<3>().cwiseAbs().maxCoeff(), 0.012);
+  EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), 0.2 * kDeg);
 }
 
 TEST(MutualInformationCovariance, CurvedAtTheSyntheticPeakOnEveryAxis) {
