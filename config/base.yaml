@@ -82,6 +82,8 @@ calibration:
   max_translation_offset_m: 0.20  # MI search box around the initial guess, per axis...
   max_rotation_offset_deg: 6.0    # ...and per rotation axis
   min_projected_points: 150       # fewer lidar points in the camera's view and MI refuses
+  max_range_m: 40                 # farther returns are left out of MI (their intensity follows incidence)
+  capture_blur_px: 24             # an extra coarsest MI level with this blur (0 = none)
 
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate

@@ -99,7 +99,7 @@ MutualInformationResult calibrate_by_mutual_information(const std::vector<Calibr
 
   const SearchLevel& finest = config.levels.back();
   MutualInformationObjective final_objective(frames, intrinsics, finest.histogram,
-                                             finest.image_blur_sigma_px, config.min_depth_m);
+                                             finest.image_blur_sigma_px, config.min_depth_m, config.max_range_m);
   const MutualInformationValue at_start = final_objective.evaluate(T0);
   if (at_start.projected_points < config.min_projected_points) {
     MutualInformationResult r = refused(
@@ -117,7 +117,7 @@ MutualInformationResult calibrate_by_mutual_information(const std::vector<Calibr
   Vector6 x = Vector6::Zero();
   for (const SearchLevel& level : config.levels) {
     MutualInformationObjective objective(frames, intrinsics, level.histogram, level.image_blur_sigma_px,
-                                         config.min_depth_m);
+                                         config.min_depth_m, config.max_range_m);
     // A candidate that leaves too few points in view is not a calibration: never taken.
     auto mi = [&](const Vector6& candidate) {
       if ((candidate.head<3>().array().abs() > config.max_translation_offset_m).any() ||

@@ -2,6 +2,7 @@
 // Every tunable of the mutual-information (MI) extrinsic calibration (paper §2.2, eqs. 2-7), with
 // the default used when a caller leaves it alone. The search runs coarse to fine over `levels`:
 // each level blurs the image, sets the histogram resolution and the pattern-search steps.
+#include <limits>
 #include <vector>
 
 namespace deckloc::est::calib {
@@ -49,6 +50,13 @@ struct MutualInformationConfig {
   // Points nearer than this to the camera are not used (the airframe, and points whose pixel moves
   // by many pixels for a millimetre of extrinsic).
   double min_depth_m = 0.5;
+  // Points farther than this from the lidar are not used (infinity = all). On the simulated deck,
+  // far returns (the island at ~115 m) carry an intensity set by incidence and range fall-off
+  // rather than by albedo, and MI rose by moving them onto the uniform sky. `deckloc calibrate`
+  // sets 40 m (calibration.max_range_m): with it (and its wider capture level) one of three starts
+  // 10 cm / 3 degrees off reached 0.09 degrees, the other two still ended 1.4-2.7 degrees off
+  // (tests/scenario/calibrate_check.cpp).
+  double max_range_m = std::numeric_limits<double>::infinity();
   // The search refines a current estimate: it stays within this box around the initial guess
   // (per axis). With a few hundred points, MI far from the truth has spurious maxima higher than
   // the true one (points of one object moved onto a uniform region, e.g. the sky); unbounded, the

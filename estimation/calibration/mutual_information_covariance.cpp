@@ -15,7 +15,7 @@ Matrix6 mutual_information_covariance(const std::vector<CalibrationFrame>& frame
   if (frames.empty() || mi_config.levels.empty() || !intrinsics.valid()) return cov;
   const SearchLevel& finest = mi_config.levels.back();
   MutualInformationObjective objective(frames, intrinsics, finest.histogram, finest.image_blur_sigma_px,
-                                       mi_config.min_depth_m);
+                                       mi_config.min_depth_m, mi_config.max_range_m);
   const MutualInformationValue at = objective.evaluate(T_camera_lidar);
   if (at.projected_points < mi_config.min_projected_points) return cov;
   for (int i = 0; i < 6; ++i) {

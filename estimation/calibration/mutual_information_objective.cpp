@@ -26,11 +26,13 @@ double bilinear(const cv::Mat& image, double u, double v) {
 MutualInformationObjective::MutualInformationObjective(const std::vector<CalibrationFrame>& frames,
                                                        const PinholeIntrinsics& intrinsics,
                                                        const HistogramConfig& histogram,
-                                                       double image_blur_sigma_px, double min_depth_m)
+                                                       double image_blur_sigma_px, double min_depth_m,
+                                                       double max_range_m)
     : frames_(frames),
       intrinsics_(intrinsics),
       histogram_config_(histogram),
       min_depth_m_(min_depth_m),
+      max_range2_m2_(max_range_m * max_range_m),
       histogram_(histogram.intensity_bins, histogram.gray_bins) {
   for (const CalibrationFrame& f : frames_) {
     if (f.gray.type() != CV_8UC1 || f.gray.cols < 2 || f.gray.rows < 2) {
@@ -69,6 +71,7 @@ MutualInformationValue MutualInformationObjective::evaluate(const Isometry3& T_c
     const cv::Mat& image = images_[i];
     const double u_max = image.cols - 1, v_max = image.rows - 1;
     for (const IntensityPoint& p : frames_[i].points) {
+      if (p.p_lidar.squaredNorm() > max_range2_m2_) continue;  // fixed per point: no extrinsic dependence
       const Eigen::Vector3d pc = R * p.p_lidar + t;  // T I of eq. 2
       if (pc.z() < min_depth_m_) continue;           // behind the camera, or too near
       const double u = K.fx * pc.x() / pc.z() + K.cx;  // K of eq. 2

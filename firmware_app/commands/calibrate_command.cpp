@@ -19,12 +19,33 @@ namespace {
 constexpr const char* kUsage =
     "usage: deckloc calibrate --config FILE --set replay.sequence_dir=DIR [--set key.path=value]... --out OUT";
 constexpr double kDegToRad = M_PI / 180.0;
+// The capture level's pattern-search steps: it starts at about the start error it is meant to
+// absorb (10 cm, 3 degrees ~ 0.05 rad) and hands over to the library's coarse level at about that
+// level's initial steps' eighth.
+constexpr double kCaptureTranslationStepM = 0.08;
+constexpr double kCaptureRotationStepRad = 0.03;
+constexpr double kCaptureFinalTranslationStepM = 0.01;
+constexpr double kCaptureFinalRotationStepRad = 0.002;
 
 est::calib::MutualInformationConfig mi_config_of(const CalibrationConfig& c) {
   est::calib::MutualInformationConfig mi;
   mi.min_projected_points = c.min_projected_points;
   mi.max_translation_offset_m = c.max_translation_offset_m;
   mi.max_rotation_offset_rad = c.max_rotation_offset_deg * kDegToRad;
+  mi.max_range_m = c.max_range_m;
+  if (c.capture_blur_px > 0.0) {
+    // The coarsest level: the library's coarse level with a wider blur and steps (measured on the
+    // simulated deck at 960x540, with max_range_m 40: from one start 10 cm / 3 degrees off, the
+    // library's two levels stopped 1.5 degrees off, with this level first within 0.1 degrees; from
+    // two other starts both end 1-3 degrees off - see tests/scenario/calibrate_check.cpp).
+    est::calib::SearchLevel capture = mi.levels.front();
+    capture.image_blur_sigma_px = c.capture_blur_px;
+    capture.initial_translation_step_m = kCaptureTranslationStepM;
+    capture.initial_rotation_step_rad = kCaptureRotationStepRad;
+    capture.final_translation_step_m = kCaptureFinalTranslationStepM;
+    capture.final_rotation_step_rad = kCaptureFinalRotationStepRad;
+    mi.levels.insert(mi.levels.begin(), capture);
+  }
   return mi;
 }
 

@@ -63,6 +63,8 @@ constexpr NumberRange kCalibMaxFrames = NumberRange::closed(1, 50);
 constexpr NumberRange kCalibMaxTranslationM = NumberRange::above(0, 2);
 constexpr NumberRange kCalibMaxRotationDeg = NumberRange::above(0, 45);
 constexpr NumberRange kCalibMinPoints = NumberRange::closed(10, 10000000);
+constexpr NumberRange kCalibMaxRangeM = NumberRange::above(0, 10000);
+constexpr NumberRange kCalibCaptureBlurPx = NumberRange::closed(0, 200);
 // A sensor mount lies on the airframe: within 100 m of the body origin. Pitch stays within
 // +-90 degrees so that every rotation has one spelling (the one rpy_from_rotation returns).
 constexpr NumberRange kMountOffsetM = NumberRange::closed(-100, 100);
@@ -247,6 +249,8 @@ void read_calibration(FieldReader& top, CalibrationConfig& c) {
   reader.read_number("max_translation_offset_m", c.max_translation_offset_m, kCalibMaxTranslationM);
   reader.read_number("max_rotation_offset_deg", c.max_rotation_offset_deg, kCalibMaxRotationDeg);
   reader.read_whole_number("min_projected_points", c.min_projected_points, kCalibMinPoints);
+  reader.read_number("max_range_m", c.max_range_m, kCalibMaxRangeM);
+  reader.read_number("capture_blur_px", c.capture_blur_px, kCalibCaptureBlurPx);
   reader.finish();
 }
 

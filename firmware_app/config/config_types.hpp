@@ -201,6 +201,13 @@ struct CalibrationConfig {
   double max_translation_offset_m = 0.20;  // (0, 2]; MI search box around the initial guess, per axis
   double max_rotation_offset_deg = 6.0;    // (0, 45]
   int min_projected_points = 150;          // [10, 10000000]; fewer in view and MI refuses
+  // (0, 10000]; lidar returns farther than this are left out of MI: far returns' intensity follows
+  // incidence and range fall-off more than albedo, and MI rose by moving them onto the sky.
+  double max_range_m = 40.0;
+  // [0, 200]; an extra, coarsest search level with this image blur (0 = none) before the library's
+  // two, so a 3-degree start error (~70 px at 960x540 on the deck camera) is inside its basin
+  // (measured on nominal: 16 px left 5- and 20-frame runs 1.7 degrees off in roll, 48 px diverged).
+  double capture_blur_px = 24.0;
 };
 
 struct OutputConfig {

@@ -212,6 +212,8 @@ void put_calibration(YAML::Emitter& out, const CalibrationConfig& c) {
   put_number(out, "max_translation_offset_m", c.max_translation_offset_m);
   put_number(out, "max_rotation_offset_deg", c.max_rotation_offset_deg);
   put_number(out, "min_projected_points", c.min_projected_points);
+  put_number(out, "max_range_m", c.max_range_m);
+  put_number(out, "capture_blur_px", c.capture_blur_px);
   out << YAML::EndMap;
 }
 

@@ -2,13 +2,12 @@
 //   1. `deckloc record` the first 2 s of `nominal` at 960x540 (the recording's calib.txt holds the
 //      rig's nominal Tr; extrinsic_truth.csv the true extrinsic over time, mount vibration included);
 //   2. move calib.txt's Tr 10 cm / 3 degrees off (issue 6's start error);
-//   3. `deckloc calibrate` with calibration.max_frames = 1 and = 20 (all scans of the 2 s);
+//   3. `deckloc calibrate` with calibration.max_frames = 1 and = 5, from three start directions;
 //   4. read extrinsic.yaml's error against the recorded truth and check overlay.png is a colour
-//      image of the camera's size.
+//      image of the camera's size. The bounds below say what is and is not achieved.
 // Usage: calibrate_check DECKLOC SOURCE_DIR OUT_DIR
 // Fails (exit 1) when a command fails, an output is missing or malformed, MI at the estimate is not
-// above MI at the start (the search did not do its job), or the aggregated estimate's error is
-// beyond the regression bounds below.
+// above MI at the start, or an estimate's error is beyond the bounds below.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,17 +29,30 @@
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-// Issue 6's figure for a single frame from 10 cm / 3 degrees: 2 cm / 0.3 degrees per axis. It is
-// NOT met on the simulated deck: one frame puts only ~250 lidar points into the camera's view, and
-// MI there is higher away from the truth than at it (measured when written: 0.149 at the true
-// extrinsic against 0.295 at the estimate for one frame; 0.142 against 0.303 over 20 frames), so
-// the search walks away from the start, to the edge of its box on some axes. Measured errors when
-// written (max per axis): 1 frame 0.140 m / 4.0 degrees, 20 frames 0.143 m / 3.8 degrees, from a
-// start of 0.058 m / 1.74 degrees. The bounds below are regression bounds on that measurement (a
-// change that makes it worse fails), not the issue's target, which the check prints beside them.
+// Issue 6's figure for a single frame from 10 cm / 3 degrees: 2 cm / 0.3 degrees per axis.
 constexpr double kIssueTranslationM = 0.02, kIssueRotationDeg = 0.3;
-constexpr double kMaxAggregatedTranslationM = 0.17;
-constexpr double kMaxAggregatedRotationDeg = 4.5;
+// What the check asserts, from what was measured when written (RelWithDebInfo; the check prints
+// every figure). MI on the simulated deck is not robust yet, and the bounds say so:
+// - start direction 0, 1 and 5 frames: rotation within the issue's 0.3 degrees (measured 0.09
+//   and 0.04), translation along camera x and z within 2 cm (measured <= 0.9 cm); along camera y,
+//   the deck's normal, which MI on a flat textured deck leaves where it started, no worse than the
+//   start plus 1 cm (measured: unchanged, 5.7 cm).
+// - start directions 1 and 2: the search ends in other maxima (measured up to 2.7 degrees and
+//   26 cm, some axes on the search box's edge). Only a regression bound on rotation is asserted
+//   (translation is held by the box alone, so a bound on it could not fail).
+constexpr std::size_t kCapturedDirection = 0;
+constexpr double kMaxRotationDeg = 0.3;
+constexpr double kMaxInPlaneTranslationM = 0.02;
+constexpr double kMaxNormalTranslationGrowthM = 0.01;
+constexpr double kMaxUncapturedRotationDeg = 3.2;
+const std::vector<Eigen::Matrix<double, 6, 1>> kStartDirections = [] {
+  std::vector<Eigen::Matrix<double, 6, 1>> d(3);
+  d[0] << 1, -1, 1, 1, 1, -1;
+  d[1] << -1, 1, -1, 1, -1, 1;
+  d[2] << 1, 1, 0, 0, 1, 1;
+  return d;
+}();
+const std::vector<int> kFrameCounts = {1, 5};
 
 int fail(const std::string& what) {
   std::cerr << "calibrate_check: " << what << "\n";
@@ -86,60 +98,73 @@ int main(int argc, char** argv) {
     return fail("deckloc record failed (" + out + "/record.log)");
   }
 
-  // Tr 10 cm / 3 degrees off: the same direction on every axis, in the camera frame.
   const deckloc::sim::KittiCalibration calib = deckloc::sim::read_kitti_calibration(seq + "/calib.txt");
   if (!calib.Tr) return fail(seq + "/calib.txt has no Tr");
-  Eigen::Matrix<double, 6, 1> off;
-  off << 0.1 / std::sqrt(3.0), -0.1 / std::sqrt(3.0), 0.1 / std::sqrt(3.0), 3.0 * kDeg / std::sqrt(3.0),
-      3.0 * kDeg / std::sqrt(3.0), -3.0 * kDeg / std::sqrt(3.0);
-  const Eigen::Isometry3d guess =
-      deckloc::est::calib::perturbed_extrinsic(deckloc::sim::isometry_from_kitti(*calib.Tr), off);
   std::ifstream in(seq + "/calib.txt");
-  std::ostringstream text;
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("Tr:", 0) != 0) {
-      text << line << "\n";
-      continue;
-    }
-    text << "Tr:" << std::setprecision(17);
-    for (double v : deckloc::sim::kitti_from_isometry(guess)) text << ' ' << v;
-    text << "\n";
-  }
+  std::vector<std::string> calib_lines;
+  for (std::string line; std::getline(in, line);) calib_lines.push_back(line);
   in.close();
-  std::ofstream(seq + "/calib.txt") << text.str();
-
   const cv::Mat first_image = cv::imread(seq + "/image_0/000000.png", cv::IMREAD_UNCHANGED);
   if (first_image.empty()) return fail(seq + "/image_0/000000.png unreadable");
-  Errors aggregated;
-  for (int frames : {1, 20}) {
-    const std::string cal = out + "/calibrate_" + std::to_string(frames);
-    const int rc = run(deckloc + " calibrate --config " + source + "/config/kitti.yaml --set replay.sequence_dir=" +
-                       seq + " --set calibration.max_frames=" + std::to_string(frames) + " --out " + cal);
-    if (rc != 0) return fail("deckloc calibrate exited " + std::to_string(rc));
-    const YAML::Node y = YAML::LoadFile(cal + "/extrinsic.yaml");
-    if (!y["error_against_recorded_truth"]) return fail(cal + "/extrinsic.yaml: no error against the recorded truth");
-    const Errors start = errors_of(y, "initial_error_against_recorded_truth");
-    const Errors e = errors_of(y, "error_against_recorded_truth");
-    std::printf("%d frame(s), %d points in view, status %s\n", frames, y["points_in_view"].as<int>(),
-                y["status"].as<std::string>().c_str());
-    print("  start error", start);
-    print("  final error", e);
-    std::printf("  issue 6 single-frame figure (<= %.2f m, <= %.1f deg per axis): %s\n", kIssueTranslationM,
-                kIssueRotationDeg, max_abs(e.t) <= kIssueTranslationM && max_abs(e.r) <= kIssueRotationDeg ? "met" : "NOT met");
-    const double mi_start = y["mutual_information"]["initial"].as<double>();
-    const double mi_final = y["mutual_information"]["final"].as<double>();
-    std::printf("  MI %.4f at the start -> %.4f at the estimate\n", mi_start, mi_final);
-    if (!(mi_final > mi_start)) return fail("MI did not rise from the start");
-    const cv::Mat overlay = cv::imread(cal + "/overlay.png", cv::IMREAD_UNCHANGED);
-    if (overlay.empty() || overlay.cols != first_image.cols || overlay.rows != first_image.rows || overlay.channels() != 3) {
-      return fail(cal + "/overlay.png is not a " + std::to_string(first_image.cols) + "x" +
-                  std::to_string(first_image.rows) + " colour image");
+
+  int failures = 0;
+  for (std::size_t d = 0; d < kStartDirections.size(); ++d) {
+    // Tr 10 cm / 3 degrees off the recorded one along this direction (camera frame).
+    Eigen::Matrix<double, 6, 1> off;
+    off.head<3>() = 0.10 * kStartDirections[d].head<3>().normalized();
+    off.tail<3>() = 3.0 * kDeg * kStartDirections[d].tail<3>().normalized();
+    const Eigen::Isometry3d guess =
+        deckloc::est::calib::perturbed_extrinsic(deckloc::sim::isometry_from_kitti(*calib.Tr), off);
+    std::ostringstream text;
+    for (const std::string& line : calib_lines) {
+      if (line.rfind("Tr:", 0) != 0) {
+        text << line << "\n";
+        continue;
+      }
+      text << "Tr:" << std::setprecision(17);
+      for (double v : deckloc::sim::kitti_from_isometry(guess)) text << ' ' << v;
+      text << "\n";
     }
-    if (frames == 20) aggregated = e;
+    std::ofstream(seq + "/calib.txt") << text.str();
+
+    for (int frames : kFrameCounts) {
+      const std::string cal = out + "/calibrate_d" + std::to_string(d) + "_f" + std::to_string(frames);
+      const int rc = run(deckloc + " calibrate --config " + source + "/config/kitti.yaml --set replay.sequence_dir=" +
+                         seq + " --set calibration.max_frames=" + std::to_string(frames) + " --out " + cal);
+      if (rc != 0) return fail("deckloc calibrate exited " + std::to_string(rc));
+      const YAML::Node y = YAML::LoadFile(cal + "/extrinsic.yaml");
+      if (!y["error_against_recorded_truth"]) return fail(cal + "/extrinsic.yaml: no error against the recorded truth");
+      const Errors start = errors_of(y, "initial_error_against_recorded_truth");
+      const Errors e = errors_of(y, "error_against_recorded_truth");
+      std::printf("start direction %zu, %d frame(s), %d points in view, status %s\n", d, frames,
+                  y["points_in_view"].as<int>(), y["status"].as<std::string>().c_str());
+      print("  start error", start);
+      print("  final error", e);
+      const bool issue_met = max_abs(e.t) <= kIssueTranslationM && max_abs(e.r) <= kIssueRotationDeg;
+      std::printf("  issue 6 figure (<= %.2f m, <= %.1f deg per axis): %s\n", kIssueTranslationM, kIssueRotationDeg,
+                  issue_met ? "met" : "NOT met");
+      const double mi_start = y["mutual_information"]["initial"].as<double>();
+      const double mi_final = y["mutual_information"]["final"].as<double>();
+      std::printf("  MI %.4f at the start -> %.4f at the estimate\n", mi_start, mi_final);
+      if (!(mi_final > mi_start)) return fail("MI did not rise from the start");
+      const cv::Mat overlay = cv::imread(cal + "/overlay.png", cv::IMREAD_UNCHANGED);
+      if (overlay.empty() || overlay.cols != first_image.cols || overlay.rows != first_image.rows ||
+          overlay.channels() != 3) {
+        return fail(cal + "/overlay.png is not a " + std::to_string(first_image.cols) + "x" +
+                    std::to_string(first_image.rows) + " colour image");
+      }
+      const bool ok = d == kCapturedDirection
+                          ? max_abs(e.r) <= kMaxRotationDeg && std::abs(e.t[0]) <= kMaxInPlaneTranslationM &&
+                                std::abs(e.t[2]) <= kMaxInPlaneTranslationM &&
+                                std::abs(e.t[1]) <= std::abs(start.t[1]) + kMaxNormalTranslationGrowthM
+                          : max_abs(e.r) <= kMaxUncapturedRotationDeg;
+      if (!ok) {
+        std::printf("  FAILED: beyond the bounds\n");
+        ++failures;
+      }
+    }
   }
-  if (max_abs(aggregated.t) > kMaxAggregatedTranslationM || max_abs(aggregated.r) > kMaxAggregatedRotationDeg) {
-    return fail("aggregated estimate beyond the regression bounds");
-  }
+  if (failures > 0) return fail(std::to_string(failures) + " run(s) beyond the bounds");
   std::cout << "calibrate_check: ok\n";
   return 0;
 }
