@@ -195,6 +195,25 @@ struct VisualOdometryTaskConfig {
   BundleAdjustmentTaskConfig bundle_adjustment;
 };
 
+// Camera-lidar calibration (issue 6, paper section 2; estimation/calibration/). Used by the offline
+// `deckloc calibrate`; the MI algorithm's other parameters are the documented defaults of
+// estimation/calibration/mutual_information_config.hpp.
+struct CalibrationConfig {
+  // [1, 50]; lidar scans (each with its nearest image) aggregated into one MI histogram, spread
+  // evenly over the sequence. More frames, more points in the camera's view.
+  int max_frames = 5;
+  double max_translation_offset_m = 0.20;  // (0, 2]; MI search box around the initial guess, per axis
+  double max_rotation_offset_deg = 6.0;    // (0, 45]
+  int min_projected_points = 150;          // [10, 10000000]; fewer in view and MI refuses
+  // (0, 10000]; lidar returns farther than this are left out of MI: far returns' intensity follows
+  // incidence and range fall-off more than albedo, and MI rose by moving them onto the sky.
+  double max_range_m = 40.0;
+  // [0, 200]; an extra, coarsest search level with this image blur (0 = none) before the library's
+  // two, so a 3-degree start error (~70 px at 960x540 on the deck camera) is inside its basin
+  // (measured on nominal: 16 px left 5- and 20-frame runs 1.7 degrees off in roll, 48 px diverged).
+  double capture_blur_px = 24.0;
+};
+
 struct OutputConfig {
   double pose_rate_hz = 50.0;    // (0, 1000]; rate of the forward-predicted pose output
   bool write_groundtruth = true;
@@ -202,7 +221,7 @@ struct OutputConfig {
 };
 
 // Top-level YAML keys: include (config_include.hpp), backend, loop, sensors, replay, sim, capacity,
-// threads, visual_odometry, lidar_odometry, output. At least one of the camera and the lidar must be enabled.
+// threads, visual_odometry, lidar_odometry, calibration, output. At least one of the camera and the lidar must be enabled.
 struct ServiceConfig {
   std::string source_file;  // the YAML file this came from (for messages); not a YAML key
   BackendKind backend = BackendKind::kReplay;  // required: replay|sim|hardware
@@ -214,6 +233,7 @@ struct ServiceConfig {
   std::vector<ThreadConfig> threads;  // required: every task exactly once
   VisualOdometryTaskConfig visual_odometry;
   LidarOdometryTaskConfig lidar_odometry;
+  CalibrationConfig calibration;
   OutputConfig output;
 };
 
