@@ -34,3 +34,4 @@ add_test(NAME scenario_visual_odometry
           -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_visual_odometry
           -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/visual_odometry_scenario.cmake)
 set_tests_properties(scenario_visual_odometry PROPERTIES LABELS scenario TIMEOUT 600)
+add_subdirectory(hil)

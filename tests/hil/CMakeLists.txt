@@ -1,0 +1,16 @@
+# CAN: the DBC held against the encoder (fast, no bus), and hardware-in-the-loop tests on a real
+# kernel's vcan (label "hil"): the host's vcan where it exists, otherwise a qemu VM
+# (toolchain/vm_run.sh).
+find_program(DECKLOC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT DECKLOC_SYSTEM_PYTHON)
+  find_program(DECKLOC_SYSTEM_PYTHON NAMES python3 REQUIRED)
+endif()
+
+add_executable(can_codec_probe ${CMAKE_CURRENT_SOURCE_DIR}/can_codec_probe.cpp)
+target_link_libraries(can_codec_probe PRIVATE deckloc_app deckloc_warnings)
+
+add_test(NAME can_dbc_matches_encoder
+  COMMAND ${CMAKE_COMMAND} -DPROBE=$<TARGET_FILE:can_codec_probe> -DPYTHON=${DECKLOC_SYSTEM_PYTHON}
+          -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/can_dbc
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.cmake)
+set_tests_properties(can_dbc_matches_encoder PROPERTIES LABELS "can;unit" TIMEOUT 60)
