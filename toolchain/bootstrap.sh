@@ -7,6 +7,8 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libopencv-dev libceres-dev libccd-dev libyaml-cpp-dev libnanoflann-dev libembree-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # CAN hardware-in-the-loop tests: a VM with Debian's kernel (vcan), tc, candump
+  qemu-system-x86 busybox-static iproute2 can-utils python3
 )
 
 missing=()
@@ -16,8 +18,15 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+# The HIL VM's kernel and initramfs (toolchain/vm_prepare.sh fetches Debian's kernel package with
+# apt-get download; nothing is installed). A failure here is reported but does not stop the build.
+prepare_vm() {
+  "$(dirname "$0")/vm_prepare.sh" >/dev/null || echo "bootstrap: the HIL VM could not be prepared" >&2
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "bootstrap: all ${#PACKAGES[@]} packages present"
+  prepare_vm
   exit 0
 fi
 
@@ -34,3 +43,4 @@ fi
 echo "bootstrap: installing ${missing[*]}"
 "${as_root[@]}" apt-get update -q
 DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+prepare_vm

@@ -14,3 +14,11 @@ add_test(NAME can_dbc_matches_encoder
           -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/can_dbc
           -P ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.cmake)
 set_tests_properties(can_dbc_matches_encoder PROPERTIES LABELS "can;unit" TIMEOUT 60)
+
+# The SocketCAN backend on vcan: round trip, error frames, a full kernel queue, interface down/up.
+add_executable(socketcan_hil_test ${CMAKE_CURRENT_SOURCE_DIR}/socketcan_hil_test.cpp)
+target_link_libraries(socketcan_hil_test PRIVATE deckloc_drivers GTest::gtest GTest::gtest_main deckloc_warnings)
+add_test(NAME hil_socketcan
+  COMMAND ${DECKLOC_ROOT}/toolchain/vm_run.sh ${CMAKE_BINARY_DIR}/test_output/hil_socketcan
+          ${CMAKE_CURRENT_SOURCE_DIR}/socketcan_hil.sh $<TARGET_FILE:socketcan_hil_test>)
+set_tests_properties(hil_socketcan PROPERTIES LABELS hil TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK deckloc_vcan)
