@@ -79,3 +79,21 @@ output:
   pose_rate_hz: 50          # forward-predicted pose output rate
   write_groundtruth: true   # groundtruth.tum, when the input knows it
   write_report: true        # report.html
+
+# CAN output (config/deckloc.dbc; firmware_app/config/can_config.hpp has the ranges). Off by
+# default: a machine without a CAN interface runs unchanged. The pose group goes out with each new
+# pose of pose_stream (at most pose_rate_hz); the status messages at their own rates.
+can:
+  enabled: false
+  interface: can0            # vcan0 in the HIL tests
+  fd: false                  # open the socket for CAN FD (deckloc's messages are classic)
+  pose_stream: fused         # fused|lidar|visual
+  pose_rate_hz: 10           # the fused pose comes at the lidar rate
+  health_rate_hz: 5
+  calibration_rate_hz: 1
+  timing_rate_hz: 10         # one task per frame: each task every 0.6 s
+  queue_rate_hz: 10          # one queue per frame
+  heartbeat_rate_hz: 10
+  tx_queue_frames: 64        # frames waiting while the kernel's queue is full
+  tx_deadline_ms: 50         # a waiting frame older than this is dropped (counted)
+  reconnect_interval_ms: 500

@@ -64,7 +64,8 @@ class SocketCanBus final : public hal::CanBus {
   // kError: the socket failed; error() says why, and it is reopened later.
   hal::CanStatus receive(hal::CanFrame& frame) override;
   // Expires and retries queued frames, and reopens a lost socket when due. Call every cycle.
-  void service();
+  void service() override;
+  std::uint64_t tx_dropped() const override { return counters_.tx_dropped(); }
 
   const std::string& error() const override { return error_; }
   const CanBusCounters& counters() const { return counters_; }

@@ -1,6 +1,7 @@
 #pragma once
 // Pure interfaces, one per device class. A backend (sim_hal/, drivers/, replay) implements them;
 // the loop in firmware_app/ is the only user. estimation/ never includes this file.
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -79,6 +80,10 @@ class CanBus {
   virtual CanStatus send(const CanFrame& frame) = 0;
   virtual CanStatus receive(CanFrame& frame) = 0;
   virtual const std::string& error() const = 0;
+  // Periodic upkeep: retry queued frames, expire old ones, reconnect (SocketCAN). Every cycle.
+  virtual void service() {}
+  // Frames the backend dropped without sending them (deadline, full queue, refused).
+  virtual std::uint64_t tx_dropped() const { return 0; }
 };
 
 // What the backend knows about the rig at start-up: intrinsics from the dataset or the simulator,

@@ -27,15 +27,15 @@ constexpr std::array kPoseAttitude = {s("Yaw", 0, 16, 0.01, -180, 180), s("Pitch
                                       s("Roll", 32, 16, 0.01, -180, 180)};
 constexpr std::array kVelocity = {s("VelX", 0, 16, 0.001, -32.768, 32.767), s("VelY", 16, 16, 0.001, -32.768, 32.767),
                                   s("YawRate", 32, 16, 0.01, -327.68, 327.67), u("VelValid", 48, 1, 1, 0, 1)};
-constexpr std::array kPoseQuality = {u("StdX", 0, 8, 0.01, 0, 2.54),      u("StdY", 8, 8, 0.01, 0, 2.54),
-                                     u("StdYaw", 16, 8, 0.05, 0, 12.7),   u("FusionState", 24, 3, 1, 0, 7),
+constexpr std::array kPoseQuality = {u("StdX", 0, 8, 0.01, 0, 2.55),      u("StdY", 8, 8, 0.01, 0, 2.55),
+                                     u("StdYaw", 16, 8, 0.05, 0, 12.75),   u("FusionState", 24, 3, 1, 0, 7),
                                      u("CameraUsed", 27, 1, 1, 0, 1),     u("LidarUsed", 28, 1, 1, 0, 1)};
 constexpr std::array kSensorHealth = {u("CameraState", 0, 2, 1, 0, 3),  u("CameraReason", 2, 4, 1, 0, 15),
                                       u("LidarState", 6, 2, 1, 0, 3),   u("LidarReason", 8, 4, 1, 0, 15),
                                       u("ImuState", 12, 2, 1, 0, 3),    u("ImuReason", 14, 4, 1, 0, 15),
                                       u("VoState", 18, 3, 1, 0, 7),     u("LoState", 21, 3, 1, 0, 7),
                                       u("LoDegenerateAxis", 24, 3, 1, 0, 7)};
-constexpr std::array kCalibrationStatus = {u("CalibState", 0, 3, 1, 0, 7), u("ExtrinsicAge", 8, 16, 1, 0, 65534)};
+constexpr std::array kCalibrationStatus = {u("CalibState", 0, 3, 1, 0, 7), u("ExtrinsicAge", 8, 16, 1, 0, 65535)};
 constexpr std::array kTaskTiming = {u("TaskId", 0, 4, 1, 0, 15), u("CpuMean", 4, 12, 0.05, 0, 204.75),
                                     u("WallP99", 16, 12, 0.05, 0, 204.75), u("WallMax", 28, 12, 0.05, 0, 204.75),
                                     u("DeadlineSlips", 40, 12, 1, 0, 4095)};

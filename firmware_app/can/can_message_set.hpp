@@ -68,8 +68,8 @@ enum class ServiceState : std::uint8_t { kStarting = 0, kRunning = 1, kDegraded 
 enum class ResetTarget : std::uint8_t { kAll = 0, kOdometry = 1, kCalibration = 2, kFusion = 3 };
 enum class ModeRequest : std::uint8_t { kStandby = 0, kLocalize = 1, kCalibrateOnly = 2, kMaintenance = 3 };
 inline constexpr int kQueueIdCanTx = 5;        // QueueId of the CAN transmit queue
-inline constexpr double kNotAvailableRaw = 255;  // StdX / StdY / StdYaw raw "not available"
-inline constexpr double kAgeNotAvailableRaw = 65535;  // ExtrinsicAge raw "not available"
+// StdX / StdY / StdYaw and ExtrinsicAge say "not available" with their top raw value (the
+// signal's maximum).
 
 // The counter and checksum every message ends with.
 extern const SignalSpec kCounterSignal;

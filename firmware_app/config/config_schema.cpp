@@ -3,6 +3,7 @@
 #include <filesystem>
 
 
+#include "firmware_app/config/can_config_reader.hpp"
 #include "firmware_app/config/config_include.hpp"
 #include "firmware_app/config/config_overrides.hpp"
 #include "firmware_app/config/sim_events_reader.hpp"
@@ -274,6 +275,7 @@ ServiceConfig read_service_config(const ConfigTree& tree, const std::string& sou
   read_visual_odometry(top, config.visual_odometry);
   read_lidar_odometry(top, config.lidar_odometry);
   read_output(top, config.output);
+  read_can(top, config.can);
   top.finish();
   config.threads = read_thread_table(tree, *threads, "threads");
   check_backend_inputs(top, config);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "firmware_app/config/can_config.hpp"
+
 namespace deckloc::app {
 
 enum class BackendKind { kReplay, kSim, kHardware };
@@ -198,7 +200,7 @@ struct OutputConfig {
 };
 
 // Top-level YAML keys: include (config_include.hpp), backend, loop, sensors, replay, sim, capacity,
-// threads, visual_odometry, lidar_odometry, output. At least one of the camera and the lidar must be enabled.
+// threads, visual_odometry, lidar_odometry, output, can. At least one of the camera and the lidar must be enabled.
 struct ServiceConfig {
   std::string source_file;  // the YAML file this came from (for messages); not a YAML key
   BackendKind backend = BackendKind::kReplay;  // required: replay|sim|hardware
@@ -211,6 +213,7 @@ struct ServiceConfig {
   VisualOdometryTaskConfig visual_odometry;
   LidarOdometryTaskConfig lidar_odometry;
   OutputConfig output;
+  CanConfig can;  // can_config.hpp
 };
 
 // The tasks of the service, in the order of the data flow. The thread table must name each once.

@@ -9,6 +9,7 @@
 #include "firmware_app/config/config_choices.hpp"
 #include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/config/config_numbers.hpp"
+#include "firmware_app/config/can_config_reader.hpp"
 
 namespace deckloc::app {
 
@@ -233,6 +234,7 @@ std::string to_yaml(const ServiceConfig& cfg) {
   put_visual_odometry(out, cfg.visual_odometry);
   put_lidar_odometry(out, cfg.lidar_odometry);
   put_output(out, cfg.output);
+  put_can(out, cfg.can);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <stdexcept>
 
+#include "firmware_app/can/can_output.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
@@ -42,6 +43,11 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
   timing_csv_ = open_csv(timing_path_, "task,data_stamp_s,wall_ms,cpu_ms,deadline_slip");
   health_csv_ << std::fixed << std::setprecision(9);
   timing_csv_ << std::fixed;
+  if (p_.config.can.enabled) {
+    can_ = std::make_unique<can::CanOutput>(p_, [this](TimeNs stamp, bool error, const char* text) {
+      write_health_row(stamp, "can", error ? "error" : "ok", text);
+    });
+  }
 }
 
 OutputTask::~OutputTask() = default;
@@ -61,9 +67,11 @@ void OutputTask::run() {
     }
     const TimeNs wall0 = wall_time_ns(), cpu0 = thread_cpu_time_ns();
     drain();
+    if (can_) can_->tick();
     stats.record(wall_time_ns() - wall0, thread_cpu_time_ns() - cpu0);
     if (p_.stopping.load(std::memory_order_acquire)) {
       drain();
+      if (can_) can_->tick();
       flush();
       return;
     }
@@ -74,6 +82,7 @@ void OutputTask::drain() {
   OutputRecord record;
   while (p_.output_queue.pop(record)) {
     write(record);
+    if (can_) can_->on_record(record);
     ++records_written_;
     p_.in_flight.done();
   }

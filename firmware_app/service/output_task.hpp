@@ -11,6 +11,9 @@
 namespace deckloc::app {
 
 class TumTrajectoryWriter;
+namespace can {
+class CanOutput;
+}
 
 class OutputTask {
  public:
@@ -35,6 +38,7 @@ class OutputTask {
   std::unique_ptr<TumTrajectoryWriter> groundtruth_;
   std::unique_ptr<TumTrajectoryWriter> visual_odometry_;  // vo.tum, when visual odometry runs
   std::unique_ptr<TumTrajectoryWriter> lidar_odometry_;  // lo.tum, when lidar odometry runs
+  std::unique_ptr<can::CanOutput> can_;  // when can.enabled: poses and status over SocketCAN
   std::ofstream health_csv_, timing_csv_;
   std::string health_path_, timing_path_;
   std::uint64_t records_written_ = 0;

@@ -1,0 +1,342 @@
+#include "firmware_app/can/can_publisher.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "firmware_app/can/pose_angles.hpp"
+
+namespace deckloc::app::can {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+// A pose may come a little early against the nominal period (the lidar's stamps jitter); only one
+// more than this fraction of a period early counts as above the configured rate.
+constexpr double kPosePeriodTolerance = 0.25;
+
+TimeNs period_of(double rate_hz) { return from_seconds(1.0 / rate_hz); }
+
+std::size_t index_in_set(std::uint32_t id) {
+  const ConstSpan<MessageSpec> set = message_set();
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    if (set[i].id == id) return i;
+  }
+  return 0;
+}
+
+TrajectoryStream stream_of(CanPoseStream s) {
+  switch (s) {
+    case CanPoseStream::kLidar: return TrajectoryStream::kLidar;
+    case CanPoseStream::kVisual: return TrajectoryStream::kVisual;
+    case CanPoseStream::kFused: break;
+  }
+  return TrajectoryStream::kFused;
+}
+
+PoseSource source_of(CanPoseStream s) {
+  switch (s) {
+    case CanPoseStream::kLidar: return PoseSource::kLidar;
+    case CanPoseStream::kVisual: return PoseSource::kVisual;
+    case CanPoseStream::kFused: break;
+  }
+  return PoseSource::kFused;
+}
+
+EstimatorStateCode code_of(EstimatorState s) {
+  switch (s) {
+    case EstimatorState::kOk: return EstimatorStateCode::kOk;
+    case EstimatorState::kWeak: return EstimatorStateCode::kWeak;
+    case EstimatorState::kDegenerate: return EstimatorStateCode::kDegenerate;
+    case EstimatorState::kLost: return EstimatorStateCode::kLost;
+  }
+  return EstimatorStateCode::kUnknown;
+}
+
+// The lidar odometry names its weak axis in its reason: "degenerate along deck <axis>: ...".
+DegenerateAxis axis_of(const char* reason) {
+  static const char* const kNames[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  const char* p = std::strstr(reason, "along deck ");
+  if (p == nullptr) return DegenerateAxis::kNone;
+  p += std::strlen("along deck ");
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t n = std::strlen(kNames[i]);
+    if (std::strncmp(p, kNames[i], n) == 0 && (p[n] == ':' || p[n] == ' ' || p[n] == '\0')) {
+      return static_cast<DegenerateAxis>(i + 1);
+    }
+  }
+  return DegenerateAxis::kNone;
+}
+
+template <typename Enum>
+double code(Enum c) { return static_cast<double>(static_cast<int>(c)); }
+
+}  // namespace
+
+bool CanPublisher::Periodic::due(TimeNs now) {
+  if (now < next) return false;
+  // Keep the phase; after a stall, resume from now rather than bursting the missed cycles.
+  next += period;
+  if (next <= now) next = now + period;
+  return true;
+}
+
+CanPublisher::CanPublisher(const CanConfig& config, const PublisherSetup& setup, hal::CanBus& bus)
+    : config_(config),
+      setup_(setup),
+      bus_(bus),
+      stream_(stream_of(config.pose_stream)),
+      pose_period_(period_of(config.pose_rate_hz)),
+      health_{period_of(config.health_rate_hz), 0},
+      calibration_{period_of(config.calibration_rate_hz), 0},
+      timing_{period_of(config.timing_rate_hz), 0},
+      queues_{period_of(config.queue_rate_hz), 0},
+      heartbeat_{period_of(config.heartbeat_rate_hz), 0} {
+  const bool enabled[3] = {setup.camera, setup.lidar, setup.imu};
+  for (std::size_t i = 0; i < 3; ++i) {
+    sensor_state_[i] = SensorStateCode::kUnknown;
+    sensor_reason_[i] = enabled[i] ? SensorReasonCode::kNone : SensorReasonCode::kDisabled;
+  }
+  if (!setup.visual_odometry) vo_state_ = EstimatorStateCode::kDisabled;
+  if (!setup.lidar_odometry) lo_state_ = EstimatorStateCode::kDisabled;
+}
+
+void CanPublisher::send(MessageId id, const double* values, std::size_t count) {
+  const MessageSpec& spec = message(id);
+  const EncodedFrame e = encode(spec, ConstSpan<double>(values, count), counters_[index_in_set(spec.id)].next());
+  stats_.saturated_signals += static_cast<std::uint64_t>(e.saturated_signals);
+  switch (bus_.send(e.frame)) {
+    case hal::CanStatus::kOk:
+      ++stats_.frames_sent;
+      bus_failing_ = false;
+      break;
+    case hal::CanStatus::kWouldBlock:
+      ++stats_.frames_queued;
+      break;
+    case hal::CanStatus::kNoFrame:
+    case hal::CanStatus::kError:
+      ++stats_.frames_refused;
+      break;
+  }
+}
+
+void CanPublisher::on_pose(const TrajectorySample& sample) {
+  if (sample.stream != stream_) return;
+  if (have_sent_pose_ && sample.pose.stamp - last_sent_stamp_ <
+                             pose_period_ - static_cast<TimeNs>(kPosePeriodTolerance * static_cast<double>(pose_period_))) {
+    ++stats_.poses_rate_limited;
+  } else {
+    send_pose_group(sample);
+    have_sent_pose_ = true;
+    last_sent_stamp_ = sample.pose.stamp;
+    ++stats_.poses_published;
+  }
+  last_pose_ = sample;
+  have_pose_ = true;
+}
+
+void CanPublisher::send_pose_group(const TrajectorySample& s) {
+  const hal::Pose3& pose = s.pose.pose;
+  const YawPitchRoll a = yaw_pitch_roll(pose.quaternion_xyzw);
+  const bool valid = stream_ == TrajectoryStream::kLidar   ? lo_state_ != EstimatorStateCode::kLost
+                     : stream_ == TrajectoryStream::kVisual ? vo_state_ != EstimatorStateCode::kLost
+                                                            : true;
+  // PoseStamp is the capture time in ms on the service's clock, modulo 2^32 (49.7 days).
+  const double stamp_ms = static_cast<double>((s.pose.stamp / kNsPerMillisecond) & 0xFFFFFFFFll);
+  send(MessageId::kPoseTime, std::array<double, 3>{stamp_ms, code(source_of(config_.pose_stream)), valid ? 1.0 : 0.0});
+  send(MessageId::kPosePosition, std::array<double, 3>{pose.translation[0], pose.translation[1], pose.translation[2]});
+  send(MessageId::kPoseAttitude, std::array<double, 3>{a.yaw * kRadToDeg, a.pitch * kRadToDeg, a.roll * kRadToDeg});
+
+  // Velocity from the previous pose of the stream (the one just before, sent or not).
+  std::array<double, 4> vel{0, 0, 0, 0};
+  if (have_pose_ && s.pose.stamp > last_pose_.pose.stamp) {
+    const double dt = to_seconds(s.pose.stamp - last_pose_.pose.stamp);
+    const hal::Pose3& prev = last_pose_.pose.pose;
+    const YawPitchRoll b = yaw_pitch_roll(prev.quaternion_xyzw);
+    vel = {(pose.translation[0] - prev.translation[0]) / dt, (pose.translation[1] - prev.translation[1]) / dt,
+           angle_difference(a.yaw, b.yaw) / dt * kRadToDeg, 1.0};
+  }
+  send(MessageId::kVelocity, vel);
+
+  // No estimator publishes a covariance with its pose yet: the standard deviations say so.
+  const bool fused = stream_ == TrajectoryStream::kFused;
+  const FusionState state = !valid ? FusionState::kLost : fused ? FusionState::kFused : FusionState::kSingleSensor;
+  const bool camera_used = fused ? setup_.visual_odometry : stream_ == TrajectoryStream::kVisual;
+  const bool lidar_used = fused ? setup_.lidar_odometry : stream_ == TrajectoryStream::kLidar;
+  // "Not available" is the top raw value (255), i.e. each signal's maximum.
+  const ConstSpan<SignalSpec> q = message(MessageId::kPoseQuality).fields;
+  const double na = q[pose_quality::kStdX].maximum, na_yaw = q[pose_quality::kStdYaw].maximum;
+  send(MessageId::kPoseQuality, std::array<double, 6>{na, na, na_yaw, code(state), camera_used ? 1.0 : 0.0,
+                                                      lidar_used ? 1.0 : 0.0});
+}
+
+void CanPublisher::on_sensor_health(const HealthSample& h) {
+  const std::size_t i = static_cast<std::size_t>(h.sensor);
+  if (i >= sensor_state_.size()) return;  // ground truth is not a sensor of the aircraft
+  switch (h.state) {
+    case SensorState::kOk:
+      sensor_state_[i] = SensorStateCode::kOk;
+      sensor_reason_[i] = SensorReasonCode::kNone;
+      break;
+    case SensorState::kError:
+      sensor_state_[i] = SensorStateCode::kError;
+      sensor_reason_[i] = SensorReasonCode::kReadError;
+      break;
+    case SensorState::kEnded:
+      sensor_state_[i] = SensorStateCode::kEnded;
+      sensor_reason_[i] = SensorReasonCode::kEndOfStream;
+      break;
+  }
+}
+
+void CanPublisher::on_estimator_health(const EstimatorHealthSample& h) {
+  if (h.estimator == EstimatorId::kVisualOdometry) {
+    vo_state_ = code_of(h.state);
+  } else {
+    lo_state_ = code_of(h.state);
+    lo_axis_ = h.state == EstimatorState::kDegenerate ? axis_of(h.reason.c_str()) : DegenerateAxis::kNone;
+  }
+}
+
+void CanPublisher::send_sensor_health() {
+  send(MessageId::kSensorHealth,
+       std::array<double, 9>{code(sensor_state_[0]), code(sensor_reason_[0]), code(sensor_state_[1]),
+                             code(sensor_reason_[1]), code(sensor_state_[2]), code(sensor_reason_[2]), code(vo_state_),
+                             code(lo_state_), code(lo_axis_)});
+}
+
+void CanPublisher::send_calibration_status() {
+  // The online calibration task does not exist yet: it is reported as not running.
+  send(MessageId::kCalibrationStatus,
+       std::array<double, 2>{code(CalibState::kNotRunning),
+                             message(MessageId::kCalibrationStatus).fields[calibration_status::kExtrinsicAge].maximum});
+}
+
+void CanPublisher::send_task_timing(const ServiceFigures& figures) {
+  if (figures.task_count() == 0) return;
+  const std::size_t i = next_task_++ % figures.task_count();
+  const TaskFigures t = figures.task(i);
+  send(MessageId::kTaskTiming, std::array<double, 5>{static_cast<double>(i), t.cpu_mean_ms, t.wall_p99_ms, t.wall_max_ms,
+                                                     static_cast<double>(t.deadline_slips)});
+}
+
+void CanPublisher::send_queue_drops(const ServiceFigures& figures) {
+  const std::size_t n = figures.queue_count() + 1;  // + the CAN transmit queue
+  const std::size_t i = next_queue_++ % n;
+  QueueFigures q;
+  double id = static_cast<double>(i);
+  if (i < figures.queue_count()) {
+    q = figures.queue(i);
+  } else {
+    q.dropped = bus_.tx_dropped();
+    id = kQueueIdCanTx;
+  }
+  send(MessageId::kQueueDrops,
+       std::array<double, 3>{id, static_cast<double>(q.dropped), static_cast<double>(q.high_water)});
+}
+
+void CanPublisher::send_heartbeat(TimeNs now) {
+  bool degraded = lo_state_ == EstimatorStateCode::kLost || vo_state_ == EstimatorStateCode::kLost;
+  for (SensorStateCode s : sensor_state_) degraded = degraded || s == SensorStateCode::kError;
+  const ServiceState state = degraded ? ServiceState::kDegraded : ServiceState::kRunning;
+  send(MessageId::kHeartbeat,
+       std::array<double, 4>{code(state), to_seconds(now - start_), static_cast<double>(bus_.tx_dropped()),
+                             static_cast<double>(std::min<std::uint64_t>(stats_.saturated_signals, 255))});
+}
+
+void CanPublisher::tick(TimeNs now, const ServiceFigures& figures) {
+  if (!started_) {
+    started_ = true;
+    start_ = now;
+    health_.next = calibration_.next = timing_.next = queues_.next = heartbeat_.next = now;
+  }
+  bus_.service();
+  const std::uint64_t refused_before = stats_.frames_refused;
+  if (heartbeat_.due(now)) send_heartbeat(now);
+  if (health_.due(now)) send_sensor_health();
+  if (timing_.due(now)) send_task_timing(figures);
+  if (queues_.due(now)) send_queue_drops(figures);
+  if (calibration_.due(now)) send_calibration_status();
+  if (stats_.frames_refused > refused_before) report_bus_error(now);
+  receive_all(now);
+}
+
+void CanPublisher::receive_all(TimeNs now) {
+  constexpr int kMaxFramesPerTick = 64;  // bounded work per cycle
+  for (int n = 0; n < kMaxFramesPerTick; ++n) {
+    hal::CanFrame f;
+    const hal::CanStatus s = bus_.receive(f);
+    if (s == hal::CanStatus::kNoFrame || s == hal::CanStatus::kWouldBlock) return;
+    if (s == hal::CanStatus::kError) {
+      report_bus_error(now);
+      return;
+    }
+    ++stats_.rx_frames;
+    DecodedFrame d;
+    const DecodeStatus status = decode(f, d);
+    char text[200];
+    if (status != DecodeStatus::kOk || d.spec->direction != Direction::kReceive) {
+      // Frames of other nodes on a shared bus are not ours to judge; only our ids are checked.
+      if (status == DecodeStatus::kUnknownId || (status == DecodeStatus::kOk)) continue;
+      ++stats_.rx_rejected;
+      std::snprintf(text, sizeof text, "received frame 0x%03X rejected: %s", f.id, to_string(status));
+      report(now, true, text);
+      continue;
+    }
+    int skipped = 0;
+    const CounterCheck c = rx_monitors_[index_in_set(d.spec->id)].accept(d.counter, &skipped);
+    if (c == CounterCheck::kSkipped || c == CounterCheck::kRepeated) ++stats_.rx_counter_gaps;
+    const char* counter_note = c == CounterCheck::kRepeated ? " (counter repeated)"
+                               : c == CounterCheck::kSkipped ? " (counter skipped)"
+                                                             : "";
+    switch (static_cast<MessageId>(d.spec->id)) {
+      case MessageId::kSetInitialPose:
+        std::snprintf(text, sizeof text,
+                      "received DL_SetInitialPose x=%.2f m y=%.2f m yaw=%.2f deg spot=%d%s; applying it is not "
+                      "implemented yet (the estimators start from their configured initial_pose)",
+                      d.values[set_initial_pose::kX], d.values[set_initial_pose::kY], d.values[set_initial_pose::kYaw],
+                      static_cast<int>(d.values[set_initial_pose::kParkingSpot]), counter_note);
+        break;
+      case MessageId::kReset:
+        std::snprintf(text, sizeof text, "received DL_Reset target=%d%s; applying it is not implemented yet",
+                      static_cast<int>(d.values[reset::kTarget]), counter_note);
+        break;
+      case MessageId::kModeRequest:
+        std::snprintf(text, sizeof text, "received DL_ModeRequest mode=%d%s; applying it is not implemented yet",
+                      static_cast<int>(d.values[mode_request::kMode]), counter_note);
+        break;
+      default:
+        continue;
+    }
+    report(now, false, text);
+  }
+}
+
+void CanPublisher::report_bus_error(TimeNs stamp) {
+  if (bus_failing_) return;  // once per episode; the counters carry the rest
+  bus_failing_ = true;
+  report(stamp, true, bus_.error().c_str());
+}
+
+void CanPublisher::report(TimeNs stamp, bool error, const char* text) {
+  if (event_count_ == events_.size()) {
+    event_head_ = (event_head_ + 1) % events_.size();
+    --event_count_;
+    ++events_lost_;
+  }
+  CanEvent& e = events_[(event_head_ + event_count_) % events_.size()];
+  e.stamp = stamp;
+  e.error = error;
+  e.text.assign(text);
+  ++event_count_;
+}
+
+bool CanPublisher::pop_event(CanEvent& event) {
+  if (event_count_ == 0) return false;
+  event = events_[event_head_];
+  event_head_ = (event_head_ + 1) % events_.size();
+  --event_count_;
+  return true;
+}
+
+}  // namespace deckloc::app::can

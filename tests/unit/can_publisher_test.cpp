@@ -1,0 +1,240 @@
+// The CAN publisher against a recording bus: which frames go out for a pose, at what rate, what
+// they decode to, the periodic status messages, received commands and bus failures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "firmware_app/can/can_publisher.hpp"
+#include "firmware_app/can/pose_angles.hpp"
+
+namespace deckloc::app::can {
+namespace {
+
+class RecordingBus final : public hal::CanBus {
+ public:
+  hal::CanStatus send(const hal::CanFrame& f) override {
+    sent.push_back(f);
+    return status;
+  }
+  hal::CanStatus receive(hal::CanFrame& f) override {
+    if (inbox.empty()) return hal::CanStatus::kNoFrame;
+    f = inbox.front();
+    inbox.erase(inbox.begin());
+    return hal::CanStatus::kOk;
+  }
+  const std::string& error() const override { return error_text; }
+  std::uint64_t tx_dropped() const override { return dropped; }
+  std::vector<hal::CanFrame> sent, inbox;
+  hal::CanStatus status = hal::CanStatus::kOk;
+  std::string error_text = "bus test error";
+  std::uint64_t dropped = 0;
+};
+
+class NoFigures final : public ServiceFigures {
+ public:
+  std::size_t task_count() const override { return 6; }
+  TaskFigures task(std::size_t i) const override { return {0.5 * static_cast<double>(i), 1.0, 2.0, i}; }
+  std::size_t queue_count() const override { return 5; }
+  QueueFigures queue(std::size_t i) const override { return {10 * i, i}; }
+};
+
+TrajectorySample pose_at(double t, double x, double y, double yaw_deg, TrajectoryStream s = TrajectoryStream::kLidar) {
+  TrajectorySample p;
+  p.stream = s;
+  p.pose.stamp = from_seconds(t);
+  p.pose.pose.translation = {x, y, 0.25};
+  const double h = 0.5 * yaw_deg * M_PI / 180.0;
+  p.pose.pose.quaternion_xyzw = {0, 0, std::sin(h), std::cos(h)};
+  return p;
+}
+
+std::vector<DecodedFrame> decoded_with_id(const RecordingBus& bus, MessageId id) {
+  std::vector<DecodedFrame> out;
+  for (const hal::CanFrame& f : bus.sent) {
+    DecodedFrame d;
+    EXPECT_EQ(decode(f, d), DecodeStatus::kOk);
+    if (f.id == static_cast<std::uint32_t>(id)) out.push_back(d);
+  }
+  return out;
+}
+
+CanConfig lidar_config() {
+  CanConfig c;
+  c.enabled = true;
+  c.pose_stream = CanPoseStream::kLidar;
+  return c;
+}
+
+TEST(CanPublisher, APoseOfTheStreamSendsThePoseGroupThatDecodesToIt) {
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  pub.on_pose(pose_at(12.3456, 101.2345, -7.891, 30.0, TrajectoryStream::kVisual));  // other stream
+  EXPECT_TRUE(bus.sent.empty());
+  pub.on_pose(pose_at(12.3, 100.0, -7.9, 29.0));
+  pub.on_pose(pose_at(12.4, 100.5, -7.8, 31.0));
+  ASSERT_EQ(bus.sent.size(), 10u);  // two groups of five messages
+  const auto time = decoded_with_id(bus, MessageId::kPoseTime);
+  const auto pos = decoded_with_id(bus, MessageId::kPosePosition);
+  const auto att = decoded_with_id(bus, MessageId::kPoseAttitude);
+  const auto vel = decoded_with_id(bus, MessageId::kVelocity);
+  ASSERT_EQ(time.size(), 2u);
+  EXPECT_EQ(time[1].values[pose_time::kPoseStamp], 12400.0);
+  EXPECT_EQ(time[1].values[pose_time::kPoseSource], 1.0);  // lidar
+  EXPECT_NEAR(pos[1].values[pose_position::kX], 100.5, 0.0005);
+  EXPECT_NEAR(pos[1].values[pose_position::kY], -7.8, 0.0005);
+  EXPECT_NEAR(pos[1].values[pose_position::kZ], 0.25, 0.005);
+  EXPECT_NEAR(att[1].values[pose_attitude::kYaw], 31.0, 0.005);
+  // The three messages of one pose carry one counter value.
+  EXPECT_EQ(time[1].counter, pos[1].counter);
+  EXPECT_EQ(time[1].counter, att[1].counter);
+  EXPECT_EQ(vel[0].values[velocity::kValid], 0.0);  // no previous pose
+  EXPECT_NEAR(vel[1].values[velocity::kVelX], 5.0, 0.001);
+  EXPECT_NEAR(vel[1].values[velocity::kVelY], 1.0, 0.001);
+  EXPECT_NEAR(vel[1].values[velocity::kYawRate], 20.0, 0.01);
+  EXPECT_EQ(pub.stats().poses_published, 2u);
+  EXPECT_EQ(pub.stats().saturated_signals, 0u);
+}
+
+TEST(CanPublisher, PosesAboveTheConfiguredRateAreNotSent) {
+  RecordingBus bus;
+  CanConfig cfg = lidar_config();
+  cfg.pose_rate_hz = 5;  // every 200 ms; poses come every 100 ms
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  for (int i = 0; i < 10; ++i) pub.on_pose(pose_at(0.1 * i, i, 0, 0));
+  EXPECT_EQ(pub.stats().poses_published, 5u);
+  EXPECT_EQ(pub.stats().poses_rate_limited, 5u);
+}
+
+TEST(CanPublisher, OutOfRangePositionIsSaturatedAndCountedInTheHeartbeat) {
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  pub.on_pose(pose_at(1.0, 900.0, 0, 0));
+  EXPECT_EQ(pub.stats().saturated_signals, 1u);
+  NoFigures figures;
+  pub.tick(from_seconds(1.0), figures);
+  const auto hb = decoded_with_id(bus, MessageId::kHeartbeat);
+  ASSERT_EQ(hb.size(), 1u);
+  EXPECT_EQ(hb[0].values[heartbeat::kSaturatedSignals], 1.0);
+}
+
+TEST(CanPublisher, PeriodicMessagesFollowTheirRatesAndGoRoundTasksAndQueues) {
+  RecordingBus bus;
+  CanConfig cfg = lidar_config();
+  cfg.heartbeat_rate_hz = 10;
+  cfg.health_rate_hz = 5;
+  cfg.calibration_rate_hz = 1;
+  cfg.timing_rate_hz = 10;
+  cfg.queue_rate_hz = 10;
+  bus.dropped = 7;
+  CanPublisher pub(cfg, {false, true, true, false, true}, bus);
+  NoFigures figures;
+  for (int ms = 0; ms < 2000; ms += 10) pub.tick(from_seconds(100.0 + ms * 1e-3), figures);
+  EXPECT_EQ(decoded_with_id(bus, MessageId::kHeartbeat).size(), 20u);
+  EXPECT_EQ(decoded_with_id(bus, MessageId::kSensorHealth).size(), 10u);
+  EXPECT_EQ(decoded_with_id(bus, MessageId::kCalibrationStatus).size(), 2u);
+  const auto timing = decoded_with_id(bus, MessageId::kTaskTiming);
+  ASSERT_EQ(timing.size(), 20u);
+  for (std::size_t i = 0; i < timing.size(); ++i) EXPECT_EQ(timing[i].values[task_timing::kTaskId], i % 6);
+  EXPECT_NEAR(timing[3].values[task_timing::kCpuMean], 1.5, 0.025);
+  const auto queues = decoded_with_id(bus, MessageId::kQueueDrops);
+  ASSERT_EQ(queues.size(), 20u);
+  EXPECT_EQ(queues[2].values[queue_drops::kDropped], 20.0);
+  EXPECT_EQ(queues[5].values[queue_drops::kQueueId], kQueueIdCanTx);
+  EXPECT_EQ(queues[5].values[queue_drops::kDropped], 7.0);
+  const auto health = decoded_with_id(bus, MessageId::kSensorHealth);
+  EXPECT_EQ(health[0].values[sensor_health::kCameraReason], 3.0);  // disabled
+  EXPECT_EQ(health[0].values[sensor_health::kVoState], 5.0);  // disabled
+  const auto hb = decoded_with_id(bus, MessageId::kHeartbeat);
+  EXPECT_NEAR(hb.back().values[heartbeat::kUptime], 1.9, 0.05);
+  // Counters roll per message.
+  for (std::size_t i = 1; i < hb.size(); ++i) EXPECT_EQ(hb[i].counter, (hb[i - 1].counter + 1) % 16);
+}
+
+TEST(CanPublisher, HealthReportsStatesAndTheDegenerateAxis) {
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  HealthSample lidar_error;
+  lidar_error.sensor = SensorId::kLidar;
+  lidar_error.state = SensorState::kError;
+  pub.on_sensor_health(lidar_error);
+  EstimatorHealthSample lo;
+  lo.estimator = EstimatorId::kLidarOdometry;
+  lo.state = EstimatorState::kDegenerate;
+  lo.reason.assign("degenerate along deck yaw: weakest eigenvalue 0.10 < 1.00 (scan-to-scan, 3 lines, 9 planes)");
+  pub.on_estimator_health(lo);
+  NoFigures figures;
+  pub.tick(0, figures);
+  const auto health = decoded_with_id(bus, MessageId::kSensorHealth);
+  ASSERT_EQ(health.size(), 1u);
+  EXPECT_EQ(health[0].values[sensor_health::kLidarState], 2.0);   // error
+  EXPECT_EQ(health[0].values[sensor_health::kLidarReason], 1.0);  // read error
+  EXPECT_EQ(health[0].values[sensor_health::kLoState], 3.0);      // degenerate
+  EXPECT_EQ(health[0].values[sensor_health::kLoDegenerateAxis], 6.0);  // yaw
+  EXPECT_EQ(health[0].values[sensor_health::kCameraState], 0.0);  // no report yet
+  const auto hb = decoded_with_id(bus, MessageId::kHeartbeat);
+  EXPECT_EQ(hb[0].values[heartbeat::kServiceState], 2.0);  // degraded: a sensor in error
+}
+
+TEST(CanPublisher, ReceivedCommandsAreDecodedAndReportedBadOnesRejected) {
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  const MessageSpec& init = message(MessageId::kSetInitialPose);
+  bus.inbox.push_back(encode(init, std::vector<double>{-120.5, 12.25, 90.0, 3}, 0).frame);
+  hal::CanFrame corrupt = encode(message(MessageId::kReset), std::vector<double>{1}, 0).frame;
+  corrupt.data[0] ^= 0x2;
+  bus.inbox.push_back(corrupt);
+  bus.inbox.push_back(encode(init, std::vector<double>{0, 0, 0, 0}, 5).frame);  // counter jumps 0 -> 5
+  NoFigures figures;
+  pub.tick(0, figures);
+  CanEvent e;
+  ASSERT_TRUE(pub.pop_event(e));
+  EXPECT_FALSE(e.error);
+  EXPECT_NE(std::string(e.text.c_str()).find("DL_SetInitialPose x=-120.50 m y=12.25 m yaw=90.00 deg spot=3"),
+            std::string::npos)
+      << e.text.c_str();
+  ASSERT_TRUE(pub.pop_event(e));
+  EXPECT_TRUE(e.error);
+  EXPECT_NE(std::string(e.text.c_str()).find("checksum mismatch"), std::string::npos) << e.text.c_str();
+  ASSERT_TRUE(pub.pop_event(e));
+  EXPECT_NE(std::string(e.text.c_str()).find("counter skipped"), std::string::npos) << e.text.c_str();
+  EXPECT_FALSE(pub.pop_event(e));
+  EXPECT_EQ(pub.stats().rx_rejected, 1u);
+  EXPECT_EQ(pub.stats().rx_counter_gaps, 1u);
+}
+
+TEST(CanPublisher, ABusThatRefusesFramesIsReportedOncePerEpisode) {
+  RecordingBus bus;
+  bus.status = hal::CanStatus::kError;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  NoFigures figures;
+  for (int i = 0; i < 5; ++i) pub.tick(from_seconds(i), figures);
+  CanEvent e;
+  ASSERT_TRUE(pub.pop_event(e));
+  EXPECT_TRUE(e.error);
+  EXPECT_STREQ(e.text.c_str(), "bus test error");
+  EXPECT_FALSE(pub.pop_event(e));
+  EXPECT_GT(pub.stats().frames_refused, 0u);
+}
+
+TEST(CanPoseAngles, YawPitchRollOfAKnownRotation) {
+  // R = Rz(0.3) Ry(-0.2) Rx(0.1) as a quaternion (z, then y, then x factors multiplied).
+  const double y = 0.3, p = -0.2, r = 0.1;
+  const double cy = std::cos(y / 2), sy = std::sin(y / 2), cp = std::cos(p / 2), sp = std::sin(p / 2),
+               cr = std::cos(r / 2), sr = std::sin(r / 2);
+  const std::array<double, 4> q = {cy * cp * sr - sy * sp * cr, cy * sp * cr + sy * cp * sr,
+                                   sy * cp * cr - cy * sp * sr, cy * cp * cr + sy * sp * sr};
+  const YawPitchRoll a = yaw_pitch_roll(q);
+  EXPECT_NEAR(a.yaw, y, 1e-12);
+  EXPECT_NEAR(a.pitch, p, 1e-12);
+  EXPECT_NEAR(a.roll, r, 1e-12);
+  EXPECT_NEAR(angle_difference(-3.1, 3.1), 2 * M_PI - 6.2, 1e-12);
+}
+
+}  // namespace
+}  // namespace deckloc::app::can
