@@ -26,7 +26,7 @@ OUT=$(arg out)
 SCRIPT=$(arg script)
 
 status=1
-if ! mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,ro host /host; then
+if ! mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,cache=loose,ro host /host; then
   echo "deckloc-vm: cannot mount the host root over 9p"
 elif ! mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 out "/host$OUT"; then
   echo "deckloc-vm: cannot mount the output directory $OUT"

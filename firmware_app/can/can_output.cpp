@@ -1,5 +1,7 @@
 #include "firmware_app/can/can_output.hpp"
 
+#include <time.h>
+
 #include <cstdio>
 
 #include "drivers/socketcan_bus.hpp"
@@ -77,6 +79,20 @@ void CanOutput::on_record(const OutputRecord& record) {
 }
 
 void CanOutput::tick() {
+  if (!pacing_reported_ && !p_.lock_step && p_.pacing_known.load(std::memory_order_acquire)) {
+    // Bus timestamps (candump, the kernel) are CLOCK_REALTIME; give the pacing in that clock too.
+    pacing_reported_ = true;
+    timespec real{}, mono{};
+    clock_gettime(CLOCK_REALTIME, &real);
+    clock_gettime(CLOCK_MONOTONIC, &mono);
+    const TimeNs real_minus_mono = (static_cast<TimeNs>(real.tv_sec) - mono.tv_sec) * kNsPerSecond +
+                                   (real.tv_nsec - mono.tv_nsec);
+    char text[200];
+    std::snprintf(text, sizeof text, "real-time pacing: data time %.9f s played at CLOCK_MONOTONIC %.9f s = CLOCK_REALTIME %.9f s",
+                  to_seconds(p_.pacing_data_origin.load()), to_seconds(p_.pacing_wall_origin.load()),
+                  to_seconds(p_.pacing_wall_origin.load() + real_minus_mono));
+    report_(p_.clock.now(), false, text);
+  }
   publisher_->tick(p_.clock.now(), *figures_);
   CanEvent e;
   while (publisher_->pop_event(e)) {

@@ -32,6 +32,7 @@ class CanOutput {
   std::unique_ptr<drivers::SocketCanBus> bus_;
   std::unique_ptr<Figures> figures_;
   std::unique_ptr<CanPublisher> publisher_;
+  bool pacing_reported_ = false;
 };
 
 }  // namespace deckloc::app::can

@@ -65,6 +65,9 @@ void AcquisitionTask::wait_until_due(TimeNs stamp) {
   if (!data_origin_) {
     data_origin_ = stamp;
     wall_origin_ = p_.clock.now();
+    p_.pacing_data_origin.store(stamp, std::memory_order_relaxed);
+    p_.pacing_wall_origin.store(wall_origin_, std::memory_order_relaxed);
+    p_.pacing_known.store(true, std::memory_order_release);
   }
   const double speed = p_.config.replay.playback_speed;
   const auto offset = static_cast<TimeNs>(static_cast<double>(stamp - *data_origin_) / speed);

@@ -61,6 +61,11 @@ struct Pipeline {
   // a task of the table but a helper thread the visual odometry task owns.
   TaskStats local_ba_stats{"vo_local_ba", 0};
   std::atomic<bool> stopping{false};
+  // Real time: data time pacing_data_origin is played at monotonic time pacing_wall_origin. Set
+  // once by the acquisition task (then pacing_known); the CAN output reports it so that a pose's
+  // stamp can be related to the time its frame was on the bus.
+  std::atomic<TimeNs> pacing_data_origin{0}, pacing_wall_origin{0};
+  std::atomic<bool> pacing_known{false};
 
   // Hands a message to a task's queue and wakes the task. Real time: a full queue drops its
   // oldest entry (counted) and the producer never waits. Lock-step: the producer waits for room
