@@ -186,6 +186,18 @@ def main():
             'worst_case_stuffing_percent': 100.0 * bits_worst / duration / rate if duration else None,
         }
 
+    # The same at the DBC's cycle times (the defaults of the can: config section), independent of
+    # how fast the run went: a lock-step capture in a VM is not paced like the aircraft's bus.
+    cyclic_bits = sum(frame_bits(m.length) * 1000.0 / m.cycle_ms for m in messages.values() if m.cycle_ms > 0
+                      and m.sender == 'DECKLOC')
+    cyclic_worst = sum(frame_bits(m.length, True) * 1000.0 / m.cycle_ms for m in messages.values() if m.cycle_ms > 0
+                       and m.sender == 'DECKLOC')
+    cyclic_frames = sum(1000.0 / m.cycle_ms for m in messages.values() if m.cycle_ms > 0 and m.sender == 'DECKLOC')
+    load_at_cycle_times = {'frames_per_s': cyclic_frames}
+    for rate in (500000, 1000000):
+        load_at_cycle_times[f'{rate // 1000}k'] = {'nominal_percent': 100.0 * cyclic_bits / rate,
+                                                   'worst_case_stuffing_percent': 100.0 * cyclic_worst / rate}
+
     def ms(x):
         return None if x is None else round(1e3 * x, 3)
 
@@ -215,7 +227,8 @@ def main():
             'min': round(min(latency_ms), 3),
             'max': round(max(latency_ms), 3),
         },
-        'bus_load': load,
+        'bus_load_capture': load,
+        'bus_load_at_dbc_cycle_times': load_at_cycle_times,
         'failures': failures,
     }
     with open(args.summary_json, 'w', encoding='utf-8') as f:
