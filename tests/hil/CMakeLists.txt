@@ -1,4 +1,5 @@
-# CAN: the DBC held against the encoder (fast, no bus), and hardware-in-the-loop tests on a real
+# CAN: the DBC held against the encoder (fast, no bus; label "can", not "unit": the sanitizer
+# build makes only the unit-test executable), and hardware-in-the-loop tests on a real
 # kernel's vcan (label "hil"): the host's vcan where it exists, otherwise a qemu VM
 # (toolchain/vm_run.sh).
 find_program(DECKLOC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -13,7 +14,7 @@ add_test(NAME can_dbc_matches_encoder
   COMMAND ${CMAKE_COMMAND} -DPROBE=$<TARGET_FILE:can_codec_probe> -DPYTHON=${DECKLOC_SYSTEM_PYTHON}
           -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/can_dbc
           -P ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.cmake)
-set_tests_properties(can_dbc_matches_encoder PROPERTIES LABELS "can;unit" TIMEOUT 60)
+set_tests_properties(can_dbc_matches_encoder PROPERTIES LABELS can TIMEOUT 60)
 
 # The SocketCAN backend on vcan: round trip, error frames, a full kernel queue, interface down/up.
 add_executable(socketcan_hil_test ${CMAKE_CURRENT_SOURCE_DIR}/socketcan_hil_test.cpp)
