@@ -29,7 +29,7 @@ set_tests_properties(hil_socketcan PROPERTIES LABELS hil TIMEOUT 900 SKIP_RETURN
 # with lo.tum. lock_memory is off: mlockall makes the VM fault in ~400 MB it never uses.
 add_test(NAME hil_service_can
   COMMAND ${DECKLOC_ROOT}/toolchain/vm_run.sh ${CMAKE_BINARY_DIR}/test_output/hil_service_can
-          ${CMAKE_CURRENT_SOURCE_DIR}/service_hil.sh $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} lockstep 2
+          ${CMAKE_CURRENT_SOURCE_DIR}/service_hil.sh $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} lockstep 2 1
           --set loop.lock_memory=false)
 set_tests_properties(hil_service_can PROPERTIES LABELS hil TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK deckloc_vcan
                      ENVIRONMENT "DECKLOC_VM_CPUS=2")

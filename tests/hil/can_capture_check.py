@@ -80,6 +80,8 @@ def main():
     ap.add_argument('health_csv')
     ap.add_argument('summary_json')
     ap.add_argument('--pose-rate', type=float, default=10.0)
+    ap.add_argument('--playback-speed', type=float, default=1.0,
+                    help='replay.playback_speed of a real-time run: data time runs this much faster than wall time')
     args = ap.parse_args()
 
     messages = dbc.load(args.dbc_file)
@@ -165,7 +167,7 @@ def main():
     # Cycle time of the pose message (bus time between successive DL_PoseTime frames).
     bus_times = [g['t_bus'] for g in pose_groups]
     intervals = [b - a for a, b in zip(bus_times, bus_times[1:])]
-    nominal = 1.0 / args.pose_rate
+    nominal = 1.0 / args.pose_rate / args.playback_speed
     jitter = [abs(i - nominal) for i in intervals]
 
     # Latency from the pose's stamp to the bus, in real-time runs.
@@ -174,7 +176,7 @@ def main():
     if pacing is not None:
         data_origin, realtime_origin = pacing
         for row, g in matched:
-            latency_ms.append(1e3 * (g['t_bus'] - (realtime_origin + row[0] - data_origin)))
+            latency_ms.append(1e3 * (g['t_bus'] - (realtime_origin + (row[0] - data_origin) / args.playback_speed)))
 
     duration = frames[-1][0] - frames[0][0] if len(frames) > 1 else 0.0
     bits_nominal = sum(frame_bits(len(d)) for _, _, d in frames)

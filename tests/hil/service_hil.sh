@@ -1,11 +1,12 @@
 # The service publishing on vcan (run through toolchain/vm_run.sh): a short simulator run with
 # the CAN output on, recorded by candump, then decoded with the DBC and held against the run's
 # trajectory file (can_capture_check.py).
-#   service_hil.sh DECKLOC SOURCE_DIR MODE DURATION_S [--set key=value]...
-# MODE: lockstep or realtime. Writes run/, candump.log, can_summary.json in the working directory.
+#   service_hil.sh DECKLOC SOURCE_DIR MODE DURATION_S SPEED [--set key=value]...
+# MODE: lockstep or realtime; SPEED: replay.playback_speed (real time only). Writes run/,
+# candump.log and can_summary.json in the working directory.
 set -e
-deckloc="$1"; src="$2"; mode="$3"; duration="$4"
-shift 4
+deckloc="$1"; src="$2"; mode="$3"; duration="$4"; speed="$5"
+shift 5
 rm -rf run candump.log can_summary.json
 mkdir -p run
 candump -L "$DECKLOC_CAN_IF" > candump.log &
@@ -14,7 +15,7 @@ sleep 0.5  # candump is listening before the first frame
 start=$(date +%s%N)
 status=0
 "$deckloc" run --config "$src/config/scenarios/nominal.yaml" \
-  --set loop.mode="$mode" --set sim.duration_s="$duration" --set sensors.camera.enabled=false \
+  --set loop.mode="$mode" --set replay.playback_speed="$speed" --set sim.duration_s="$duration" --set sensors.camera.enabled=false \
   --set can.enabled=true --set can.interface="$DECKLOC_CAN_IF" --set can.pose_stream=lidar "$@" \
   --out run > run/stdout.txt 2> run/stderr.txt || status=$?
 echo "service_hil: deckloc run ($mode, ${duration} s of data) took $(( ($(date +%s%N) - start) / 1000000 )) ms wall, exit $status"
@@ -25,4 +26,4 @@ tail -3 run/stderr.txt
 [ "$status" = 0 ] || exit "$status"
 grep -h "CPU\|cpu" run/stdout.txt | head -20 || true
 /usr/bin/python3 "$src/tests/hil/can_capture_check.py" "$src/config/deckloc.dbc" candump.log run/lo.tum \
-  run/health.csv can_summary.json --pose-rate 10
+  run/health.csv can_summary.json --pose-rate 10 --playback-speed "$speed"
