@@ -103,7 +103,6 @@ class CanPublisher {
   TrajectorySample last_pose_{};
   bool have_sent_pose_ = false;
   TimeNs last_sent_stamp_ = 0;
-  std::uint8_t pose_counter_ = 0;
   Periodic health_, calibration_, timing_, queues_, heartbeat_;
   std::size_t next_task_ = 0, next_queue_ = 0;
   bool started_ = false;

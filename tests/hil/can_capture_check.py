@@ -95,7 +95,6 @@ def main():
     counter_gaps = 0
     last_counter = {}
     per_id = {}
-    groups = {}  # counter-run key -> partial pose group
     pose_groups = []
     current = {}
     for t, frame_id, data in frames:
@@ -119,7 +118,6 @@ def main():
             if 'DL_PosePosition' in current and 'DL_PoseAttitude' in current:
                 pose_groups.append(current)
                 current = {}
-    del groups
     if bad_checksum:
         failures.append(f'{bad_checksum} frames with a bad checksum')
     if counter_gaps:
