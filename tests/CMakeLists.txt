@@ -42,3 +42,5 @@ target_link_libraries(calibrate_check PRIVATE deckloc_app deckloc_warnings)
 add_test(NAME scenario_calibrate
   COMMAND calibrate_check $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} ${CMAKE_BINARY_DIR}/test_output/scenario_calibrate)
 set_tests_properties(scenario_calibrate PROPERTIES LABELS scenario TIMEOUT 600)
+
+add_subdirectory(hil)

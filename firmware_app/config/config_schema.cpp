@@ -3,6 +3,7 @@
 #include <filesystem>
 
 
+#include "firmware_app/config/can_config_reader.hpp"
 #include "firmware_app/config/config_include.hpp"
 #include "firmware_app/config/config_overrides.hpp"
 #include "firmware_app/config/sim_events_reader.hpp"
@@ -296,6 +297,7 @@ ServiceConfig read_service_config(const ConfigTree& tree, const std::string& sou
   read_lidar_odometry(top, config.lidar_odometry);
   read_calibration(top, config.calibration);
   read_output(top, config.output);
+  read_can(top, config.can);
   top.finish();
   config.threads = read_thread_table(tree, *threads, "threads");
   check_backend_inputs(top, config);
