@@ -10,6 +10,7 @@
 #include "firmware_app/commands/stop_signals.hpp"
 #include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/output/evaluation_json.hpp"
+#include "firmware_app/output/run_report.hpp"
 #include "firmware_app/output/trajectory_evaluation.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
 #include "firmware_app/service/backend_factory.hpp"
@@ -146,6 +147,10 @@ int run_run_command(const std::vector<std::string>& args, std::ostream& out, std
     for (const EstimateAccuracy& e : accuracy) metrics["accuracy"][e.file] = to_json(e.summary);
     write_text_file(a.out_dir + "/metrics.json", metrics.dump(2) + "\n");
     print_summary(out, cfg, backend->name(), report, a.out_dir, accuracy);
+    // The report reads back the files above; its input problems are shown in it, not fatal.
+    const RunReportResult html = write_run_report(a.out_dir);
+    if (!html.path.empty()) out << "  report: " << html.path << "\n";
+    for (const std::string& p : html.problems) out << "  report warning: " << p << "\n";
     return report.task_errors.empty() && report.drained ? 0 : 1;
   } catch (const std::exception& e) {
     err << "deckloc run: " << e.what() << "\n";
