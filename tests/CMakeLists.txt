@@ -34,3 +34,15 @@ add_test(NAME scenario_visual_odometry
           -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_visual_odometry
           -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/visual_odometry_scenario.cmake)
 set_tests_properties(scenario_visual_odometry PROPERTIES LABELS scenario TIMEOUT 600)
+
+# report.html of a short real run, rendered in headless Chromium and checked section by section
+# (tests/scenario/report_render.cmake). Chromium absent fails the test: bootstrap installs it.
+find_program(DECKLOC_CHROMIUM NAMES chromium chromium-browser)
+add_executable(report_render_check ${CMAKE_CURRENT_SOURCE_DIR}/scenario/report_render_check.cpp)
+target_link_libraries(report_render_check PRIVATE deckloc_app deckloc_warnings)
+add_test(NAME report_render
+  COMMAND ${CMAKE_COMMAND} -DDECKLOC=$<TARGET_FILE:deckloc> -DCHECK=$<TARGET_FILE:report_render_check>
+          -DCHROMIUM=${DECKLOC_CHROMIUM} -DSOURCE_DIR=${DECKLOC_ROOT}
+          -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/report_render
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/report_render.cmake)
+set_tests_properties(report_render PROPERTIES LABELS "report;scenario" TIMEOUT 600)

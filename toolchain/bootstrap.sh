@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libopencv-dev libceres-dev libccd-dev libyaml-cpp-dev libnanoflann-dev libembree-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  chromium  # renders report.html headless in the report test (tests/scenario/report_render.cmake)
 )
 
 missing=()
