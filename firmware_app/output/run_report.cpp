@@ -25,7 +25,9 @@ td, th { border: 1px solid #ccc; padding: 2px 8px; text-align: left; font-size: 
 p.absent { color: #8a4b00; font-weight: bold; }
 p.problem, ul.problem { color: #b00020; }
 .grid { display: flex; flex-wrap: wrap; gap: 12px; }
-figure.task { margin: 0; }
+figure.task { margin: 0 0 1em; }
+div.panel { font-size: 0.85em; color: #555; }
+figcaption { font-size: 0.9em; }
 span.swatch { display: inline-block; width: 14px; height: 10px; margin: 0 4px 0 10px; }
 img { max-width: 100%; }
 </style>

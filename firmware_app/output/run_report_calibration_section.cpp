@@ -46,6 +46,8 @@ std::string component_plot(const std::string& id, const std::vector<ExtrinsicRow
   }
   SvgPlot::Size size;
   size.height = kPlotHeight;
+  size.legend_outside = true;
+  size.margin_right = SvgPlot::kOutsideLegendWidth;
   SvgPlot plot(id, size, {span.start_s, std::max(span.end_s, span.start_s + 1e-3), "time [s]"},
                padded_range(lo, hi, kRangePadding, min_half, unit_label));
   std::vector<LegendEntry> legend;

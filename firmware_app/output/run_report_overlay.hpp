@@ -20,8 +20,9 @@ struct LidarCameraOverlayConfig {
   // Range that maps to the far end of the colour scale (beyond: the far colour), metres. 60 m
   // spans the deck from the aircraft to the bow/stern.
   double colour_range_m = 60.0;
-  // Radius of each drawn point, pixels; 1 keeps neighbouring rings apart at 960x540.
-  int point_radius_px = 1;
+  // Radius of each drawn point, pixels: 2 is visible in the report at 960x540 and still keeps
+  // neighbouring rings (1 degree apart, ~9 px at the half-size 16 mm lens) apart.
+  int point_radius_px = 2;
 };
 
 struct OverlayStats {

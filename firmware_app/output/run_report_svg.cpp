@@ -121,12 +121,13 @@ void SvgPlot::rect(double x0, double y0, double x1, double y1, const std::string
   body_ += "</rect>\n";
 }
 
-void SvgPlot::vertical_marker(double x, const std::string& colour, const std::string& label) {
+void SvgPlot::vertical_marker(double x, const std::string& colour, const std::string& label,
+                              int label_row) {
   body_ += "<line class=\"data\" x1=\"" + num(px(x)) + "\" x2=\"" + num(px(x)) + "\" y1=\"" +
            num(plot_top()) + "\" y2=\"" + num(plot_bottom()) + "\" stroke=\"" + colour +
            "\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>\n";
   body_ += "<text x=\"" + num(px(x) + kTickLabelGap) + "\" y=\"" +
-           num(plot_top() + kFontSize) + "\" fill=\"" + colour + "\">" + escape_xml(label) +
+           num(plot_top() + kFontSize * (1 + label_row)) + "\" fill=\"" + colour + "\">" + escape_xml(label) +
            "</text>\n";
 }
 
@@ -186,8 +187,11 @@ std::string SvgPlot::render() const {
   }
   // Legend, top right inside the plot, on a translucent white box.
   if (!legend_.empty()) {
-    const double x0 = plot_right() - kLegendWidth - kTickLabelGap, y0 = plot_top() + kTickLabelGap;
-    s << "<rect x=\"" << num(x0) << "\" y=\"" << num(y0) << "\" width=\"" << num(kLegendWidth)
+    const double width = size_.legend_outside ? kOutsideLegendWidth - 2 * kTickLabelGap : kLegendWidth;
+    const double x0 = size_.legend_outside ? plot_right() + 2 * kTickLabelGap
+                                           : plot_right() - kLegendWidth - kTickLabelGap;
+    const double y0 = plot_top() + (size_.legend_outside ? 0.0 : kTickLabelGap);
+    s << "<rect x=\"" << num(x0) << "\" y=\"" << num(y0) << "\" width=\"" << num(width)
       << "\" height=\"" << num(kLegendRowHeight * legend_.size() + kTickLabelGap)
       << "\" fill=\"#fff\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
     for (std::size_t i = 0; i < legend_.size(); ++i) {

@@ -44,7 +44,11 @@ class SvgPlot {
     int margin_right = 20;
     int margin_top = 16;
     int margin_bottom = 50;
+    // Legend right of the plot area (needs margin_right >= kOutsideLegendWidth) rather than over
+    // its top-right corner, for plots whose lines fill the whole area.
+    bool legend_outside = false;
   };
+  static constexpr int kOutsideLegendWidth = 170;
 
   // `id` must be unique in the document (it names the plot's clip path).
   SvgPlot(std::string id, Size size, AxisRange x, AxisRange y);
@@ -62,8 +66,10 @@ class SvgPlot {
   // A rectangle in data coordinates with an optional tooltip (<title>).
   void rect(double x0, double y0, double x1, double y1, const std::string& colour, double opacity,
             const std::string& tooltip = {});
-  // A vertical line across the plot at data x, labelled at the top.
-  void vertical_marker(double x, const std::string& colour, const std::string& label);
+  // A vertical line across the plot at data x, labelled at the top in text row `label_row` (0 the
+  // first), so markers of two series at similar x keep their labels apart.
+  void vertical_marker(double x, const std::string& colour, const std::string& label,
+                       int label_row = 0);
   // Text at data coordinates.
   void text(double x, double y, const std::string& text, const std::string& anchor = "start");
   void legend(std::vector<LegendEntry> entries) { legend_ = std::move(entries); }

@@ -15,11 +15,19 @@ constexpr int kBins = 40;
 constexpr double kRangeOverP99 = 1.5;
 constexpr double kMinRangeMs = 0.01;
 constexpr double kLineWidth = 2.0;
-constexpr int kPlotWidth = 560;
-constexpr int kPlotHeight = 240;
-constexpr int kMsDecimals = 3;
+constexpr int kPlotWidth = 540;
+constexpr int kPlotHeight = 220;
+constexpr double kCountHeadroom = 1.25;  // room above the tallest bin for the marker labels
+constexpr int kMaxMsDecimals = 6;
 const char* const kWallColour = "#1f77b4";
 const char* const kCpuColour = "#ff7f0e";
+const char* const kMarkerColour = "#444";
+
+// Three significant digits, so a 2 us task reads 0.00200 and a 300 ms one 300.
+std::string ms_text(double ms) {
+  const int magnitude = ms > 0.0 ? static_cast<int>(std::floor(std::log10(ms))) : 0;
+  return format_number(ms, std::clamp(2 - magnitude, 0, kMaxMsDecimals));
+}
 
 // Nearest-rank percentile (p in 0..100) of a non-empty series.
 double percentile(std::vector<double> values, double p) {
@@ -57,42 +65,41 @@ std::vector<std::pair<double, double>> outline(const std::vector<double>& values
   return points;
 }
 
-std::string task_histogram(const std::string& task, const Series& s) {
-  const double wall50 = percentile(s.wall, 50), wall99 = percentile(s.wall, 99);
-  const double cpu50 = percentile(s.cpu, 50), cpu99 = percentile(s.cpu, 99);
-  const double range = std::max(kRangeOverP99 * std::max(wall99, cpu99), kMinRangeMs);
-  std::size_t wall_over = 0, cpu_over = 0;
+// One panel: the histogram of one metric with its p50 and p99 marked.
+std::string metric_panel(const std::string& id, const std::vector<double>& values,
+                         const std::string& metric, const std::string& colour) {
+  const double p50 = percentile(values, 50), p99 = percentile(values, 99);
+  const double range = std::max(kRangeOverP99 * p99, kMinRangeMs);
+  std::size_t overflow = 0;
   double max_count = 1.0;
-  const auto wall_line = outline(s.wall, range, wall_over, max_count);
-  const auto cpu_line = outline(s.cpu, range, cpu_over, max_count);
+  const auto line = outline(values, range, overflow, max_count);
   SvgPlot::Size size;
   size.width = kPlotWidth;
   size.height = kPlotHeight;
-  SvgPlot plot("timing-" + task, size, {0.0, range, "run time per activation [ms]"},
-               {0.0, max_count * 1.1, "activations"});
-  plot.polyline(wall_line, kWallColour, kLineWidth);
-  plot.polyline(cpu_line, kCpuColour, kLineWidth, true);
-  plot.vertical_marker(wall50, kWallColour, "p50");
-  plot.vertical_marker(wall99, kWallColour, "p99");
-  plot.vertical_marker(cpu50, kCpuColour, "p50");
-  plot.vertical_marker(cpu99, kCpuColour, "p99");
-  plot.legend({{"wall p50 " + format_number(wall50, kMsDecimals) + " / p99 " +
-                    format_number(wall99, kMsDecimals) + " ms", kWallColour, false, false},
-               {"CPU p50 " + format_number(cpu50, kMsDecimals) + " / p99 " +
-                    format_number(cpu99, kMsDecimals) + " ms", kCpuColour, true, false}});
-  std::string html = "<figure class=\"task\"><figcaption>" + escape_xml(task) + ": " +
+  SvgPlot plot(id, size, {0.0, range, metric + " per activation [ms]"},
+               {0.0, max_count * kCountHeadroom, "activations"});
+  plot.polyline(line, colour, kLineWidth);
+  plot.vertical_marker(p50, kMarkerColour, "p50 " + ms_text(p50) + " ms", 0);
+  plot.vertical_marker(p99, kMarkerColour, "p99 " + ms_text(p99) + " ms", 1);
+  std::string html = plot.render();
+  if (overflow > 0) {
+    html += "<br>" + escape_xml(std::to_string(overflow) + " activations above " +
+                                ms_text(range) + " ms not drawn");
+  }
+  return "<div class=\"panel\">" + html + "</div>\n";
+}
+
+std::string task_histogram(const std::string& task, const Series& s) {
+  std::string html = "<figure class=\"task\"><figcaption><b>" + escape_xml(task) + "</b>: " +
                      std::to_string(s.wall.size()) + " activations, " + std::to_string(s.slips) +
                      " deadline slips, max wall " +
-                     format_number(*std::max_element(s.wall.begin(), s.wall.end()), kMsDecimals) +
+                     ms_text(*std::max_element(s.wall.begin(), s.wall.end())) +
                      " ms, max CPU " +
-                     format_number(*std::max_element(s.cpu.begin(), s.cpu.end()), kMsDecimals) +
-                     " ms</figcaption>\n" + plot.render();
-  if (wall_over + cpu_over > 0) {
-    html += paragraph(std::to_string(wall_over) + " wall and " + std::to_string(cpu_over) +
-                      " CPU samples above " + format_number(range, kMsDecimals) +
-                      " ms are not drawn (see the max above).");
-  }
-  return html + "</figure>\n";
+                     ms_text(*std::max_element(s.cpu.begin(), s.cpu.end())) +
+                     " ms</figcaption>\n<div class=\"grid\">\n";
+  html += metric_panel("timing-wall-" + task, s.wall, "wall time", kWallColour);
+  html += metric_panel("timing-cpu-" + task, s.cpu, "thread CPU time", kCpuColour);
+  return html + "</div></figure>\n";
 }
 
 }  // namespace
@@ -100,9 +107,10 @@ std::string task_histogram(const std::string& task, const Series& s) {
 std::string timing_section(const RunReportInputs& inputs) {
   const std::string title = "Task timing";
   std::string body = paragraph(
-      "Run time of each task activation from timing.csv: wall-clock ms (solid) and thread CPU ms "
-      "(dashed), with p50 and p99 marked. On a shared machine wall time includes waiting for a "
-      "core; CPU time is the task's own work.");
+      "Run time of each task activation from timing.csv: wall-clock ms (left) and thread CPU ms "
+      "(right), each with its p50 and p99 marked; each axis spans 1.5 times its p99, so the "
+      "rare longer activations are counted under the plot rather than squashing it. On a shared "
+      "machine wall time includes waiting for a core; CPU time is the task's own work.");
   if (!inputs.timing.present) {
     body += paragraph("timing.csv is absent: the run wrote no timing record.", "absent");
     return section("timing", title, body);
@@ -119,9 +127,7 @@ std::string timing_section(const RunReportInputs& inputs) {
   if (order.empty()) {
     body += paragraph("timing.csv holds no readable activation.", "absent");
   } else {
-    body += "<div class=\"grid\">\n";
     for (const std::string& task : order) body += task_histogram(task, tasks[task]);
-    body += "</div>\n";
   }
   body += problem_list(inputs.timing.problems);
   return section("timing", title, body);

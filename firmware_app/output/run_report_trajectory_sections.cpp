@@ -14,10 +14,12 @@ constexpr double kShadeWidth = 10.0;  // px, the translucent band along a failed
 constexpr double kShadeOpacity = 0.35;
 constexpr double kBandOpacity = 0.18;  // not-ok bands behind the error curves
 constexpr double kRangePadding = 0.05;
-constexpr double kMinHalfSpanM = 1.0;  // the top view never zooms in below 2 m
+constexpr double kMinHalfSpanM = 0.25;  // the top view never zooms in below 0.5 m
 constexpr double kMinHalfErrorM = 0.01;
+constexpr double kErrorHeadroom = 1.3;
 constexpr int kMetreDecimals = 3;
-constexpr int kTopViewSize = 760;
+constexpr int kTopViewSize = 760;       // px, plot width (and largest height)
+constexpr int kMinTopViewHeight = 260;  // px: below this a narrow path's y scale is enlarged
 
 using Points = std::vector<std::pair<double, double>>;
 
@@ -65,6 +67,41 @@ std::string accuracy_table(const std::vector<EstimateEvaluation>& estimates) {
   return html + "</table>\n";
 }
 
+struct TopViewFrame {
+  SvgPlot::Size size;
+  AxisRange x, y;
+  double y_exaggeration = 1.0;  // y pixels per metre over x pixels per metre
+};
+
+// Equal scales on both axes, so turns keep their shape, with the plot's height fitted to the
+// path; only a path too narrow for kMinTopViewHeight at equal scale (a straight taxi run) gets its
+// own, larger y scale, which the section then states.
+TopViewFrame top_view_frame(double x_lo, double x_hi, double y_lo, double y_hi) {
+  const double pad = 1.0 + 2.0 * kRangePadding;
+  const double hx = std::max(0.5 * (x_hi - x_lo), kMinHalfSpanM) * pad;
+  const double hy = std::max(0.5 * (y_hi - y_lo), kMinHalfSpanM) * pad;
+  const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+  TopViewFrame f;
+  double px_per_m = kTopViewSize / (2.0 * hx);
+  double half_x = hx, half_y = hy;
+  int height = static_cast<int>(std::lround(2.0 * hy * px_per_m));
+  if (height > kTopViewSize) {  // taller than wide: fit the height, widen x to keep the scale
+    height = kTopViewSize;
+    px_per_m = kTopViewSize / (2.0 * hy);
+    half_x = 0.5 * kTopViewSize / px_per_m;
+  } else if (height < kMinTopViewHeight) {
+    height = kMinTopViewHeight;
+    f.y_exaggeration = (kMinTopViewHeight / (2.0 * hy)) / px_per_m;
+  } else {
+    half_y = 0.5 * height / px_per_m;
+  }
+  f.size.width = kTopViewSize + f.size.margin_left + f.size.margin_right;
+  f.size.height = height + f.size.margin_top + f.size.margin_bottom;
+  f.x = {cx - half_x, cx + half_x, "x (deck, toward the bow) [m]"};
+  f.y = {cy - half_y, cy + half_y, "y (deck, to port) [m]"};
+  return f;
+}
+
 // One legend swatch per failure state, in order of first appearance.
 void add_band_entry(std::vector<LegendEntry>& legend, const std::string& state) {
   const std::string label = "not ok: " + state;
@@ -86,7 +123,6 @@ std::string top_view_section(const RunReportInputs& inputs,
       "figures measure. Shaded stretches: where the estimate's sensor or estimator was not ok "
       "(health.csv; hover for the reason).");
   body += accuracy_table(estimates);
-  // Equal scales on both axes, so turns keep their shape.
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   const auto extend = [&](const est::Trajectory& poses) {
     for (const est::TimedPose& p : poses) {
@@ -106,14 +142,13 @@ std::string top_view_section(const RunReportInputs& inputs,
     body += paragraph("No trajectory to draw: the run wrote no readable groundtruth.tum, fused.tum, "
                       "vo.tum or lo.tum.", "absent");
   } else {
-    const double half = std::max({0.5 * (x_hi - x_lo), 0.5 * (y_hi - y_lo), kMinHalfSpanM}) *
-                        (1.0 + 2.0 * kRangePadding);
-    const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
-    SvgPlot::Size size;
-    size.width = kTopViewSize + size.margin_left + size.margin_right;
-    size.height = kTopViewSize + size.margin_top + size.margin_bottom;
-    SvgPlot plot("top-view", size, {cx - half, cx + half, "x (deck, toward the bow) [m]"},
-                 {cy - half, cy + half, "y (deck, to port) [m]"});
+    const TopViewFrame frame = top_view_frame(x_lo, x_hi, y_lo, y_hi);
+    if (frame.y_exaggeration > 1.0 + 1e-6) {
+      body += paragraph("The path is long and narrow, so y is drawn " +
+                        format_number(frame.y_exaggeration, 1) +
+                        " times the scale of x to show the estimates' lateral errors.");
+    }
+    SvgPlot plot("top-view", frame.size, frame.x, frame.y);
     std::vector<LegendEntry> bands;
     for (const EstimateEvaluation& e : estimates) {
       for (const HealthInterval& i : intervals) {
@@ -175,10 +210,11 @@ std::string error_section(const std::vector<EstimateEvaluation>& estimates,
                       "three poses matched to it.", "absent");
     return section("error", "Position error versus time", body);
   }
-  SvgPlot plot("error", {}, {span.start_s, span.end_s, "time [s]"},
-               padded_range(0.0, max_error, kRangePadding, kMinHalfErrorM,
-                            "aligned position error [m]"));
-  const AxisRange y = padded_range(0.0, max_error, kRangePadding, kMinHalfErrorM, "");
+  // Headroom above the largest error keeps the legend off the curves.
+  const AxisRange y = {0.0, std::max(max_error * kErrorHeadroom, kMinHalfErrorM),
+                       "aligned position error [m]"};
+  SvgPlot plot("error", {}, {span.start_s, std::max(span.end_s, span.start_s + 1e-3), "time [s]"},
+               y);
   std::vector<LegendEntry> legend;
   for (const HealthInterval& i : intervals) {
     if (!is_failure_state(i.state)) continue;

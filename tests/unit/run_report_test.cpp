@@ -142,7 +142,7 @@ TEST(RunReport, EverySectionDrawsItsInput) {
   EXPECT_GE(count_of(section_of(html, "top-view"), "<polyline class=\"data\""), 4u);
   EXPECT_NE(section_of(html, "top-view").find("not ok: lost"), std::string::npos);
   // A histogram (wall and CPU outlines) per task.
-  EXPECT_NE(section_of(html, "timing").find("lidar_odometry: 50 activations, 1 deadline slips"),
+  EXPECT_NE(section_of(html, "timing").find("lidar_odometry</b>: 50 activations, 1 deadline slips"),
             std::string::npos);
   EXPECT_EQ(count_of(section_of(html, "timing"), "<figure"), 2u);
   EXPECT_NE(section_of(html, "overlay").find("data:image/png;base64," +
@@ -229,7 +229,7 @@ TEST(RunReport, WritesTheReportFromARunDirectoryAtomically) {
   EXPECT_NE(section_of(html, "top-view").find("vo.tum:3"), std::string::npos);
   // The good lines are drawn: the quoted reason survives the CSV quoting, escaped.
   EXPECT_NE(html.find("fine, &quot;really&quot;"), std::string::npos);
-  EXPECT_NE(section_of(html, "timing").find("fusion: 1 activations"), std::string::npos);
+  EXPECT_NE(section_of(html, "timing").find("fusion</b>: 1 activations"), std::string::npos);
 }
 
 TEST(RunReport, UnwritableDirectoryIsAProblemNotACrash) {
