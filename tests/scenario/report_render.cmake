@@ -28,7 +28,7 @@ endif()
 # service, and a fresh profile keeps runs independent.
 set(CHROMIUM_FLAGS --headless --no-sandbox --disable-gpu --disable-quic --no-first-run
     --disable-background-networking --disable-component-update --disable-sync
-    --hide-scrollbars --window-size=1280,4000)
+    --hide-scrollbars --window-size=1280,5000)
 foreach(step dom shot)
   file(REMOVE_RECURSE "${OUT_DIR}/profile-${step}")
   file(MAKE_DIRECTORY "${OUT_DIR}/profile-${step}")
