@@ -9,6 +9,7 @@ PACKAGES=(
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   # CAN hardware-in-the-loop tests: a VM with Debian's kernel (vcan), tc, candump
   qemu-system-x86 busybox-static iproute2 can-utils python3
+  chromium  # renders report.html headless in the report test (tests/scenario/report_render.cmake)
 )
 
 missing=()
