@@ -1,0 +1,58 @@
+#pragma once
+// Parameters of the sliding-window fusion (paper §4, Algorithm 1 and eq. 17). Every default is the
+// value the service uses when its `fusion:` section omits the key (config/base.yaml states them).
+namespace deckloc::est::fusion {
+
+struct MotionModelTestConfig {
+  // Eq. 17: p(S) = exp(-Δx²/2σ_xy²)·exp(-Δy²/2σ_xy²)·exp(-Δyaw²/2σ_yaw²), where Δ is the difference
+  // between a sensor's motion over the latest node interval and the fused motion over the one
+  // before (the deck motion model is constant velocity). The paper's 1/(√(2π)σ) factor is left
+  // out so that p(S) = 1 for a motion exactly on the model and the 0.75 threshold is a probability.
+  double sigma_xy_m = 0.05;        // per node interval (0.1 s at 10 Hz): 0.5 m/s of velocity change
+  double sigma_yaw_rad = 0.01;     // per node interval
+  double min_probability = 0.75;   // the paper's threshold: below it the sensor has failed
+};
+
+struct FusionConfig {
+  // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
+  // prior on the next one. Fixed at start-up: nothing grows with run length.
+  int window_nodes = 20;
+  // Expected node spacing (the lidar's scan period); nodes are made from the visual odometry
+  // alone at this spacing while no scan arrives.
+  double node_period_s = 0.1;
+  // A measurement whose end stamps lie within this of a node's stamp attaches to that node.
+  double stamp_tolerance_s = 0.02;
+  MotionModelTestConfig motion_model;
+  // Chi-square gate on the disagreement of the two sensors' motions over one node interval,
+  // given both covariances: the quantile at this many standard normal deviations (3.09: 99.9 %),
+  // turned into a chi-square threshold for the number of observed directions (Wilson–Hilferty).
+  double disagreement_gate_z = 3.09;
+  // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
+  // intervals in which all its tests pass.
+  int readmit_intervals = 5;
+  // The visual odometry's weak state (few features) counts as a failure of its own health.
+  bool visual_weak_is_failure = true;
+  // A node waits at most this long (in data time of the lidar) for the visual increments that
+  // cover it; after that it is solved without them.
+  double visual_wait_s = 0.15;
+  // A visual motion that spans more than this (the first after a tracking loss or a frozen
+  // camera) does not describe one node interval and is not used.
+  double max_visual_span_s = 0.25;
+  // Scale factors on the reported covariances (an odometry's own covariance is usually too
+  // optimistic: it ignores correlated errors).
+  double visual_covariance_scale = 1.0;
+  double lidar_covariance_scale = 1.0;
+  bool use_lidar_map_factors = true;
+  // Variance added along a degenerate direction of the lidar: leaves only that direction out.
+  double degenerate_variance = 1e4;
+  // When no sensor passes for an interval, a constant-velocity factor with these per-interval
+  // standard deviations keeps the graph connected (and the covariance grows honestly).
+  double coast_sigma_translation_m = 0.3;
+  double coast_sigma_rotation_rad = 0.03;
+  // Standard deviations of the prior on the first node (the configured initial pose).
+  double initial_sigma_translation_m = 1e-3;
+  double initial_sigma_rotation_rad = 1e-4;
+  int max_iterations = 10;  // Ceres iterations per update
+};
+
+}  // namespace deckloc::est::fusion

@@ -1,0 +1,318 @@
+#include "estimation/fusion/fusion_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace deckloc::est::fusion {
+namespace {
+
+// Visual increments held for composing node intervals: several node intervals of 30 Hz frames.
+constexpr std::size_t kVisualIncrements = 64;
+
+Matrix6d diagonal_covariance(double sigma_translation, double sigma_rotation) {
+  Matrix6d c = Matrix6d::Zero();
+  c.diagonal() << Eigen::Vector3d::Constant(sigma_translation * sigma_translation),
+      Eigen::Vector3d::Constant(sigma_rotation * sigma_rotation);
+  return c;
+}
+
+// The motion `m` (over `from_dt`) scaled to an interval of `to_dt` at the same velocity.
+Eigen::Isometry3d rescaled(const Eigen::Isometry3d& m, double from_dt, double to_dt) {
+  if (from_dt <= 0) return Eigen::Isometry3d::Identity();
+  return exp_of(log_of(m) * (to_dt / from_dt));
+}
+
+}  // namespace
+
+const char* to_string(SensorVerdict v) {
+  switch (v) {
+    case SensorVerdict::kUsed: return "used";
+    case SensorVerdict::kUsedPartly: return "used except its degenerate direction";
+    case SensorVerdict::kNoData: return "no data for the interval";
+    case SensorVerdict::kOwnHealth: return "its odometry reports lost or weak";
+    case SensorVerdict::kMotionModel: return "motion-model test failed (eq. 17)";
+    case SensorVerdict::kDisagreement: return "disagrees with the other sensor (chi-square gate)";
+    case SensorVerdict::kRecovering: return "passing again, waiting out the re-admission hysteresis";
+  }
+  return "?";
+}
+
+const char* to_string(Sensor s) { return s == Sensor::kCamera ? "camera" : "lidar"; }
+
+FusionEstimator::FusionEstimator(const FusionConfig& config, const Eigen::Isometry3d& initial_pose,
+                                 bool visual_expected, bool lidar_expected)
+    : config_(config),
+      initial_pose_(initial_pose),
+      visual_expected_(visual_expected),
+      lidar_expected_(lidar_expected),
+      graph_(config),
+      visual_(kVisualIncrements, config.stamp_tolerance_s),
+      gates_{SensorGate(config.readmit_intervals), SensorGate(config.readmit_intervals)} {}
+
+void FusionEstimator::set_extrinsics(const Eigen::Isometry3d& T_body_camera, const Eigen::Isometry3d& T_body_lidar) {
+  T_body_camera_ = T_body_camera;
+  T_body_lidar_ = T_body_lidar;
+}
+
+void FusionEstimator::add(const OdometryMeasurement& m) {
+  if (m.kind == MeasurementKind::kVisualFrame || m.kind == MeasurementKind::kVisualKeyframe) {
+    add_visual(m);
+  } else {
+    add_lidar(m);
+  }
+  process_ready();
+}
+
+void FusionEstimator::add_visual(const OdometryMeasurement& m) {
+  visual_latest_s_ = std::max(visual_latest_s_, m.to_s);
+  visual_health_ = m.health;
+  // Keyframe motions repeat the information of the frames they span; only frames are composed.
+  if (!m.has_motion || m.kind != MeasurementKind::kVisualFrame) return;
+  if (m.to_s - m.from_s > config_.max_visual_span_s) {
+    ++counters_.visual_spans_rejected;
+    return;
+  }
+  TimedMotion inc;
+  inc.from_s = m.from_s;
+  inc.to_s = m.to_s;
+  inc.motion = to_body_frame(T_body_camera_, m.motion);
+  inc.covariance = config_.visual_covariance_scale * covariance_to_body_frame(T_body_camera_, m.covariance);
+  visual_.add(inc);
+  if (graph_.empty() && !lidar_expected_) graph_.start(m.from_s, initial_pose_,
+                                                       diagonal_covariance(config_.initial_sigma_translation_m,
+                                                                           config_.initial_sigma_rotation_rad));
+}
+
+FusionEstimator::LidarCandidate FusionEstimator::lidar_candidate_of(const OdometryMeasurement& m) const {
+  LidarCandidate c;
+  c.present = m.has_motion && m.health != OdometryHealth::kLost;
+  c.from_s = m.from_s;
+  c.health = m.health;
+  c.motion = to_body_frame(T_body_lidar_, m.motion);
+  c.covariance = config_.lidar_covariance_scale * covariance_to_body_frame(T_body_lidar_, m.covariance);
+  if (m.health == OdometryHealth::kDegenerate && m.degenerate_direction.norm() > 0) {
+    // Leave out only the degenerate direction: a huge variance along it, the rest as reported.
+    const Vector6d u = direction_to_body_frame(T_body_lidar_, m.degenerate_direction).normalized();
+    c.covariance += config_.degenerate_variance * u * u.transpose();
+    c.degenerate = true;
+  }
+  return c;
+}
+
+void FusionEstimator::add_lidar(const OdometryMeasurement& m) {
+  lidar_latest_s_ = std::max(lidar_latest_s_, m.to_s);
+  const LidarCandidate c = lidar_candidate_of(m);
+  if (graph_.empty()) {
+    graph_.start(m.from_s, initial_pose_,
+                 diagonal_covariance(config_.initial_sigma_translation_m, config_.initial_sigma_rotation_rad));
+  }
+  if (m.kind == MeasurementKind::kLidarMap) {
+    if (!config_.use_lidar_map_factors || !c.present) return;
+    // The scan it refines is still waiting: attach there, decided with it.
+    for (std::size_t i = 0; i < pending_count_; ++i) {
+      PendingNode& p = pending_[(pending_head_ + i) % pending_.size()];
+      if (std::abs(p.stamp_s - m.to_s) <= config_.stamp_tolerance_s) {
+        p.map = c;
+        return;
+      }
+    }
+    // Its node is already solved: it enters while the lidar is admitted, and counts at the next solve.
+    const NodeId to = graph_.node_at(m.to_s, config_.stamp_tolerance_s);
+    const NodeId from = graph_.node_at(m.from_s, config_.stamp_tolerance_s);
+    if (to < 0 || from < 0) {
+      ++counters_.factors_outside_window;
+    } else if (gates_[1].admitted()) {
+      graph_.add_between(from, to, c.motion, c.covariance);
+    }
+    return;
+  }
+  if (m.to_s <= graph_.stamp_of(graph_.latest()) + config_.stamp_tolerance_s) return;  // not newer
+  if (pending_count_ > 0 &&
+      m.to_s <= pending_[(pending_head_ + pending_count_ - 1) % pending_.size()].stamp_s + config_.stamp_tolerance_s) {
+    return;
+  }
+  if (pending_count_ == pending_.size()) {  // cannot happen unless the visual stream stalls for long
+    ++counters_.pending_overflow;
+    PendingNode oldest = pending_[pending_head_];
+    pending_head_ = (pending_head_ + 1) % pending_.size();
+    --pending_count_;
+    finalise(oldest);
+  }
+  PendingNode& p = pending_[(pending_head_ + pending_count_) % pending_.size()];
+  p = PendingNode{};
+  p.stamp_s = m.to_s;
+  p.scan = c;
+  ++pending_count_;
+}
+
+bool FusionEstimator::next_ready(PendingNode& node) {
+  if (graph_.empty()) return false;
+  const double last = graph_.stamp_of(graph_.latest());
+  const double next = last + config_.node_period_s;
+  // A scan that is the next node (not one after a gap in the scans) waits for the visual frames.
+  const bool scan_is_next = pending_count_ > 0 && pending_[pending_head_].stamp_s < next + 0.5 * config_.node_period_s;
+  if (scan_is_next) {
+    const PendingNode& p = pending_[pending_head_];
+    const bool visual_done = !visual_expected_ || visual_latest_s_ >= p.stamp_s ||
+                             lidar_latest_s_ - p.stamp_s >= config_.visual_wait_s;
+    if (!visual_done) return false;
+    node = p;
+    pending_head_ = (pending_head_ + 1) % pending_.size();
+    --pending_count_;
+    return true;
+  }
+  // No scan for the next node: one from the visual odometry alone, once the lidar has had time to
+  // deliver the scan (or has delivered a later one).
+  const std::optional<double> covered = visual_.covered_until();
+  const bool later_scan = pending_count_ > 0;
+  const double wait = lidar_expected_ && !later_scan ? config_.visual_wait_s : 0.0;
+  if (!covered || *covered < next + wait) return false;
+  if (!later_scan && lidar_latest_s_ >= next - config_.stamp_tolerance_s) return false;
+  node = PendingNode{};
+  node.stamp_s = next;
+  return true;
+}
+
+void FusionEstimator::process_ready() {
+  PendingNode node;
+  while (next_ready(node)) finalise(node);
+}
+
+void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, FusedPose& out) {
+  SensorStatus& vs = out.sensors[static_cast<int>(Sensor::kCamera)];
+  SensorStatus& ls = out.sensors[static_cast<int>(Sensor::kLidar)];
+  const double min_p = config_.motion_model.min_probability;
+  bool visual_pass = visual.present && visual.probability >= min_p;
+  bool lidar_pass = lidar.present && lidar.probability >= min_p;
+  vs.verdict = visual.present ? (visual_pass ? SensorVerdict::kUsed : SensorVerdict::kMotionModel)
+                              : (visual_health_ == OdometryHealth::kLost ||
+                                         (config_.visual_weak_is_failure && visual_health_ == OdometryHealth::kWeak)
+                                     ? SensorVerdict::kOwnHealth
+                                     : SensorVerdict::kNoData);
+  if (!lidar.present) ls.verdict = SensorVerdict::kNoData;
+  else ls.verdict = lidar_pass ? SensorVerdict::kUsed : SensorVerdict::kMotionModel;
+  if (visual.present && lidar.present) {
+    const Disagreement d =
+        disagreement_of(visual.motion, visual.covariance, lidar.motion, lidar.covariance, 0.1 * config_.degenerate_variance);
+    const double threshold = chi_square_quantile(std::max(d.dof, 1), config_.disagreement_gate_z);
+    vs.disagreement_chi2 = ls.disagreement_chi2 = d.chi2;
+    vs.chi2_threshold = ls.chi2_threshold = threshold;
+    if (d.chi2 <= threshold && !visual_pass && !lidar_pass) {
+      // Both leave the motion model the same way: the aircraft's motion changed; keep both.
+      visual_pass = lidar_pass = true;
+      vs.verdict = ls.verdict = SensorVerdict::kUsed;
+    } else if (d.chi2 > threshold && visual_pass && lidar_pass) {
+      // They disagree although both fit the model: the one that fits it worse is left out.
+      if (visual.probability < lidar.probability) {
+        visual_pass = false;
+        vs.verdict = SensorVerdict::kDisagreement;
+      } else {
+        lidar_pass = false;
+        ls.verdict = SensorVerdict::kDisagreement;
+      }
+    }
+  }
+  const bool visual_in = gates_[0].update(visual_pass);
+  const bool lidar_in = gates_[1].update(lidar_pass);
+  if (visual_pass && !visual_in) vs.verdict = SensorVerdict::kRecovering;
+  if (lidar_pass && !lidar_in) ls.verdict = SensorVerdict::kRecovering;
+  if (lidar_in && lidar_degenerate) ls.verdict = SensorVerdict::kUsedPartly;
+  visual.present = visual_in;
+  lidar.present = lidar_in;
+  vs.admitted = visual_in;
+  ls.admitted = lidar_in;
+  vs.motion_probability = visual.probability;
+  ls.motion_probability = lidar.probability;
+}
+
+void FusionEstimator::finalise(const PendingNode& node) {
+  const NodeId prev = graph_.latest();
+  const double t_prev = graph_.stamp_of(prev);
+  const double dt = node.stamp_s - t_prev;
+  if (dt <= config_.stamp_tolerance_s) return;
+
+  Candidate visual, lidar;
+  const bool visual_healthy = visual_health_ != OdometryHealth::kLost &&
+                              !(config_.visual_weak_is_failure && visual_health_ == OdometryHealth::kWeak);
+  if (visual_healthy) {
+    if (const std::optional<TimedMotion> v = visual_.between(t_prev, node.stamp_s)) {
+      visual.present = true;
+      visual.motion = v->motion;
+      visual.covariance = v->covariance;
+    }
+  }
+  if (node.scan.present && std::abs(node.scan.from_s - t_prev) <= config_.stamp_tolerance_s) {
+    lidar.present = true;
+    lidar.motion = node.scan.motion;
+    lidar.covariance = node.scan.covariance;
+  } else if (node.scan.present) {
+    ++counters_.factors_outside_window;  // its start is not the previous node (after a gap)
+  }
+  const Eigen::Isometry3d predicted = rescaled(last_interval_motion_, last_interval_s_, dt);
+  if (have_motion_model_) {
+    if (visual.present) visual.probability = motion_model_probability(visual.motion, predicted, config_.motion_model);
+    if (lidar.present) lidar.probability = motion_model_probability(lidar.motion, predicted, config_.motion_model);
+  }
+
+  FusedPose out;
+  out.stamp_s = node.stamp_s;
+  decide(visual, lidar, node.scan.degenerate, out);
+
+  const Eigen::Isometry3d step = visual.present ? visual.motion : lidar.present ? lidar.motion : predicted;
+  const NodeId id = graph_.add_node(node.stamp_s, graph_.pose_of(prev) * step);
+  ++counters_.nodes;
+  if (visual.present) graph_.add_between(prev, id, visual.motion, visual.covariance);
+  if (lidar.present) graph_.add_between(prev, id, lidar.motion, lidar.covariance);
+  if (lidar.present && node.map.present) {
+    const NodeId from = graph_.node_at(node.map.from_s, config_.stamp_tolerance_s);
+    if (from < 0) ++counters_.factors_outside_window;
+    else graph_.add_between(from, id, node.map.motion, node.map.covariance);
+  }
+  if (!visual.present && !lidar.present) {
+    graph_.add_between(prev, id, predicted,
+                       diagonal_covariance(config_.coast_sigma_translation_m, config_.coast_sigma_rotation_rad));
+    out.coasted = true;
+    ++counters_.coasted_nodes;
+  }
+  const GraphSolveSummary s = graph_.solve();
+  if (!s.converged) ++counters_.solves_not_converged;
+
+  out.T_deck_body = graph_.pose_of(id);
+  out.covariance = graph_.latest_covariance();
+  last_interval_motion_ = graph_.pose_of(graph_.contains(id - 1) ? id - 1 : id).inverse() * out.T_deck_body;
+  last_interval_s_ = dt;
+  have_motion_model_ = true;
+  visual_.discard_until(t_prev);
+  latest_ = out;
+  push_output(out);
+}
+
+void FusionEstimator::push_output(const FusedPose& pose) {
+  if (output_count_ == outputs_.size()) {  // the caller did not pop: the oldest goes
+    output_head_ = (output_head_ + 1) % outputs_.size();
+    --output_count_;
+  }
+  outputs_[(output_head_ + output_count_) % outputs_.size()] = pose;
+  ++output_count_;
+}
+
+bool FusionEstimator::pop_fused(FusedPose& out) {
+  if (output_count_ == 0) return false;
+  out = outputs_[output_head_];
+  output_head_ = (output_head_ + 1) % outputs_.size();
+  --output_count_;
+  return true;
+}
+
+std::optional<FusedPose> FusionEstimator::predicted() const {
+  if (graph_.empty() || counters_.nodes == 0 || !gates_[0].admitted()) return std::nullopt;
+  const std::optional<TimedMotion> ahead = visual_.since(latest_.stamp_s);
+  if (!ahead) return std::nullopt;
+  FusedPose p = latest_;
+  p.stamp_s = ahead->to_s;
+  p.T_deck_body = latest_.T_deck_body * ahead->motion;
+  p.covariance = compose_covariance(latest_.covariance, ahead->motion, ahead->covariance);
+  return p;
+}
+
+}  // namespace deckloc::est::fusion

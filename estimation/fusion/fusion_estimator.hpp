@@ -1,0 +1,115 @@
+#pragma once
+// The fusion of the visual and the lidar odometry (paper §4, Algorithm 1): a node T_deck_body at
+// every lidar scan stamp (or, while no scan arrives, at the scan period from the visual odometry
+// alone), between factors from the lidar's scan-to-scan and scan-to-map motions and from the
+// visual frame-to-frame motions composed over each node interval, all mapped into the body frame
+// through the sensors' mounts, each weighted by its covariance; solved with Ceres over a fixed-lag
+// window (sliding_window_graph.hpp).
+//
+// Before a node interval's factors enter the graph each sensor's motion over it is tested
+// (failure_tests.hpp): its odometry's own health (visual lost or weak, lidar lost; a degenerate
+// lidar direction is left out alone), the motion model (eq. 17) against the fused motion of the
+// interval before, and the chi-square disagreement with the other sensor; a sensor that fails is
+// left out and comes back only after passing for readmit_intervals intervals. When both sensors
+// fail the motion model but agree with each other, the motion changed and both are kept.
+//
+// Measurements may arrive in any order between the two odometries; a node waits (visual_wait_s
+// in lidar data time) for the visual frames that cover it. Pure: no threads, clocks or I/O.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+#include "estimation/fusion/failure_tests.hpp"
+#include "estimation/fusion/fusion_config.hpp"
+#include "estimation/fusion/fusion_types.hpp"
+#include "estimation/fusion/sliding_window_graph.hpp"
+#include "estimation/fusion/visual_interval_composer.hpp"
+
+namespace deckloc::est::fusion {
+
+struct FusionCounters {
+  std::uint64_t nodes = 0;
+  std::uint64_t coasted_nodes = 0;
+  std::uint64_t factors_outside_window = 0;  // a measurement whose start node has left the window
+  std::uint64_t visual_spans_rejected = 0;   // longer than max_visual_span_s
+  std::uint64_t pending_overflow = 0;        // more waiting nodes than the pending storage holds
+  std::uint64_t solves_not_converged = 0;
+};
+
+class FusionEstimator {
+ public:
+  // `visual_expected` / `lidar_expected`: whether that odometry runs at all (a node does not wait
+  // for a sensor that does not exist).
+  FusionEstimator(const FusionConfig& config, const Eigen::Isometry3d& initial_pose, bool visual_expected,
+                  bool lidar_expected);
+
+  // The mounts that map each sensor's motions into the body frame; the calibration may update
+  // the camera's at any time (it applies to measurements added afterwards).
+  void set_extrinsics(const Eigen::Isometry3d& T_body_camera, const Eigen::Isometry3d& T_body_lidar);
+
+  // Takes one measurement and solves every node it completes; their poses queue for pop_fused().
+  void add(const OdometryMeasurement& m);
+  bool pop_fused(FusedPose& out);
+
+  // The latest fused node carried forward by the visual increments since (when the visual
+  // odometry is admitted and covers that time): T_deck_body at `stamp_s` with its covariance.
+  std::optional<FusedPose> predicted() const;
+
+  const SlidingWindowGraph& graph() const { return graph_; }
+  const FusionCounters& counters() const { return counters_; }
+  const FusionConfig& config() const { return config_; }
+
+ private:
+  struct LidarCandidate {
+    bool present = false;
+    double from_s = 0;
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    Matrix6d covariance = Matrix6d::Identity();
+    bool degenerate = false;
+    OdometryHealth health = OdometryHealth::kOk;
+  };
+  struct PendingNode {
+    double stamp_s = 0;
+    LidarCandidate scan, map;
+  };
+  struct Candidate {
+    bool present = false;
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    Matrix6d covariance = Matrix6d::Identity();
+    double probability = 1.0;
+  };
+
+  void add_visual(const OdometryMeasurement& m);
+  void add_lidar(const OdometryMeasurement& m);
+  LidarCandidate lidar_candidate_of(const OdometryMeasurement& m) const;
+  void process_ready();
+  bool next_ready(PendingNode& node);
+  void finalise(const PendingNode& node);
+  void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, FusedPose& out);
+  void push_output(const FusedPose& pose);
+
+  FusionConfig config_;
+  Eigen::Isometry3d initial_pose_;
+  bool visual_expected_, lidar_expected_;
+  Eigen::Isometry3d T_body_camera_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_body_lidar_ = Eigen::Isometry3d::Identity();
+  SlidingWindowGraph graph_;
+  VisualIntervalComposer visual_;
+  std::array<SensorGate, kSensorCount> gates_;
+
+  std::array<PendingNode, 8> pending_{};  // nodes from the lidar waiting for the visual frames
+  std::size_t pending_head_ = 0, pending_count_ = 0;
+  std::array<FusedPose, 16> outputs_{};
+  std::size_t output_head_ = 0, output_count_ = 0;
+
+  double visual_latest_s_ = -1e300, lidar_latest_s_ = -1e300;
+  OdometryHealth visual_health_ = OdometryHealth::kOk;
+  bool have_motion_model_ = false;
+  Eigen::Isometry3d last_interval_motion_ = Eigen::Isometry3d::Identity();
+  double last_interval_s_ = 0;
+  FusedPose latest_;
+  FusionCounters counters_;
+};
+
+}  // namespace deckloc::est::fusion

@@ -1,0 +1,64 @@
+#pragma once
+// What the fusion library takes in and gives out. Plain values: the service converts its queue
+// messages to these, and a test builds them directly.
+#include <Eigen/Geometry>
+
+#include "estimation/fusion/se3_tangent.hpp"
+
+namespace deckloc::est::fusion {
+
+enum class Sensor : int { kCamera = 0, kLidar = 1 };
+inline constexpr int kSensorCount = 2;
+
+enum class MeasurementKind { kVisualFrame, kVisualKeyframe, kLidarScan, kLidarMap };
+
+// The odometry's own view of its health when it produced the measurement.
+enum class OdometryHealth { kOk, kWeak, kDegenerate, kLost };
+
+// One odometry result: the motion T_from_to between two of its sample times in its own sensor
+// frame (camera optical frame, lidar frame), its covariance (right perturbation, translation
+// first), and the health it reported. has_motion = false: a health report alone (e.g. tracking
+// lost), which carries no motion.
+struct OdometryMeasurement {
+  MeasurementKind kind = MeasurementKind::kVisualFrame;
+  double from_s = 0, to_s = 0;
+  bool has_motion = true;
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  Matrix6d covariance = Matrix6d::Identity();
+  OdometryHealth health = OdometryHealth::kOk;
+  // kDegenerate: the weakest direction [t; θ] in the sensor frame at to_s (need not be unit).
+  Vector6d degenerate_direction = Vector6d::Zero();
+};
+
+// Why a sensor's factors were or were not used over the latest node interval.
+enum class SensorVerdict {
+  kUsed,               // its factors are in the graph
+  kUsedPartly,         // in the graph except along its degenerate direction
+  kNoData,             // nothing from it covers the interval
+  kOwnHealth,          // its odometry says lost or weak
+  kMotionModel,        // eq. 17: p(S) below the threshold
+  kDisagreement,       // chi-square gate against the other sensor
+  kRecovering,         // passes again, waiting out the re-admission hysteresis
+};
+const char* to_string(SensorVerdict v);
+const char* to_string(Sensor s);
+
+struct SensorStatus {
+  bool admitted = true;  // the gate's state after this interval
+  SensorVerdict verdict = SensorVerdict::kNoData;
+  double motion_probability = 1.0;  // eq. 17 for this interval's motion (1 when none)
+  double disagreement_chi2 = 0.0;   // against the other sensor (0 when not tested)
+  double chi2_threshold = 0.0;
+};
+
+// The fused pose at one node (lidar rate): T_deck_body, its covariance (right perturbation,
+// translation first, body frame) and each sensor's state.
+struct FusedPose {
+  double stamp_s = 0;
+  Eigen::Isometry3d T_deck_body = Eigen::Isometry3d::Identity();
+  Matrix6d covariance = Matrix6d::Identity();
+  SensorStatus sensors[kSensorCount];
+  bool coasted = false;  // no sensor passed: the motion model carried the node
+};
+
+}  // namespace deckloc::est::fusion

@@ -1,0 +1,260 @@
+// The fusion library on synthetic odometry streams with known truth (fusion_test_streams.hpp).
+#include <gtest/gtest.h>
+
+#include "tests/unit/fusion_test_streams.hpp"
+
+namespace deckloc::test {
+namespace {
+
+constexpr int kCamera = static_cast<int>(fu::Sensor::kCamera);
+constexpr int kLidar = static_cast<int>(fu::Sensor::kLidar);
+
+TEST(FusionEstimator, TwoConsistentNoisyOdometriesFuseToLowerErrorThanEither) {
+  // Dead-reckoning error is a random walk: one run says little, so the mean squared error over
+  // several seeds is compared. The two odometries are equally noisy per node interval (the camera
+  // makes three frames per scan), so fusing them should halve the mean squared error; it must at
+  // least beat the better one by 25 %.
+  double vo_mse = 0, lo_mse = 0, fused_mse = 0;
+  constexpr unsigned kSeeds = 6;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    StreamOptions o;
+    o.seed = seed;
+    o.duration_s = 10.0;
+    o.visual.sigma_translation_m = o.lidar.sigma_translation_m / std::sqrt(3.0);
+    o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad / std::sqrt(3.0);
+    const std::vector<StreamEvent> events = make_streams(o);
+    fu::FusionEstimator f = make_estimator();
+    const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+    ASSERT_GT(fused.size(), 95u);
+    const DeadReckoning vo = dead_reckon(events, fu::MeasurementKind::kVisualFrame, camera_mount());
+    const DeadReckoning lo = dead_reckon(events, fu::MeasurementKind::kLidarScan, lidar_mount());
+    vo_mse += std::pow(position_rmse(vo.stamps, vo.poses), 2) / kSeeds;
+    lo_mse += std::pow(position_rmse(lo.stamps, lo.poses), 2) / kSeeds;
+    fused_mse += std::pow(fused_rmse(fused), 2) / kSeeds;
+    for (std::size_t i = 0; i < fused.size(); ++i) {
+      EXPECT_FALSE(fused[i].coasted);
+      // Nothing failed: after the first intervals both sensors are used all the time.
+      if (i < 8) continue;
+      EXPECT_EQ(fused[i].sensors[kCamera].verdict, fu::SensorVerdict::kUsed) << "seed " << seed << " node " << i;
+      EXPECT_EQ(fused[i].sensors[kLidar].verdict, fu::SensorVerdict::kUsed) << "seed " << seed << " node " << i;
+    }
+  }
+  EXPECT_LT(fused_mse, 0.75 * std::min(vo_mse, lo_mse)) << "vo " << vo_mse << ", lo " << lo_mse << ", fused " << fused_mse;
+}
+
+TEST(FusionEstimator, FusedCovarianceIsBoundedByTheOdometriesNoise) {
+  StreamOptions o;
+  o.duration_s = 10.0;
+  fu::FusionEstimator f = make_estimator();
+  const std::vector<fu::FusedPose> fused = run_fusion(f, make_streams(o));
+  ASSERT_FALSE(fused.empty());
+  // The position variance grows with the distance travelled from the first node but stays
+  // positive and finite, and it grows: the past is marginalised, not forgotten.
+  const double early = fused[30].covariance.topLeftCorner<3, 3>().trace();
+  const double late = fused.back().covariance.topLeftCorner<3, 3>().trace();
+  EXPECT_GT(early, 0.0);
+  EXPECT_GT(late, early);
+  EXPECT_LT(late, 1.0);
+}
+
+TEST(FusionEstimator, CorruptedLidarIsExcludedByTheGatesAndReadmittedAfterHysteresis) {
+  StreamOptions o;
+  o.duration_s = 20.0;
+  std::vector<StreamEvent> events = make_streams(o);
+  // From 8 s to 10 s the lidar reports a motion 0.15 m per scan too far to the left (it
+  // matched a moving object): its covariance still claims millimetres.
+  for (StreamEvent& e : events) {
+    if (e.m.kind != fu::MeasurementKind::kLidarScan || e.m.to_s < 8.0 || e.m.to_s > 10.0) continue;
+    Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+    error.translation().y() = 0.15;
+    e.m.motion = e.m.motion * error;
+  }
+  fu::FusionConfig config;
+  fu::FusionEstimator reference = make_estimator(config);
+  const double reference_max_error = fused_max_error(run_fusion(reference, make_streams(o)));
+  fu::FusionEstimator f = make_estimator(config);
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  double max_error = 0;
+  bool excluded = false, readmitted = false;
+  for (const fu::FusedPose& p : fused) {
+    max_error = std::max(max_error, (p.T_deck_body.translation() - truth_at(p.stamp_s).translation()).norm());
+    if (p.stamp_s > 8.05 && p.stamp_s < 10.0) {
+      EXPECT_FALSE(p.sensors[kLidar].admitted) << p.stamp_s;
+      EXPECT_TRUE(p.sensors[kLidar].verdict == fu::SensorVerdict::kMotionModel ||
+                  p.sensors[kLidar].verdict == fu::SensorVerdict::kDisagreement)
+          << p.stamp_s << ": " << fu::to_string(p.sensors[kLidar].verdict);
+      EXPECT_TRUE(p.sensors[kCamera].admitted);
+      excluded = true;
+    }
+    // Hysteresis: the lidar passes again from 10.1 s but is held out for readmit_intervals.
+    if (p.stamp_s > 10.15 && p.stamp_s < 10.05 + 0.1 * (config.readmit_intervals - 1)) {
+      EXPECT_EQ(p.sensors[kLidar].verdict, fu::SensorVerdict::kRecovering) << p.stamp_s;
+    }
+    if (p.stamp_s > 10.1 + 0.1 * config.readmit_intervals + 0.05 && p.sensors[kLidar].admitted) readmitted = true;
+  }
+  EXPECT_TRUE(excluded);
+  EXPECT_TRUE(readmitted);
+  // The corruption adds 3 m over 2 s; left out, it costs at most 2 cm more than a clean run.
+  EXPECT_LT(max_error, reference_max_error + 0.02) << "clean run " << reference_max_error;
+}
+
+TEST(FusionEstimator, CorruptedVisualOdometryIsExcludedWhenItDriftsSlowly) {
+  StreamOptions o;
+  o.duration_s = 20.0;
+  std::vector<StreamEvent> events = make_streams(o);
+  // A visual scale error that the motion model alone could not see: 2 cm per frame forward
+  // (6 cm per node interval, 0.6 m/s too fast) from 5 s to 15 s.
+  for (StreamEvent& e : events) {
+    if (e.m.kind != fu::MeasurementKind::kVisualFrame || e.m.to_s < 5.0 || e.m.to_s > 15.0) continue;
+    Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+    error.translation().z() = 0.02;  // optical z is forward
+    e.m.motion = e.m.motion * error;
+  }
+  fu::FusionEstimator reference = make_estimator();
+  const double reference_max_error = fused_max_error(run_fusion(reference, make_streams(o)));
+  fu::FusionEstimator f = make_estimator();
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  double max_error = 0;
+  int visual_out = 0;
+  for (const fu::FusedPose& p : fused) {
+    max_error = std::max(max_error, (p.T_deck_body.translation() - truth_at(p.stamp_s).translation()).norm());
+    if (p.stamp_s > 5.2 && p.stamp_s < 15.0) {
+      EXPECT_FALSE(p.sensors[kCamera].admitted) << p.stamp_s;
+      EXPECT_TRUE(p.sensors[kLidar].admitted) << p.stamp_s;
+      ++visual_out;
+    }
+  }
+  EXPECT_GT(visual_out, 90);
+  // 6 m of error over the 10 s, left out: at most 3 cm more than a clean run (10 s on the lidar alone).
+  EXPECT_LT(max_error, reference_max_error + 0.03) << "clean run " << reference_max_error;
+}
+
+TEST(FusionEstimator, DegenerateLidarLeavesOutOnlyItsDegenerateDirection) {
+  StreamOptions o;
+  o.duration_s = 20.0;
+  std::vector<StreamEvent> events = make_streams(o);
+  // The lidar slides along the deck (lidar x) by 3 mm per scan more than it moved, and says it is
+  // degenerate along x: its cross-track and heading information must still be used.
+  for (StreamEvent& e : events) {
+    if (e.m.kind != fu::MeasurementKind::kLidarScan) continue;
+    Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+    error.translation().x() = 0.003;
+    e.m.motion = e.m.motion * error;
+    e.m.health = fu::OdometryHealth::kDegenerate;
+    e.m.degenerate_direction << 1, 0, 0, 0, 0, 0;
+  }
+  fu::FusionEstimator f = make_estimator();
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  const DeadReckoning lo = dead_reckon(events, fu::MeasurementKind::kLidarScan, lidar_mount());
+  const DeadReckoning vo = dead_reckon(events, fu::MeasurementKind::kVisualFrame, camera_mount());
+  EXPECT_GT(position_rmse(lo.stamps, lo.poses), 0.3);  // the lidar alone drifts along the deck
+  EXPECT_LT(fused_rmse(fused), position_rmse(vo.stamps, vo.poses));  // its other directions still help
+  for (std::size_t i = 8; i < fused.size(); ++i) {
+    EXPECT_EQ(fused[i].sensors[kLidar].verdict, fu::SensorVerdict::kUsedPartly) << i;
+  }
+}
+
+TEST(FusionEstimator, VisualTrackingLossLeavesTheLidarAloneAndTheCameraComesBackWithHysteresis) {
+  StreamOptions o;
+  o.duration_s = 12.0;
+  std::vector<StreamEvent> in = make_streams(o), events;
+  // Tracking lost from 4 s to 6 s: health reports only, then the first motion spans the gap.
+  for (StreamEvent e : in) {
+    if (e.m.kind == fu::MeasurementKind::kVisualFrame && e.m.to_s > 4.0 && e.m.to_s < 6.0) {
+      e.m.has_motion = false;
+      e.m.health = fu::OdometryHealth::kLost;
+    } else if (e.m.kind == fu::MeasurementKind::kVisualFrame && e.m.from_s > 3.9 && e.m.from_s < 6.0) {
+      e.m.from_s = 3.98;  // the motion since the last tracked frame
+    }
+    events.push_back(e);
+  }
+  fu::FusionConfig config;
+  fu::FusionEstimator f = make_estimator(config);
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  bool back = false;
+  for (const fu::FusedPose& p : fused) {
+    EXPECT_LT((p.T_deck_body.translation() - truth_at(p.stamp_s).translation()).norm(), 0.1) << p.stamp_s;
+    EXPECT_FALSE(p.coasted) << p.stamp_s;
+    if (p.stamp_s > 4.1 && p.stamp_s < 5.95) {
+      EXPECT_FALSE(p.sensors[kCamera].admitted) << p.stamp_s;
+      EXPECT_EQ(p.sensors[kCamera].verdict, fu::SensorVerdict::kOwnHealth) << p.stamp_s;
+    }
+    if (p.stamp_s > 6.1 && p.stamp_s < 6.0 + 0.1 * config.readmit_intervals) {
+      EXPECT_FALSE(p.sensors[kCamera].admitted) << p.stamp_s;
+    }
+    if (p.stamp_s > 6.2 + 0.1 * config.readmit_intervals) back = back || p.sensors[kCamera].admitted;
+  }
+  EXPECT_TRUE(back);
+  EXPECT_GE(f.counters().visual_spans_rejected, 1u);
+}
+
+TEST(FusionEstimator, LidarDropoutKeepsNodesAtTheScanPeriodFromTheVisualOdometry) {
+  StreamOptions o;
+  o.duration_s = 12.0;
+  std::vector<StreamEvent> in = make_streams(o), events;
+  for (const StreamEvent& e : in) {
+    const bool dropped = e.m.kind == fu::MeasurementKind::kLidarScan && e.m.to_s > 3.0 && e.m.to_s < 7.0;
+    if (!dropped) events.push_back(e);
+  }
+  fu::FusionEstimator f = make_estimator();
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  ASSERT_GT(fused.size(), 100u);
+  for (std::size_t i = 1; i < fused.size(); ++i) {
+    EXPECT_NEAR(fused[i].stamp_s - fused[i - 1].stamp_s, 0.1, 1e-6) << fused[i].stamp_s;
+    EXPECT_LT((fused[i].T_deck_body.translation() - truth_at(fused[i].stamp_s).translation()).norm(), 0.1);
+    if (fused[i].stamp_s > 3.05 && fused[i].stamp_s < 7.0) {
+      EXPECT_EQ(fused[i].sensors[kLidar].verdict, fu::SensorVerdict::kNoData);
+      EXPECT_TRUE(fused[i].sensors[kCamera].admitted);
+    }
+  }
+}
+
+TEST(FusionEstimator, WindowNeverGrows) {
+  StreamOptions o;
+  o.duration_s = 60.0;
+  fu::FusionConfig config;
+  config.window_nodes = 12;
+  fu::FusionEstimator f = make_estimator(config);
+  const std::size_t factor_capacity = f.graph().factor_capacity();
+  std::size_t nodes = 0;
+  for (const StreamEvent& e : make_streams(o)) {
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) ++nodes;
+    ASSERT_LE(f.graph().size(), 12u);
+    ASSERT_EQ(f.graph().capacity(), 12u);
+    ASSERT_LE(f.graph().factor_count(), factor_capacity);
+    ASSERT_EQ(f.graph().factor_capacity(), factor_capacity);
+  }
+  EXPECT_EQ(nodes, 599u);
+  EXPECT_EQ(f.graph().size(), 12u);
+  EXPECT_EQ(f.counters().factors_outside_window, 0u);
+}
+
+TEST(FusionEstimator, PredictedPoseCarriesTheLatestNodeForwardWithTheVisualIncrements) {
+  StreamOptions o;
+  o.duration_s = 5.0;
+  fu::FusionEstimator f = make_estimator();
+  const std::vector<StreamEvent> events = make_streams(o);
+  std::size_t checked = 0;
+  fu::FusedPose latest;
+  for (const StreamEvent& e : events) {
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) latest = p;
+    const std::optional<fu::FusedPose> ahead = f.predicted();
+    if (!ahead || e.m.kind != fu::MeasurementKind::kVisualFrame) continue;
+    EXPECT_NEAR(ahead->stamp_s, e.m.to_s, 1e-9);
+    // Up to 0.1 s ahead of the latest node: the prediction adds at most a centimetre of error to
+    // the node's, and its covariance grows over the node's.
+    const fu::FusedPose& node = f.graph().empty() ? *ahead : latest;
+    const double node_error = (node.T_deck_body.translation() - truth_at(node.stamp_s).translation()).norm();
+    EXPECT_LT((ahead->T_deck_body.translation() - truth_at(ahead->stamp_s).translation()).norm(), node_error + 0.01);
+    EXPECT_GE(ahead->covariance.trace(), node.covariance.trace());
+    ++checked;
+  }
+  EXPECT_GT(checked, 100u);
+}
+
+}  // namespace
+}  // namespace deckloc::test
