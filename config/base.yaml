@@ -75,6 +75,26 @@ lidar_odometry:
   keyframe_distance_m: 2.0   # a new keyframe after this much travel...
   keyframe_angle_deg: 5.0    # ...or this much rotation
 
+# Fusion (paper section 4; estimation/fusion/): a Ceres factor graph over lidar-rate nodes with
+# the lidar's scan-to-scan and scan-to-map motions and the camera's frames composed over each node
+# interval, each weighted by its covariance; a sensor whose motion fails its own health, the motion
+# model (eq. 17) or the chi-square gate against the other is left out until it has passed
+# readmit_intervals intervals. Ranges in firmware_app/config/config_types.hpp (FusionTaskConfig).
+fusion:
+  enabled: true
+  initial_pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}  # T_deck_body at the first node
+  window_nodes: 20              # fixed-lag window (2 s at 10 Hz); older nodes become a prior
+  motion_sigma_xy_m: 0.25       # eq. 17 sigma on x and y per node interval (lidar scatter ~0.09 m)
+  motion_sigma_yaw_deg: 1.5     # eq. 17 sigma on yaw per node interval
+  motion_min_probability: 0.75  # the paper's threshold on p(S)
+  disagreement_gate_sigma: 3.09 # chi-square gate on the two sensors' disagreement: 99.9 %
+  readmit_intervals: 5          # consecutive passing intervals before a failed sensor is used again
+  visual_weak_is_failure: true  # visual odometry "weak" (few features) leaves the camera out
+  visual_covariance_scale: 1.0  # scale on the visual odometry's reported covariances
+  lidar_covariance_scale: 1.0   # scale on the lidar odometry's reported covariances
+  lidar_map_factors: true       # scan-to-map motions as factors besides scan-to-scan
+  max_iterations: 10            # Ceres iterations per node
+
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate
   write_groundtruth: true   # groundtruth.tum, when the input knows it

@@ -36,6 +36,12 @@ class SensorGate {
   explicit SensorGate(int readmit_intervals) : readmit_intervals_(readmit_intervals) {}
   // One interval's outcome; returns whether the sensor's factors enter the graph.
   bool update(bool passed);
+  // Admits the sensor now (no other sensor is in use, so there is nothing to wait for).
+  bool admit() {
+    admitted_ = true;
+    passes_ = 0;
+    return true;
+  }
   bool admitted() const { return admitted_; }
   bool recovering() const { return !admitted_ && passes_ > 0; }
 

@@ -8,8 +8,11 @@ struct MotionModelTestConfig {
   // between a sensor's motion over the latest node interval and the fused motion over the one
   // before (the deck motion model is constant velocity). The paper's 1/(√(2π)σ) factor is left
   // out so that p(S) = 1 for a motion exactly on the model and the 0.75 threshold is a probability.
-  double sigma_xy_m = 0.05;        // per node interval (0.1 s at 10 Hz): 0.5 m/s of velocity change
-  double sigma_yaw_rad = 0.01;     // per node interval
+  // Per node interval (0.1 s at 10 Hz). The lidar odometry's scan-to-map motions scatter by ~9 cm
+  // along the deck from one interval to the next on the simulator's nominal deck, which a
+  // stricter sigma would call failures.
+  double sigma_xy_m = 0.25;
+  double sigma_yaw_rad = 0.026;    // 1.5 degrees
   double min_probability = 0.75;   // the paper's threshold: below it the sensor has failed
 };
 
@@ -42,6 +45,9 @@ struct FusionConfig {
   // optimistic: it ignores correlated errors).
   double visual_covariance_scale = 1.0;
   double lidar_covariance_scale = 1.0;
+  // Scan-to-map motions as factors: over exactly one node interval they replace that interval's
+  // scan-to-scan motion (a refinement of it, not an independent measurement); over several
+  // intervals (map_every_n_scans > 1) they add a factor of their own.
   bool use_lidar_map_factors = true;
   // Variance added along a degenerate direction of the lidar: leaves only that direction out.
   double degenerate_variance = 1e4;

@@ -33,6 +33,7 @@ const char* to_string(SensorVerdict v) {
     case SensorVerdict::kMotionModel: return "motion-model test failed (eq. 17)";
     case SensorVerdict::kDisagreement: return "disagrees with the other sensor (chi-square gate)";
     case SensorVerdict::kRecovering: return "passing again, waiting out the re-admission hysteresis";
+    case SensorVerdict::kUsedAlone: return "used alone although it failed the motion model";
   }
   return "?";
 }
@@ -212,15 +213,37 @@ void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_deg
       }
     }
   }
-  const bool visual_in = gates_[0].update(visual_pass);
-  const bool lidar_in = gates_[1].update(lidar_pass);
+  bool visual_in = gates_[0].update(visual_pass);
+  bool lidar_in = gates_[1].update(lidar_pass);
   if (visual_pass && !visual_in) vs.verdict = SensorVerdict::kRecovering;
   if (lidar_pass && !lidar_in) ls.verdict = SensorVerdict::kRecovering;
+  if (!visual_in && !lidar_in) {
+    // Nothing would remain, and coasting on the motion model is worse than any sensor that
+    // passes: the hysteresis guards against a sensor that disagrees with another in use, and
+    // here there is none. A sensor that passes is admitted at once.
+    if (visual_pass) visual_in = gates_[0].admit();
+    if (lidar_pass) lidar_in = gates_[1].admit();
+    if (visual_in) vs.verdict = SensorVerdict::kUsed;
+    if (lidar_in) ls.verdict = SensorVerdict::kUsed;
+  }
+  if (!visual_in && !lidar_in) {
+    // Still nothing: a sensor that failed only the motion model is used for this interval alone
+    // (the better fitting of two), its gate staying shut — the model, not the sensor, may be wrong.
+    const bool visual_model_only = vs.verdict == SensorVerdict::kMotionModel;
+    const bool lidar_model_only = ls.verdict == SensorVerdict::kMotionModel;
+    if (visual_model_only && (!lidar_model_only || visual.probability >= lidar.probability)) {
+      visual_in = true;
+      vs.verdict = SensorVerdict::kUsedAlone;
+    } else if (lidar_model_only) {
+      lidar_in = true;
+      ls.verdict = SensorVerdict::kUsedAlone;
+    }
+  }
   if (lidar_in && lidar_degenerate) ls.verdict = SensorVerdict::kUsedPartly;
   visual.present = visual_in;
   lidar.present = lidar_in;
-  vs.admitted = visual_in;
-  ls.admitted = lidar_in;
+  vs.admitted = gates_[0].admitted();
+  ls.admitted = gates_[1].admitted();
   vs.motion_probability = visual.probability;
   ls.motion_probability = lidar.probability;
 }
@@ -241,11 +264,17 @@ void FusionEstimator::finalise(const PendingNode& node) {
       visual.covariance = v->covariance;
     }
   }
-  if (node.scan.present && std::abs(node.scan.from_s - t_prev) <= config_.stamp_tolerance_s) {
+  // The lidar's motion over the interval: the scan-to-map result when it spans exactly this
+  // interval (it is the scan-to-scan result refined against the map, so the two are not
+  // independent and only one may enter), else the scan-to-scan result; a scan-to-map motion over
+  // several intervals enters as a factor of its own below.
+  const bool map_spans_interval = node.map.present && std::abs(node.map.from_s - t_prev) <= config_.stamp_tolerance_s;
+  const LidarCandidate& interval = map_spans_interval ? node.map : node.scan;
+  if (interval.present && std::abs(interval.from_s - t_prev) <= config_.stamp_tolerance_s) {
     lidar.present = true;
-    lidar.motion = node.scan.motion;
-    lidar.covariance = node.scan.covariance;
-  } else if (node.scan.present) {
+    lidar.motion = interval.motion;
+    lidar.covariance = interval.covariance;
+  } else if (interval.present) {
     ++counters_.factors_outside_window;  // its start is not the previous node (after a gap)
   }
   const Eigen::Isometry3d predicted = rescaled(last_interval_motion_, last_interval_s_, dt);
@@ -256,14 +285,20 @@ void FusionEstimator::finalise(const PendingNode& node) {
 
   FusedPose out;
   out.stamp_s = node.stamp_s;
-  decide(visual, lidar, node.scan.degenerate, out);
+  const Candidate* candidates[kSensorCount] = {&visual, &lidar};
+  for (int i = 0; i < kSensorCount; ++i) {
+    out.sensors[i].measured = candidates[i]->present;
+    out.sensors[i].motion = candidates[i]->motion;
+    out.sensors[i].covariance = candidates[i]->covariance;
+  }
+  decide(visual, lidar, interval.degenerate, out);
 
   const Eigen::Isometry3d step = visual.present ? visual.motion : lidar.present ? lidar.motion : predicted;
   const NodeId id = graph_.add_node(node.stamp_s, graph_.pose_of(prev) * step);
   ++counters_.nodes;
   if (visual.present) graph_.add_between(prev, id, visual.motion, visual.covariance);
   if (lidar.present) graph_.add_between(prev, id, lidar.motion, lidar.covariance);
-  if (lidar.present && node.map.present) {
+  if (lidar.present && node.map.present && !map_spans_interval) {
     const NodeId from = graph_.node_at(node.map.from_s, config_.stamp_tolerance_s);
     if (from < 0) ++counters_.factors_outside_window;
     else graph_.add_between(from, id, node.map.motion, node.map.covariance);

@@ -39,6 +39,7 @@ enum class SensorVerdict {
   kMotionModel,        // eq. 17: p(S) below the threshold
   kDisagreement,       // chi-square gate against the other sensor
   kRecovering,         // passes again, waiting out the re-admission hysteresis
+  kUsedAlone,          // failed the motion model, but used: no other sensor was left
 };
 const char* to_string(SensorVerdict v);
 const char* to_string(Sensor s);
@@ -49,6 +50,11 @@ struct SensorStatus {
   double motion_probability = 1.0;  // eq. 17 for this interval's motion (1 when none)
   double disagreement_chi2 = 0.0;   // against the other sensor (0 when not tested)
   double chi2_threshold = 0.0;
+  // The sensor's motion over the interval in the body frame and its covariance, as tested
+  // (measured = false when it had none): for diagnostics and the run report.
+  bool measured = false;
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  Matrix6d covariance = Matrix6d::Zero();
 };
 
 // The fused pose at one node (lidar rate): T_deck_body, its covariance (right perturbation,

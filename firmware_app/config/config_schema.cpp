@@ -58,6 +58,15 @@ constexpr NumberRange kLoPointsPerKeyframe = NumberRange::closed(100, 200000);
 constexpr NumberRange kLoVoxelM = NumberRange::above(0, 10);
 constexpr NumberRange kLoKeyframeDistanceM = NumberRange::above(0, 100);
 constexpr NumberRange kLoKeyframeAngleDeg = NumberRange::above(0, 180);
+// fusion: (config_types.hpp, FusionTaskConfig)
+constexpr NumberRange kFusionWindowNodes = NumberRange::closed(3, 200);
+constexpr NumberRange kFusionSigmaXyM = NumberRange::above(0, 10);
+constexpr NumberRange kFusionSigmaYawDeg = NumberRange::above(0, 90);
+constexpr NumberRange kFusionProbability = NumberRange::above(0, 1);
+constexpr NumberRange kFusionGateSigma = NumberRange::above(0, 20);
+constexpr NumberRange kFusionReadmitIntervals = NumberRange::closed(1, 1000);
+constexpr NumberRange kFusionCovarianceScale = NumberRange::above(0, 1e6);
+constexpr NumberRange kFusionIterations = NumberRange::closed(1, 100);
 // A sensor mount lies on the airframe: within 100 m of the body origin. Pitch stays within
 // +-90 degrees so that every rotation has one spelling (the one rpy_from_rotation returns).
 constexpr NumberRange kMountOffsetM = NumberRange::closed(-100, 100);
@@ -236,6 +245,28 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   }
 }
 
+void read_fusion(FieldReader& top, FusionTaskConfig& f) {
+  FieldReader reader = top.section("fusion");
+  reader.read_flag("enabled", f.enabled);
+  read_transform(reader, "initial_pose", f.initial_pose);
+  reader.read_whole_number("window_nodes", f.window_nodes, kFusionWindowNodes);
+  reader.read_number("motion_sigma_xy_m", f.motion_sigma_xy_m, kFusionSigmaXyM);
+  reader.read_number("motion_sigma_yaw_deg", f.motion_sigma_yaw_deg, kFusionSigmaYawDeg);
+  reader.read_number("motion_min_probability", f.motion_min_probability, kFusionProbability);
+  if (f.motion_min_probability >= 1.0) {
+    reader.fail(reader.path_of("motion_min_probability"), "must be below 1 (p(S) = 1 on the model)",
+                format_number(f.motion_min_probability), "(0, 1)");
+  }
+  reader.read_number("disagreement_gate_sigma", f.disagreement_gate_sigma, kFusionGateSigma);
+  reader.read_whole_number("readmit_intervals", f.readmit_intervals, kFusionReadmitIntervals);
+  reader.read_flag("visual_weak_is_failure", f.visual_weak_is_failure);
+  reader.read_number("visual_covariance_scale", f.visual_covariance_scale, kFusionCovarianceScale);
+  reader.read_number("lidar_covariance_scale", f.lidar_covariance_scale, kFusionCovarianceScale);
+  reader.read_flag("lidar_map_factors", f.lidar_map_factors);
+  reader.read_whole_number("max_iterations", f.max_iterations, kFusionIterations);
+  reader.finish();
+}
+
 void read_output(FieldReader& top, OutputConfig& output) {
   FieldReader reader = top.section("output");
   reader.read_number("pose_rate_hz", output.pose_rate_hz, kPoseRateHz);
@@ -273,6 +304,7 @@ ServiceConfig read_service_config(const ConfigTree& tree, const std::string& sou
       "threads", Need::kRequired, "a sequence with one entry per task: " + describe_task_names());
   read_visual_odometry(top, config.visual_odometry);
   read_lidar_odometry(top, config.lidar_odometry);
+  read_fusion(top, config.fusion);
   read_output(top, config.output);
   top.finish();
   config.threads = read_thread_table(tree, *threads, "threads");

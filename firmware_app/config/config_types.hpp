@@ -191,6 +191,25 @@ struct VisualOdometryTaskConfig {
   BundleAdjustmentTaskConfig bundle_adjustment;
 };
 
+// Fusion (issue 7, paper section 4): the sliding-window factor graph over lidar-rate nodes. The
+// parameters are those of estimation/fusion/fusion_config.hpp, which documents each one.
+struct FusionTaskConfig {
+  bool enabled = true;
+  // T_deck_body at the first node. Default identity, as for the odometries.
+  TransformConfig initial_pose;
+  int window_nodes = 20;                  // [3, 200]; fixed-lag window, allocated at start-up
+  double motion_sigma_xy_m = 0.25;        // (0, 10]; eq. 17 sigma on x and y per node interval
+  double motion_sigma_yaw_deg = 1.5;      // (0, 90]; eq. 17 sigma on yaw per node interval
+  double motion_min_probability = 0.75;   // (0, 1); eq. 17: p(S) below this is a failure
+  double disagreement_gate_sigma = 3.09;  // (0, 20]; chi-square gate at this normal quantile
+  int readmit_intervals = 5;              // [1, 1000]; passing intervals before re-admission
+  bool visual_weak_is_failure = true;     // visual odometry "weak" leaves the camera out
+  double visual_covariance_scale = 1.0;   // (0, 1e6]; on the visual odometry's covariances
+  double lidar_covariance_scale = 1.0;    // (0, 1e6]; on the lidar odometry's covariances
+  bool lidar_map_factors = true;          // scan-to-map motions as factors besides scan-to-scan
+  int max_iterations = 10;                // [1, 100]; Ceres iterations per node
+};
+
 struct OutputConfig {
   double pose_rate_hz = 50.0;    // (0, 1000]; rate of the forward-predicted pose output
   bool write_groundtruth = true;
@@ -198,7 +217,7 @@ struct OutputConfig {
 };
 
 // Top-level YAML keys: include (config_include.hpp), backend, loop, sensors, replay, sim, capacity,
-// threads, visual_odometry, lidar_odometry, output. At least one of the camera and the lidar must be enabled.
+// threads, visual_odometry, lidar_odometry, fusion, output. At least one of the camera and the lidar must be enabled.
 struct ServiceConfig {
   std::string source_file;  // the YAML file this came from (for messages); not a YAML key
   BackendKind backend = BackendKind::kReplay;  // required: replay|sim|hardware
@@ -210,6 +229,7 @@ struct ServiceConfig {
   std::vector<ThreadConfig> threads;  // required: every task exactly once
   VisualOdometryTaskConfig visual_odometry;
   LidarOdometryTaskConfig lidar_odometry;
+  FusionTaskConfig fusion;
   OutputConfig output;
 };
 

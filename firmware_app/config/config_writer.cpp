@@ -206,6 +206,24 @@ void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
   out << YAML::EndMap;
 }
 
+void put_fusion(YAML::Emitter& out, const FusionTaskConfig& f) {
+  out << YAML::Key << "fusion" << YAML::Value << YAML::BeginMap;
+  put_flag(out, "enabled", f.enabled);
+  put_transform(out, "initial_pose", f.initial_pose);
+  put_number(out, "window_nodes", f.window_nodes);
+  put_number(out, "motion_sigma_xy_m", f.motion_sigma_xy_m);
+  put_number(out, "motion_sigma_yaw_deg", f.motion_sigma_yaw_deg);
+  put_number(out, "motion_min_probability", f.motion_min_probability);
+  put_number(out, "disagreement_gate_sigma", f.disagreement_gate_sigma);
+  put_number(out, "readmit_intervals", f.readmit_intervals);
+  put_flag(out, "visual_weak_is_failure", f.visual_weak_is_failure);
+  put_number(out, "visual_covariance_scale", f.visual_covariance_scale);
+  put_number(out, "lidar_covariance_scale", f.lidar_covariance_scale);
+  put_flag(out, "lidar_map_factors", f.lidar_map_factors);
+  put_number(out, "max_iterations", f.max_iterations);
+  out << YAML::EndMap;
+}
+
 void put_output(YAML::Emitter& out, const OutputConfig& output) {
   out << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   put_number(out, "pose_rate_hz", output.pose_rate_hz);
@@ -232,6 +250,7 @@ std::string to_yaml(const ServiceConfig& cfg) {
   put_threads(out, cfg.threads);
   put_visual_odometry(out, cfg.visual_odometry);
   put_lidar_odometry(out, cfg.lidar_odometry);
+  put_fusion(out, cfg.fusion);
   put_output(out, cfg.output);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -39,4 +39,13 @@ const char* to_string(EstimatorState s) {
   return "?";
 }
 
+const char* to_string(FusionState s) {
+  switch (s) {
+    case FusionState::kOk: return "ok";
+    case FusionState::kSensorExcluded: return "sensor_excluded";
+    case FusionState::kCoasting: return "coasting";
+  }
+  return "?";
+}
+
 }  // namespace deckloc::app

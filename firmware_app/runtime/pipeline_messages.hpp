@@ -22,15 +22,24 @@ struct LidarMessage {
   LidarScanPool::Handle scan;
 };
 
+enum class EstimatorId : std::uint8_t { kVisualOdometry, kLidarOdometry };
+enum class EstimatorState : std::uint8_t { kOk, kWeak, kDegenerate, kLost };
+
 // A relative motion estimated by one odometry between two of its sample times, in its own sensor
-// frame, with a 6x6 covariance (translation, rotation) — the input of fusion.
+// frame, with a 6x6 covariance (translation, rotation) — the input of fusion — and the health the
+// odometry reported with it. has_motion = false: a health report alone (visual tracking lost),
+// stamped at to_stamp, so that fusion learns of the loss without waiting for a timeout.
 struct OdometryMessage {
   enum class Source : std::uint8_t { kVisualFrame, kVisualKeyframe, kLidarScan, kLidarMap };
   Source source = Source::kVisualFrame;
   TimeNs from_stamp = 0;
   TimeNs to_stamp = 0;
+  bool has_motion = true;
   hal::Pose3 motion;  // T_from_to
-  std::array<double, 36> covariance{};
+  std::array<double, 36> covariance{};  // row-major; right perturbation of motion, [t; theta]
+  EstimatorState health = EstimatorState::kOk;
+  // kDegenerate: the weakest direction [t; theta] in the sensor frame at to_stamp (unit).
+  std::array<double, 6> degenerate_direction{};
 };
 
 // A bounded text field: messages carry no heap strings.
@@ -63,13 +72,22 @@ struct HealthSample {
 
 // The health of an estimator, published when it changes: lidar odometry reports ok, degenerate
 // (along which deck axis) or lost, with the reason. Written to health.csv beside the sensors'.
-enum class EstimatorId : std::uint8_t { kVisualOdometry, kLidarOdometry };
-enum class EstimatorState : std::uint8_t { kOk, kWeak, kDegenerate, kLost };
 
 struct EstimatorHealthSample {
   TimeNs stamp = 0;
   EstimatorId estimator = EstimatorId::kLidarOdometry;
   EstimatorState state = EstimatorState::kOk;
+  FixedText<160> reason;
+};
+
+// Fusion's health, published when it changes: ok (every sensor's factors used), a sensor
+// excluded (which, and why: its own health, the motion-model test, the disagreement gate, no data,
+// or waiting out the re-admission hysteresis), or coasting on the motion model (none used).
+enum class FusionState : std::uint8_t { kOk, kSensorExcluded, kCoasting };
+
+struct FusionHealthSample {
+  TimeNs stamp = 0;
+  FusionState state = FusionState::kOk;
   FixedText<160> reason;
 };
 
@@ -81,12 +99,13 @@ struct TimingSample {
   bool slipped = false;
 };
 
-using OutputRecord =
-    std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample, EstimatorHealthSample>;
+using OutputRecord = std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample,
+                                  EstimatorHealthSample, FusionHealthSample>;
 
 const char* to_string(SensorId s);
 const char* to_string(SensorState s);
 const char* to_string(EstimatorId e);
 const char* to_string(EstimatorState s);
+const char* to_string(FusionState s);
 
 }  // namespace deckloc::app

@@ -1,6 +1,6 @@
 // The lidar odometry task (declared in processing_tasks.hpp): scans from the lidar queue through
-// est::lo::LidarOdometry; relative motions with covariance to fusion, T_deck_body to lo.tum,
-// health changes to health.csv.
+// est::lo::LidarOdometry; relative motions with covariance and health (degenerate direction) to
+// fusion, T_deck_body to lo.tum, health changes to health.csv.
 #include "firmware_app/service/processing_tasks.hpp"
 
 #include <cmath>
@@ -40,16 +40,6 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   c.map.keyframe_distance_m = t.keyframe_distance_m;
   c.map.keyframe_angle_deg = t.keyframe_angle_deg;
   return c;
-}
-
-// The lidar mount: the dataset's camera-lidar extrinsic (KITTI Tr) with the configured camera
-// mount when the backend gives one, otherwise the configured lidar mount.
-Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescription& rig) {
-  if (rig.T_camera_lidar) {
-    return sim::isometry_from_pose(to_pose(cfg.sensors.camera.T_body_camera)) *
-           sim::isometry_from_pose(*rig.T_camera_lidar);
-  }
-  return sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
 }
 
 void copy_covariance(const est::lo::Matrix6d& cov, std::array<double, 36>& out) {
@@ -92,6 +82,7 @@ class LidarOdometryRunner {
     if (step.map_refined) {
       stage_motion(OdometryMessage::Source::kLidarMap, step.map_from_stamp_s, step.map_motion, step.map_covariance);
     }
+    stage_health(step);
     TrajectorySample pose;
     pose.stream = TrajectoryStream::kLidar;
     pose.pose.stamp = scan.stamp;
@@ -111,11 +102,30 @@ class LidarOdometryRunner {
   void stage_motion(OdometryMessage::Source source, double from_s, const Eigen::Isometry3d& motion,
                     const est::lo::Matrix6d& covariance) {
     OdometryMessage& m = staged_[staged_count_++];
+    m = OdometryMessage{};
     m.source = source;
     m.from_stamp = from_seconds(from_s);
     m.to_stamp = from_seconds(sweep_.stamp_s);
     m.motion = sim::pose_from_isometry(motion);
     copy_covariance(covariance, m.covariance);
+  }
+
+  // Fusion takes the health with each motion: which state, and the degenerate direction in the
+  // current lidar frame (the registration reports it in its target frame: the previous sweep's,
+  // about the current one's for scan-to-scan, or the map's).
+  void stage_health(const est::lo::OdometryStep& step) {
+    const est::lo::Health& h = step.health;
+    const EstimatorState state = h.state == est::lo::HealthState::kOk           ? EstimatorState::kOk
+                                 : h.state == est::lo::HealthState::kDegenerate ? EstimatorState::kDegenerate
+                                                                                : EstimatorState::kLost;
+    const Eigen::Matrix3d R_lidar_target =
+        h.from_map ? Eigen::Matrix3d(step.T_map_lidar.linear().transpose()) : Eigen::Matrix3d::Identity();
+    est::lo::Vector6d d;
+    d << R_lidar_target * h.weakest_direction.head<3>(), R_lidar_target * h.weakest_direction.tail<3>();
+    for (std::size_t i = 0; i < staged_count_; ++i) {
+      staged_[i].health = state;
+      for (int k = 0; k < 6; ++k) staged_[i].degenerate_direction[static_cast<std::size_t>(k)] = d(k);
+    }
   }
 
   // The weakest direction in deck axes: x / y / z for a translation, roll / pitch / yaw for a
@@ -191,6 +201,14 @@ class LidarOdometryRunner {
 };
 
 }  // namespace
+
+Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescription& rig) {
+  if (rig.T_camera_lidar) {
+    return sim::isometry_from_pose(to_pose(cfg.sensors.camera.T_body_camera)) *
+           sim::isometry_from_pose(*rig.T_camera_lidar);
+  }
+  return sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
+}
 
 void run_lidar_odometry_task(Pipeline& p) {
   // Allocated once, before the first scan: the odometry's buffers and its bounded local map.

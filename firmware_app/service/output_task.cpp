@@ -28,6 +28,11 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
     groundtruth_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/groundtruth.tum", "ground truth T_deck_body from the input (not an estimate)");
   }
+  if (p_.config.fusion.enabled) {
+    fused_ = std::make_unique<TumTrajectoryWriter>(
+        out_dir + "/fused.tum", "fusion (factor graph, issue 7): T_deck_body at each lidar-rate node, "
+                                "from fusion.initial_pose");
+  }
   if (p_.config.lidar_odometry.enabled && p_.config.sensors.lidar.enabled) {
     lidar_odometry_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/lo.tum", "lidar odometry (LOAM, issue 4): T_deck_body at each scan's start, "
@@ -84,11 +89,14 @@ void OutputTask::write(const OutputRecord& record) {
   if (const auto* h = std::get_if<HealthSample>(&record)) return write_health(*h);
   if (const auto* m = std::get_if<TimingSample>(&record)) return write_timing(*m);
   if (const auto* e = std::get_if<EstimatorHealthSample>(&record)) return write_estimator_health(*e);
+  if (const auto* f = std::get_if<FusionHealthSample>(&record)) return write_fusion_health(*f);
 }
 
 void OutputTask::write_trajectory(const TrajectorySample& s) {
   if (s.stream == TrajectoryStream::kGroundTruth && groundtruth_) {
     groundtruth_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
+  } else if (s.stream == TrajectoryStream::kFused && fused_) {
+    fused_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kVisual && visual_odometry_) {
     visual_odometry_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kLidar && lidar_odometry_) {
@@ -102,6 +110,10 @@ void OutputTask::write_health(const HealthSample& h) {
 
 void OutputTask::write_estimator_health(const EstimatorHealthSample& h) {
   write_health_row(h.stamp, to_string(h.estimator), to_string(h.state), h.reason.c_str());
+}
+
+void OutputTask::write_fusion_health(const FusionHealthSample& h) {
+  write_health_row(h.stamp, "fusion", to_string(h.state), h.reason.c_str());
 }
 
 void OutputTask::write_health_row(TimeNs stamp, const char* source, const char* state, const char* text) {
@@ -120,6 +132,7 @@ void OutputTask::write_timing(const TimingSample& t) {
 
 void OutputTask::flush() {
   if (groundtruth_) groundtruth_->close();
+  if (fused_) fused_->close();
   if (visual_odometry_) visual_odometry_->close();
   if (lidar_odometry_) lidar_odometry_->close();
   health_csv_.flush();

@@ -27,12 +27,14 @@ class OutputTask {
   void write_trajectory(const TrajectorySample& s);
   void write_health(const HealthSample& h);
   void write_estimator_health(const EstimatorHealthSample& h);
+  void write_fusion_health(const FusionHealthSample& h);
   void write_health_row(TimeNs stamp, const char* source, const char* state, const char* reason);
   void write_timing(const TimingSample& t);
   void flush();
 
   Pipeline& p_;
   std::unique_ptr<TumTrajectoryWriter> groundtruth_;
+  std::unique_ptr<TumTrajectoryWriter> fused_;  // fused.tum, when fusion runs
   std::unique_ptr<TumTrajectoryWriter> visual_odometry_;  // vo.tum, when visual odometry runs
   std::unique_ptr<TumTrajectoryWriter> lidar_odometry_;  // lo.tum, when lidar odometry runs
   std::ofstream health_csv_, timing_csv_;

@@ -6,11 +6,17 @@
 // publishes relative motions (scan-to-scan, scan-to-map) with covariance to fusion, T_deck_body
 // to lo.tum and its health (ok / degenerate along a deck axis / lost) to health.csv; visual
 // odometry (#5, visual_odometry_task.cpp) frame-to-frame motions, vo.tum and its health (ok /
-// weak / lost). Calibration (#6) and fusion (#7) still only consume their inputs and report
-// timing.
+// weak / lost). Fusion (#7, fusion_task.cpp) turns both into the fused T_deck_body at lidar rate
+// (fused.tum, the kFused stream) and its health. Calibration (#6) still only reports timing.
+#include <Eigen/Geometry>
+
 #include "firmware_app/service/pipeline.hpp"
 
 namespace deckloc::app {
+
+// The lidar mount T_body_lidar: the dataset's camera-lidar extrinsic (KITTI Tr) with the
+// configured camera mount when the backend gives one, otherwise the configured lidar mount.
+Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescription& rig);
 
 void run_visual_odometry_task(Pipeline& p);
 void run_lidar_odometry_task(Pipeline& p);

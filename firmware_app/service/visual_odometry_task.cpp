@@ -1,6 +1,7 @@
 // The visual odometry task (declared in processing_tasks.hpp): stereo frames from the camera
 // queue through est::vo::VisualOdometry; frame-to-frame and keyframe motions with covariance to
-// fusion, T_deck_body to vo.tum, health changes (ok / weak / lost with the reason) to health.csv.
+// fusion (with the health of each; a health report alone when tracking is lost), T_deck_body to
+// vo.tum, health changes (ok / weak / lost with the reason) to health.csv.
 // The local bundle adjustment (eq. 12) after each keyframe runs in its own task (local_ba_task.hpp)
 // or, with visual_odometry.bundle_adjustment.mode: inline, here after the keyframe's frame.
 #include "firmware_app/service/processing_tasks.hpp"
@@ -80,6 +81,15 @@ class VisualOdometryRunner {
     if (tracked) {
       stage(OdometryMessage::Source::kVisualFrame, from_seconds(r.prev_stamp_s), frame.stamp, r.T_prev_curr,
             r.covariance);
+      staged_[0].health = state_of(r.health);
+    } else {
+      // Fusion hears of the loss at once: a health report without a motion.
+      OdometryMessage& m = staged_[staged_count_++];
+      m = OdometryMessage{};
+      m.source = OdometryMessage::Source::kVisualFrame;
+      m.from_stamp = m.to_stamp = frame.stamp;
+      m.has_motion = false;
+      m.health = EstimatorState::kLost;
     }
 
     TrajectorySample pose;
@@ -125,6 +135,7 @@ class VisualOdometryRunner {
   void stage(OdometryMessage::Source source, TimeNs from, TimeNs to, const Eigen::Isometry3d& motion,
              const Eigen::Matrix<double, 6, 6>& covariance) {
     OdometryMessage& m = staged_[staged_count_++];
+    m = OdometryMessage{};
     m.source = source;
     m.from_stamp = from;
     m.to_stamp = to;

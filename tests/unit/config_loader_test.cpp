@@ -73,7 +73,7 @@ TEST(ConfigLoader, EmptySectionKeepsDefaults) {
 TEST(ConfigErrors, UnknownTopLevelKeyListsAllowedKeys) {
   EXPECT_EQ(load_error(kMinimalConfig + "outptu: {}\n"),
             "test.yaml:9: outptu: unknown key (allowed keys: include, backend, loop, sensors, "
-            "replay, sim, capacity, threads, visual_odometry, lidar_odometry, output)");
+            "replay, sim, capacity, threads, visual_odometry, lidar_odometry, fusion, output)");
 }
 
 TEST(ConfigErrors, UnknownNestedKeyNamesItsFullPathAndTheKeysAtThatLevel) {

@@ -1,0 +1,155 @@
+// The fusion task (declared in processing_tasks.hpp): the odometries' motions and health from the
+// odometry queue through est::fusion::FusionEstimator; the fused T_deck_body at every lidar-rate
+// node to the output (fused.tum, and the kFused stream that CAN publishes), fusion health changes
+// (ok / a sensor excluded, with the reason / coasting) to health.csv.
+#include "firmware_app/service/processing_tasks.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include "estimation/fusion/fusion_estimator.hpp"
+#include "firmware_app/config/transform_config.hpp"
+#include "firmware_app/service/task_loop.hpp"
+#include "sim_hal/replay/pose_conversions.hpp"
+
+namespace deckloc::app {
+namespace {
+
+namespace fu = est::fusion;
+
+constexpr double kDegreesToRadians = 3.14159265358979323846 / 180.0;
+
+fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
+  const FusionTaskConfig& t = cfg.fusion;
+  fu::FusionConfig c;
+  c.window_nodes = t.window_nodes;
+  c.node_period_s = 1.0 / cfg.sensors.lidar.rate_hz;
+  c.motion_model.sigma_xy_m = t.motion_sigma_xy_m;
+  c.motion_model.sigma_yaw_rad = t.motion_sigma_yaw_deg * kDegreesToRadians;
+  c.motion_model.min_probability = t.motion_min_probability;
+  c.disagreement_gate_z = t.disagreement_gate_sigma;
+  c.readmit_intervals = t.readmit_intervals;
+  c.visual_weak_is_failure = t.visual_weak_is_failure;
+  c.visual_covariance_scale = t.visual_covariance_scale;
+  c.lidar_covariance_scale = t.lidar_covariance_scale;
+  c.use_lidar_map_factors = t.lidar_map_factors;
+  c.max_iterations = t.max_iterations;
+  // A node waits for the camera frame after its stamp: at least one camera period and a half.
+  c.visual_wait_s = std::max(c.visual_wait_s, 1.5 / cfg.sensors.camera.rate_hz);
+  return c;
+}
+
+fu::MeasurementKind kind_of(OdometryMessage::Source s) {
+  switch (s) {
+    case OdometryMessage::Source::kVisualFrame: return fu::MeasurementKind::kVisualFrame;
+    case OdometryMessage::Source::kVisualKeyframe: return fu::MeasurementKind::kVisualKeyframe;
+    case OdometryMessage::Source::kLidarScan: return fu::MeasurementKind::kLidarScan;
+    case OdometryMessage::Source::kLidarMap: return fu::MeasurementKind::kLidarMap;
+  }
+  return fu::MeasurementKind::kLidarScan;
+}
+
+fu::OdometryHealth health_of(EstimatorState s) {
+  switch (s) {
+    case EstimatorState::kOk: return fu::OdometryHealth::kOk;
+    case EstimatorState::kWeak: return fu::OdometryHealth::kWeak;
+    case EstimatorState::kDegenerate: return fu::OdometryHealth::kDegenerate;
+    case EstimatorState::kLost: return fu::OdometryHealth::kLost;
+  }
+  return fu::OdometryHealth::kLost;
+}
+
+fu::OdometryMeasurement measurement_of(const OdometryMessage& msg) {
+  fu::OdometryMeasurement m;
+  m.kind = kind_of(msg.source);
+  m.from_s = to_seconds(msg.from_stamp);
+  m.to_s = to_seconds(msg.to_stamp);
+  m.has_motion = msg.has_motion;
+  m.motion = sim::isometry_from_pose(msg.motion);
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) m.covariance(r, c) = msg.covariance[static_cast<std::size_t>(r * 6 + c)];
+    m.degenerate_direction(r) = msg.degenerate_direction[static_cast<std::size_t>(r)];
+  }
+  m.health = health_of(msg.health);
+  return m;
+}
+
+class FusionRunner {
+ public:
+  explicit FusionRunner(Pipeline& p)
+      : p_(p),
+        fusion_(fusion_config_of(p.config), sim::isometry_from_pose(to_pose(p.config.fusion.initial_pose)),
+                p.config.visual_odometry.enabled && p.config.sensors.camera.enabled && p.rig.camera &&
+                    p.rig.camera->has_right,
+                p.config.lidar_odometry.enabled && p.config.sensors.lidar.enabled && p.rig.lidar.has_value()) {
+    // The configured camera mount until the calibration task hands over its estimate.
+    fusion_.set_extrinsics(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera)),
+                           body_lidar_of(p.config, p.rig));
+  }
+
+  void process(const OdometryMessage& msg) {
+    fusion_.add(measurement_of(msg));
+    fu::FusedPose fused;
+    while (fusion_.pop_fused(fused)) publish(fused);
+  }
+
+ private:
+  void publish(const fu::FusedPose& f) {
+    TrajectorySample pose;
+    pose.stream = TrajectoryStream::kFused;
+    pose.pose.stamp = from_seconds(f.stamp_s);
+    pose.pose.pose = sim::pose_from_isometry(f.T_deck_body);
+    p_.send_output(pose);
+    publish_health(pose.pose.stamp, f);
+  }
+
+  void publish_health(TimeNs stamp, const fu::FusedPose& f) {
+    const fu::SensorStatus& camera = f.sensors[static_cast<int>(fu::Sensor::kCamera)];
+    const fu::SensorStatus& lidar = f.sensors[static_cast<int>(fu::Sensor::kLidar)];
+    const FusionState state = f.coasted                                ? FusionState::kCoasting
+                              : camera.admitted && lidar.admitted      ? FusionState::kOk
+                                                                       : FusionState::kSensorExcluded;
+    if (reported_ && state == last_state_ && camera.verdict == last_camera_ && lidar.verdict == last_lidar_) return;
+    reported_ = true;
+    last_state_ = state;
+    last_camera_ = camera.verdict;
+    last_lidar_ = lidar.verdict;
+    FusionHealthSample h;
+    h.stamp = stamp;
+    h.state = state;
+    char text[150];  // shorter than the reason field, which always ends in a terminator
+    std::snprintf(text, sizeof text, "camera %s: %s (p %.2f, chi2 %.1f/%.1f); lidar %s: %s (p %.2f)",
+                  camera.admitted ? "in" : "out", fu::to_string(camera.verdict), camera.motion_probability,
+                  camera.disagreement_chi2, camera.chi2_threshold, lidar.admitted ? "in" : "out",
+                  fu::to_string(lidar.verdict), lidar.motion_probability);
+    h.reason.assign(text);
+    p_.send_output(h);
+  }
+
+  Pipeline& p_;
+  fu::FusionEstimator fusion_;
+  bool reported_ = false;
+  FusionState last_state_ = FusionState::kOk;
+  fu::SensorVerdict last_camera_ = fu::SensorVerdict::kUsed, last_lidar_ = fu::SensorVerdict::kUsed;
+};
+
+}  // namespace
+
+void run_fusion_task(Pipeline& p) {
+  // Allocated once, before the first message: the window's nodes and factors.
+  std::unique_ptr<FusionRunner> runner;
+  if (p.config.fusion.enabled) runner = std::make_unique<FusionRunner>(p);
+  run_queue_task(p, TaskId::kFusion, [&p, &runner]() -> std::optional<TimeNs> {
+    OdometryMessage odo;
+    if (p.odometry_queue.pop(odo)) {
+      if (runner) runner->process(odo);
+      return odo.to_stamp;
+    }
+    hal::ImuSample imu;
+    if (p.imu_queue.pop(imu)) return imu.stamp;  // not used by fusion yet
+    return std::nullopt;
+  });
+}
+
+}  // namespace deckloc::app
