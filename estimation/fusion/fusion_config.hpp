@@ -30,6 +30,9 @@ struct FusionConfig {
   // given both covariances: the quantile at this many standard normal deviations (3.09: 99.9 %),
   // turned into a chi-square threshold for the number of observed directions (Wilson–Hilferty).
   double disagreement_gate_z = 3.09;
+  // When the gate fires, the sensor with the lower p(S) is left out if the two differ by more
+  // than this; otherwise the noisier one along the disagreement.
+  double disagreement_probability_margin = 0.02;
   // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
   // intervals in which all its tests pass.
   int readmit_intervals = 5;

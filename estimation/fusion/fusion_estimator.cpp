@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
 namespace deckloc::est::fusion {
 namespace {
 
@@ -107,27 +109,30 @@ void FusionEstimator::add_lidar(const OdometryMeasurement& m) {
     graph_.start(m.from_s, initial_pose_,
                  diagonal_covariance(config_.initial_sigma_translation_m, config_.initial_sigma_rotation_rad));
   }
-  if (m.kind == MeasurementKind::kLidarMap) {
-    if (!config_.use_lidar_map_factors || !c.present) return;
-    // The scan it refines is still waiting: attach there, decided with it.
-    for (std::size_t i = 0; i < pending_count_; ++i) {
-      PendingNode& p = pending_[(pending_head_ + i) % pending_.size()];
-      if (std::abs(p.stamp_s - m.to_s) <= config_.stamp_tolerance_s) {
-        p.map = c;
-        return;
-      }
+  const bool is_map = m.kind == MeasurementKind::kLidarMap;
+  if (is_map && (!config_.use_lidar_map_factors || !c.present)) return;
+  // Either motion of a sweep opens its node (the lidar odometry sends the scan-to-map motion
+  // first, so that a node solved at once still has its refined motion); the other attaches.
+  for (std::size_t i = 0; i < pending_count_; ++i) {
+    PendingNode& p = pending_[(pending_head_ + i) % pending_.size()];
+    if (std::abs(p.stamp_s - m.to_s) <= config_.stamp_tolerance_s) {
+      (is_map ? p.map : p.scan) = c;
+      return;
     }
-    // Its node is already solved: it enters while the lidar is admitted, and counts at the next solve.
+  }
+  if (m.to_s <= graph_.stamp_of(graph_.latest()) + config_.stamp_tolerance_s) {
+    // Its node is already solved. A scan-to-map motion over several intervals still enters while
+    // the lidar is admitted (it counts from the next solve); a scan-to-scan motion is superseded.
+    if (!is_map) return;
     const NodeId to = graph_.node_at(m.to_s, config_.stamp_tolerance_s);
     const NodeId from = graph_.node_at(m.from_s, config_.stamp_tolerance_s);
     if (to < 0 || from < 0) {
       ++counters_.factors_outside_window;
-    } else if (gates_[1].admitted()) {
+    } else if (gates_[1].admitted() && to - from > 1) {
       graph_.add_between(from, to, c.motion, c.covariance);
     }
     return;
   }
-  if (m.to_s <= graph_.stamp_of(graph_.latest()) + config_.stamp_tolerance_s) return;  // not newer
   if (pending_count_ > 0 &&
       m.to_s <= pending_[(pending_head_ + pending_count_ - 1) % pending_.size()].stamp_s + config_.stamp_tolerance_s) {
     return;
@@ -142,7 +147,7 @@ void FusionEstimator::add_lidar(const OdometryMeasurement& m) {
   PendingNode& p = pending_[(pending_head_ + pending_count_) % pending_.size()];
   p = PendingNode{};
   p.stamp_s = m.to_s;
-  p.scan = c;
+  (is_map ? p.map : p.scan) = c;
   ++pending_count_;
 }
 
@@ -203,8 +208,17 @@ void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_deg
       visual_pass = lidar_pass = true;
       vs.verdict = ls.verdict = SensorVerdict::kUsed;
     } else if (d.chi2 > threshold && visual_pass && lidar_pass) {
-      // They disagree although both fit the model: the one that fits it worse is left out.
-      if (visual.probability < lidar.probability) {
+      // They disagree although both fit the model. The one that fits it clearly worse is left
+      // out; when they fit it alike, the one whose own covariance explains the disagreement best
+      // (the smaller Mahalanobis distance under its own covariance: the noisier along it).
+      bool blame_visual = visual.probability < lidar.probability;
+      if (std::abs(visual.probability - lidar.probability) <= config_.disagreement_probability_margin) {
+        const Vector6d diff = log_of(visual.motion.inverse() * lidar.motion);
+        const double visual_own = diff.dot(visual.covariance.ldlt().solve(diff));
+        const double lidar_own = diff.dot(lidar.covariance.ldlt().solve(diff));
+        blame_visual = visual_own < lidar_own;
+      }
+      if (blame_visual) {
         visual_pass = false;
         vs.verdict = SensorVerdict::kDisagreement;
       } else {

@@ -76,11 +76,13 @@ class LidarOdometryRunner {
     }
     const est::lo::OdometryStep& step = odometry_.process(sweep_);
     // Fusion gets only motions a registration produced; a failed one (lost) is not a measurement.
-    if (step.has_motion && step.scan_result.ok()) {
-      stage_motion(OdometryMessage::Source::kLidarScan, step.previous_stamp_s, step.scan_motion, step.scan_covariance);
-    }
+    // The scan-to-map motion first: fusion may solve the sweep's node as soon as one arrives, and
+    // the refined motion is the one it prefers.
     if (step.map_refined) {
       stage_motion(OdometryMessage::Source::kLidarMap, step.map_from_stamp_s, step.map_motion, step.map_covariance);
+    }
+    if (step.has_motion && step.scan_result.ok()) {
+      stage_motion(OdometryMessage::Source::kLidarScan, step.previous_stamp_s, step.scan_motion, step.scan_covariance);
     }
     stage_health(step);
     TrajectorySample pose;

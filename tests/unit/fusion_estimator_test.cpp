@@ -258,3 +258,72 @@ TEST(FusionEstimator, PredictedPoseCarriesTheLatestNodeForwardWithTheVisualIncre
 
 }  // namespace
 }  // namespace deckloc::test
+
+namespace deckloc::test {
+namespace {
+
+TEST(FusionEstimator, ALoneSensorThatFailsOnlyTheMotionModelIsStillUsedRatherThanCoasting) {
+  StreamOptions o;
+  o.duration_s = 10.0;
+  std::vector<StreamEvent> events;
+  for (StreamEvent e : make_streams(o)) {
+    if (e.m.kind != fu::MeasurementKind::kLidarScan) continue;  // no camera on this rig
+    if (std::abs(e.m.to_s - 5.0) < 1e-6) {
+      Eigen::Isometry3d jerk = Eigen::Isometry3d::Identity();
+      jerk.translation().x() = 0.5;  // a real jerk of the aircraft: 2 sigma of the motion model
+      e.m.motion = e.m.motion * jerk;
+    }
+    events.push_back(e);
+  }
+  fu::FusionEstimator f(fu::FusionConfig{}, truth_at(0.0), false, true);
+  f.set_extrinsics(camera_mount(), lidar_mount());
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  ASSERT_GT(fused.size(), 95u);
+  bool used_alone = false;
+  for (const fu::FusedPose& p : fused) {
+    EXPECT_FALSE(p.coasted) << p.stamp_s;
+    if (std::abs(p.stamp_s - 5.0) < 1e-6) {
+      EXPECT_EQ(p.sensors[kLidar].verdict, fu::SensorVerdict::kUsedAlone);
+      used_alone = true;
+    }
+    // With no other sensor there is nothing to wait for: a passing lidar is back at once.
+    if (p.stamp_s > 5.25) {
+      EXPECT_TRUE(p.sensors[kLidar].admitted) << p.stamp_s;
+    }
+    EXPECT_EQ(p.sensors[kCamera].verdict, fu::SensorVerdict::kNoData);
+  }
+  EXPECT_TRUE(used_alone);
+  EXPECT_EQ(f.counters().coasted_nodes, 0u);
+}
+
+TEST(FusionEstimator, ScanToMapMotionSupersedesTheScanToScanMotionOfTheSameInterval) {
+  StreamOptions o;
+  o.duration_s = 10.0;
+  std::vector<StreamEvent> events;
+  for (const StreamEvent& e : make_streams(o)) {
+    if (e.m.kind != fu::MeasurementKind::kLidarScan) {
+      events.push_back(e);
+      continue;
+    }
+    // As the lidar odometry task sends them: the refined (scan-to-map) motion first, then a
+    // scan-to-scan motion that is 0.2 m off.
+    StreamEvent map = e;
+    map.m.kind = fu::MeasurementKind::kLidarMap;
+    events.push_back(map);
+    StreamEvent scan = e;
+    Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+    off.translation().y() = 0.2;
+    scan.m.motion = scan.m.motion * off;
+    events.push_back(scan);
+  }
+  fu::FusionEstimator f = make_estimator();
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  ASSERT_GT(fused.size(), 95u);
+  for (std::size_t i = 8; i < fused.size(); ++i) {
+    EXPECT_EQ(fused[i].sensors[kLidar].verdict, fu::SensorVerdict::kUsed) << fused[i].stamp_s;
+  }
+  EXPECT_LT(fused_max_error(fused), 0.05);
+}
+
+}  // namespace
+}  // namespace deckloc::test
