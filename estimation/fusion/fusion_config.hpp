@@ -19,7 +19,7 @@ struct MotionModelTestConfig {
 struct FusionConfig {
   // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
   // prior on the next one. Fixed at start-up: nothing grows with run length.
-  int window_nodes = 20;
+  int window_nodes = 10;  // 1 s at 10 Hz: p99 update ~1 ms CPU (bench_fusion); 20 nodes cost ~3x
   // Expected node spacing (the lidar's scan period); nodes are made from the visual odometry
   // alone at this spacing while no scan arrives.
   double node_period_s = 0.1;
@@ -31,8 +31,10 @@ struct FusionConfig {
   // turned into a chi-square threshold for the number of observed directions (Wilson–Hilferty).
   double disagreement_gate_z = 3.09;
   // When the gate fires, the sensor with the lower p(S) is left out if the two differ by more
-  // than this; otherwise the noisier one along the disagreement.
-  double disagreement_probability_margin = 0.02;
+  // than this (at sigma_xy_m = 0.25 m: one is ~0.11 m further from the model); otherwise the
+  // noisier one along the disagreement, whose noise most plausibly explains it. (At 0.02 the
+  // camera was left out for 4.6 of 40 s on the nominal deck, in favour of a lidar that drifts.)
+  double disagreement_probability_margin = 0.1;
   // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
   // intervals in which all its tests pass.
   int readmit_intervals = 5;

@@ -197,7 +197,7 @@ struct FusionTaskConfig {
   bool enabled = true;
   // T_deck_body at the first node. Default identity, as for the odometries.
   TransformConfig initial_pose;
-  int window_nodes = 20;                  // [3, 200]; fixed-lag window, allocated at start-up
+  int window_nodes = 10;                  // [3, 200]; fixed-lag window, allocated at start-up
   double motion_sigma_xy_m = 0.25;        // (0, 10]; eq. 17 sigma on x and y per node interval
   double motion_sigma_yaw_deg = 1.5;      // (0, 90]; eq. 17 sigma on yaw per node interval
   double motion_min_probability = 0.75;   // (0, 1); eq. 17: p(S) below this is a failure
