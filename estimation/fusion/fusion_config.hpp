@@ -30,11 +30,12 @@ struct FusionConfig {
   // given both covariances: the quantile at this many standard normal deviations (3.09: 99.9 %),
   // turned into a chi-square threshold for the number of observed directions (Wilson–Hilferty).
   double disagreement_gate_z = 3.09;
-  // When the gate fires, the sensor with the lower p(S) is left out if the two differ by more
-  // than this (at sigma_xy_m = 0.25 m: one is ~0.11 m further from the model); otherwise the
-  // noisier one along the disagreement, whose noise most plausibly explains it. (At 0.02 the
-  // camera was left out for 4.6 of 40 s on the nominal deck, in favour of a lidar that drifts.)
-  double disagreement_probability_margin = 0.1;
+  // When the gate fires, the sensor with the lower p(S) (further from the motion model) is left
+  // out if the two differ by more than this; within it, the noisier one along the disagreement.
+  // 0: the motion model decides unless the two fit it exactly alike. On the nominal deck (20 s)
+  // a margin of 0.1 left the camera out for 4.7 of 20 s in favour of a lidar that drifts, and
+  // fused ATE went from 0.025 m to 0.145 m.
+  double disagreement_probability_margin = 0.0;
   // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
   // intervals in which all its tests pass.
   int readmit_intervals = 5;
