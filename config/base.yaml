@@ -92,7 +92,8 @@ fusion:
   visual_weak_is_failure: true  # visual odometry "weak" (few features) leaves the camera out
   visual_covariance_scale: 1.0  # scale on the visual odometry's reported covariances
   lidar_covariance_scale: 1.0   # scale on the lidar odometry's reported covariances
-  lidar_map_factors: true       # scan-to-map motions as factors besides scan-to-scan
+  lidar_map_factors: false      # scan-to-map motions instead of scan-to-scan (off: they carry the
+                                # lidar's along-deck bias; nominal 20 s fused 0.065 m with, 0.025 without)
   max_iterations: 10            # Ceres iterations per node
 
 output:

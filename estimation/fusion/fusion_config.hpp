@@ -53,8 +53,11 @@ struct FusionConfig {
   double lidar_covariance_scale = 1.0;
   // Scan-to-map motions as factors: over exactly one node interval they replace that interval's
   // scan-to-scan motion (a refinement of it, not an independent measurement); over several
-  // intervals (map_every_n_scans > 1) they add a factor of their own.
-  bool use_lidar_map_factors = true;
+  // intervals (map_every_n_scans > 1) they add a factor of their own. Off by default: on the
+  // simulator's nominal deck (20 s, 960x540) the scan-to-map motions pass the gates more often
+  // than the scan-to-scan ones and carry the lidar odometry's along-deck bias into the graph
+  // (fused ATE 0.065 m with them, 0.025 m without; visual alone 0.019 m).
+  bool use_lidar_map_factors = false;
   // Variance added along a degenerate direction of the lidar: leaves only that direction out.
   double degenerate_variance = 1e4;
   // When no sensor passes for an interval, a constant-velocity factor with these per-interval

@@ -316,7 +316,9 @@ TEST(FusionEstimator, ScanToMapMotionSupersedesTheScanToScanMotionOfTheSameInter
     scan.m.motion = scan.m.motion * off;
     events.push_back(scan);
   }
-  fu::FusionEstimator f = make_estimator();
+  fu::FusionConfig config;
+  config.use_lidar_map_factors = true;
+  fu::FusionEstimator f = make_estimator(config);
   const std::vector<fu::FusedPose> fused = run_fusion(f, events);
   ASSERT_GT(fused.size(), 95u);
   for (std::size_t i = 8; i < fused.size(); ++i) {
