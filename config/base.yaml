@@ -92,8 +92,8 @@ fusion:
   visual_weak_is_failure: true  # visual odometry "weak" (few features) leaves the camera out
   visual_covariance_scale: 1.0  # scale on the visual odometry's reported covariances
   lidar_covariance_scale: 1.0   # scale on the lidar odometry's reported covariances
-  lidar_map_factors: false      # scan-to-map motions instead of scan-to-scan (off: they carry the
-                                # lidar's along-deck bias; nominal 20 s fused 0.065 m with, 0.025 without)
+  lidar_map_factors: true       # scan-to-map motions instead of scan-to-scan (off: the lidar alone is
+                                # its scan-to-scan motions; camera_freeze fused 1.85 m instead of 0.18)
   max_iterations: 10            # Ceres iterations per node
 
 output:

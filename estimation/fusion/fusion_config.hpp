@@ -53,11 +53,12 @@ struct FusionConfig {
   double lidar_covariance_scale = 1.0;
   // Scan-to-map motions as factors: over exactly one node interval they replace that interval's
   // scan-to-scan motion (a refinement of it, not an independent measurement); over several
-  // intervals (map_every_n_scans > 1) they add a factor of their own. Off by default: on the
-  // simulator's nominal deck (20 s, 960x540) the scan-to-map motions pass the gates more often
-  // than the scan-to-scan ones and carry the lidar odometry's along-deck bias into the graph
-  // (fused ATE 0.065 m with them, 0.025 m without; visual alone 0.019 m).
-  bool use_lidar_map_factors = false;
+  // intervals (map_every_n_scans > 1) they add a factor of their own. On by default: without
+  // them the lidar alone is its scan-to-scan motions, which scatter by ~0.27 m per interval on
+  // the simulator's deck; camera_freeze (48 s, 960x540) then gave fused ATE 1.85 m (0.18 m with
+  // them over 55 s). With them the nominal deck is worse (20 s: 0.065 m against 0.025 m without;
+  // visual alone 0.019 m): they pass the gates more often and carry the lidar's along-deck bias.
+  bool use_lidar_map_factors = true;
   // Variance added along a degenerate direction of the lidar: leaves only that direction out.
   double degenerate_variance = 1e4;
   // When no sensor passes for an interval, a constant-velocity factor with these per-interval

@@ -206,7 +206,7 @@ struct FusionTaskConfig {
   bool visual_weak_is_failure = true;     // visual odometry "weak" leaves the camera out
   double visual_covariance_scale = 1.0;   // (0, 1e6]; on the visual odometry's covariances
   double lidar_covariance_scale = 1.0;    // (0, 1e6]; on the lidar odometry's covariances
-  bool lidar_map_factors = false;         // scan-to-map motions as factors (fusion_config.hpp)
+  bool lidar_map_factors = true;          // scan-to-map motions as factors (fusion_config.hpp)
   int max_iterations = 10;                // [1, 100]; Ceres iterations per node
 };
 
