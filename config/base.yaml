@@ -89,6 +89,27 @@ calibration:
   max_range_m: 40                 # farther returns are left out of MI (their intensity follows incidence)
   capture_blur_px: 24             # an extra coarsest MI level with this blur (0 = none)
 
+# Fusion (paper section 4; estimation/fusion/): a Ceres factor graph over lidar-rate nodes with
+# the lidar's scan-to-scan and scan-to-map motions and the camera's frames composed over each node
+# interval, each weighted by its covariance; a sensor whose motion fails its own health, the motion
+# model (eq. 17) or the chi-square gate against the other is left out until it has passed
+# readmit_intervals intervals. Ranges in firmware_app/config/config_types.hpp (FusionTaskConfig).
+fusion:
+  enabled: true
+  initial_pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}  # T_deck_body at the first node
+  window_nodes: 10              # fixed-lag window (1 s at 10 Hz; p99 update 0.6 ms CPU, 20: 2.4 ms)
+  motion_sigma_xy_m: 0.25       # eq. 17 sigma on x and y per node interval (lidar scatter ~0.09 m)
+  motion_sigma_yaw_deg: 1.5     # eq. 17 sigma on yaw per node interval
+  motion_min_probability: 0.75  # the paper's threshold on p(S)
+  disagreement_gate_sigma: 3.09 # chi-square gate on the two sensors' disagreement: 99.9 %
+  readmit_intervals: 5          # consecutive passing intervals before a failed sensor is used again
+  visual_weak_is_failure: true  # visual odometry "weak" (few features) leaves the camera out
+  visual_covariance_scale: 1.0  # scale on the visual odometry's reported covariances
+  lidar_covariance_scale: 1.0   # scale on the lidar odometry's reported covariances
+  lidar_map_factors: true       # scan-to-map motions instead of scan-to-scan (off: the lidar alone is
+                                # its scan-to-scan motions; camera_freeze fused 1.85 m instead of 0.18)
+  max_iterations: 10            # Ceres iterations per node
+
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate
   write_groundtruth: true   # groundtruth.tum, when the input knows it
