@@ -16,6 +16,20 @@ struct MotionModelTestConfig {
   double min_probability = 0.75;   // the paper's threshold: below it the sensor has failed
 };
 
+// How one odometry's trajectory errs (odometry_frame_factors.hpp): white noise around a
+// trajectory whose frame drifts as a random walk. Measured on the simulator's nominal deck (20 s,
+// per 0.1 s node interval against the truth): the camera's interval motions err by 7/6/4 mm
+// (x/y/z) and 0.2 mrad, the lidar's by 21/9/12 mm and 2.5/2.6/1.4 mrad (roll/pitch/yaw) — far
+// more than the lidar's reported covariance (1.5 mm in z): constant-velocity deskew cannot follow
+// the airframe's shake within a sweep. An interval's error is the difference of two pose errors,
+// so the pose sigmas are those figures over √2.
+struct OdometryErrorConfig {
+  double pose_sigma_translation_m = 0.005;
+  double pose_sigma_rotation_rad = 0.0003;
+  double drift_translation_m_per_sqrt_s = 0.01;
+  double drift_rotation_rad_per_sqrt_s = 0.0005;
+};
+
 struct FusionConfig {
   // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
   // prior on the next one. Fixed at start-up: nothing grows with run length.
@@ -59,6 +73,13 @@ struct FusionConfig {
   // them over 55 s). With them the nominal deck is worse (20 s: 0.065 m against 0.025 m without;
   // visual alone 0.019 m): they pass the gates more often and carry the lidar's along-deck bias.
   bool use_lidar_map_factors = true;
+  // The odometries' error models (see OdometryErrorConfig).
+  OdometryErrorConfig visual_error{0.005, 0.0003, 0.01, 0.0005};
+  OdometryErrorConfig lidar_error{0.015, 0.002, 0.02, 0.001};
+  // A sensor's trajectory starts (first use, or use again after it was left out) with its frame
+  // placed at the fused pose this loosely: its own pose factors then place it.
+  double offset_open_sigma_translation_m = 1.0;
+  double offset_open_sigma_rotation_rad = 0.1;
   // Variance added along a degenerate direction of the lidar: leaves only that direction out.
   double degenerate_variance = 1e4;
   // When no sensor passes for an interval, a constant-velocity factor with these per-interval

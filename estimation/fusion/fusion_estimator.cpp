@@ -93,11 +93,13 @@ FusionEstimator::LidarCandidate FusionEstimator::lidar_candidate_of(const Odomet
   c.health = m.health;
   c.motion = to_body_frame(T_body_lidar_, m.motion);
   c.covariance = config_.lidar_covariance_scale * covariance_to_body_frame(T_body_lidar_, m.covariance);
+  c.reported_covariance = c.covariance;
   if (m.health == OdometryHealth::kDegenerate && m.degenerate_direction.norm() > 0) {
     // Leave out only the degenerate direction: a huge variance along it, the rest as reported.
     const Vector6d u = direction_to_body_frame(T_body_lidar_, m.degenerate_direction).normalized();
     c.covariance += config_.degenerate_variance * u * u.transpose();
     c.degenerate = true;
+    c.degenerate_direction = u;
   }
   return c;
 }
@@ -199,7 +201,8 @@ void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_deg
   else ls.verdict = lidar_pass ? SensorVerdict::kUsed : SensorVerdict::kMotionModel;
   if (visual.present && lidar.present) {
     const Disagreement d =
-        disagreement_of(visual.motion, visual.covariance, lidar.motion, lidar.covariance, 0.1 * config_.degenerate_variance);
+        disagreement_of(visual.motion, visual.tested_covariance, lidar.motion, lidar.tested_covariance,
+                        0.1 * config_.degenerate_variance);
     const double threshold = chi_square_quantile(std::max(d.dof, 1), config_.disagreement_gate_z);
     vs.disagreement_chi2 = ls.disagreement_chi2 = d.chi2;
     vs.chi2_threshold = ls.chi2_threshold = threshold;
@@ -214,8 +217,8 @@ void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_deg
       bool blame_visual = visual.probability < lidar.probability;
       if (std::abs(visual.probability - lidar.probability) <= config_.disagreement_probability_margin) {
         const Vector6d diff = log_of(visual.motion.inverse() * lidar.motion);
-        const double visual_own = diff.dot(visual.covariance.ldlt().solve(diff));
-        const double lidar_own = diff.dot(lidar.covariance.ldlt().solve(diff));
+        const double visual_own = diff.dot(visual.tested_covariance.ldlt().solve(diff));
+        const double lidar_own = diff.dot(lidar.tested_covariance.ldlt().solve(diff));
         blame_visual = visual_own < lidar_own;
       }
       if (blame_visual) {
@@ -275,7 +278,7 @@ void FusionEstimator::finalise(const PendingNode& node) {
     if (const std::optional<TimedMotion> v = visual_.between(t_prev, node.stamp_s)) {
       visual.present = true;
       visual.motion = v->motion;
-      visual.covariance = v->covariance;
+      visual.covariance = visual.reported_covariance = v->covariance;
     }
   }
   // The lidar's motion over the interval: the scan-to-map result when it spans exactly this
@@ -288,9 +291,15 @@ void FusionEstimator::finalise(const PendingNode& node) {
     lidar.present = true;
     lidar.motion = interval.motion;
     lidar.covariance = interval.covariance;
+    lidar.reported_covariance = interval.reported_covariance;
+    lidar.degenerate = interval.degenerate;
+    lidar.degenerate_direction = interval.degenerate_direction;
   } else if (interval.present) {
     ++counters_.factors_outside_window;  // its start is not the previous node (after a gap)
   }
+  // An interval's motion errs by both ends' pose noise besides what the odometry reports.
+  visual.tested_covariance = visual.covariance + 2.0 * pose_noise_of(0);
+  lidar.tested_covariance = lidar.covariance + 2.0 * pose_noise_of(1);
   const Eigen::Isometry3d predicted = rescaled(last_interval_motion_, last_interval_s_, dt);
   if (have_motion_model_) {
     if (visual.present) visual.probability = motion_model_probability(visual.motion, predicted, config_.motion_model);
@@ -303,23 +312,38 @@ void FusionEstimator::finalise(const PendingNode& node) {
   for (int i = 0; i < kSensorCount; ++i) {
     out.sensors[i].measured = candidates[i]->present;
     out.sensors[i].motion = candidates[i]->motion;
-    out.sensors[i].covariance = candidates[i]->covariance;
+    out.sensors[i].covariance = candidates[i]->tested_covariance;
   }
   decide(visual, lidar, interval.degenerate, out);
 
   const Eigen::Isometry3d step = visual.present ? visual.motion : lidar.present ? lidar.motion : predicted;
   const NodeId id = graph_.add_node(node.stamp_s, graph_.pose_of(prev) * step);
   ++counters_.nodes;
-  if (visual.present) graph_.add_between(prev, id, visual.motion, visual.covariance);
-  if (lidar.present) graph_.add_between(prev, id, lidar.motion, lidar.covariance);
-  if (lidar.present && node.map.present && !map_spans_interval) {
+  // The lidar's scan-to-map motion over several intervals places its trajectory better than
+  // the scan-to-scan motions composed since its start node.
+  const Eigen::Isometry3d* lidar_from = nullptr;
+  Eigen::Isometry3d lidar_map_Z;
+  if (lidar.present && node.map.present && !map_spans_interval && !trajectories_[1].broken) {
     const NodeId from = graph_.node_at(node.map.from_s, config_.stamp_tolerance_s);
-    if (from < 0) ++counters_.factors_outside_window;
-    else graph_.add_between(from, id, node.map.motion, node.map.covariance);
+    const Eigen::Isometry3d* Z_from = from >= 0 ? trajectories_[1].at(from) : nullptr;
+    if (Z_from) {
+      lidar_map_Z = *Z_from * node.map.motion;
+      lidar_from = &lidar_map_Z;
+    } else {
+      ++counters_.factors_outside_window;
+    }
+  }
+  add_trajectory_pose(0, visual, prev, id, dt, nullptr);
+  add_trajectory_pose(1, lidar, prev, id, dt, lidar_from);
+  // With no sensor, or only a lidar degenerate along a direction, the motion model carries the
+  // node (along that direction): without it the solver is free to wander there.
+  // Before any interval is fused there is no motion model; a degenerate lidar's own motion is
+  // then the best guess there is.
+  if (!visual.present && !(lidar.present && !lidar.degenerate)) {
+    graph_.add_between(prev, id, have_motion_model_ || !lidar.present ? predicted : lidar.motion,
+                       diagonal_covariance(config_.coast_sigma_translation_m, config_.coast_sigma_rotation_rad));
   }
   if (!visual.present && !lidar.present) {
-    graph_.add_between(prev, id, predicted,
-                       diagonal_covariance(config_.coast_sigma_translation_m, config_.coast_sigma_rotation_rad));
     out.coasted = true;
     ++counters_.coasted_nodes;
   }
@@ -334,6 +358,47 @@ void FusionEstimator::finalise(const PendingNode& node) {
   visual_.discard_until(t_prev);
   latest_ = out;
   push_output(out);
+}
+
+Matrix6d FusionEstimator::pose_noise_of(int s) const {
+  const OdometryErrorConfig& e = s == 0 ? config_.visual_error : config_.lidar_error;
+  return diagonal_covariance(e.pose_sigma_translation_m, e.pose_sigma_rotation_rad);
+}
+
+void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev, NodeId id, double dt,
+                                          const Eigen::Isometry3d* Z_override) {
+  Trajectory& tr = trajectories_[static_cast<std::size_t>(s)];
+  if (!c.present) {
+    // Left out or silent: its trajectory past this interval no longer follows the nodes'.
+    if (tr.open) tr.broken = true;
+    return;
+  }
+  const Matrix6d white = pose_noise_of(s);
+  if (!tr.open || tr.broken || !graph_.offset_open(s)) {
+    // (Re)start from the fused pose: the trajectory's frame is placed so that it passes through
+    // the previous node (re-initialisation of the odometry from the fused pose, in its frame).
+    tr = Trajectory{};
+    tr.open = true;
+    graph_.open_offset(s, graph_.pose_of(prev),
+                       diagonal_covariance(config_.offset_open_sigma_translation_m, config_.offset_open_sigma_rotation_rad));
+    graph_.add_pose(s, prev, tr.Z, white);
+    tr.remember(prev);
+  }
+  tr.Z = Z_override ? *Z_override : tr.Z * c.motion;
+  tr.remember(id);
+  Matrix6d pose_covariance = white;
+  if (c.degenerate) {
+    pose_covariance += config_.degenerate_variance * c.degenerate_direction * c.degenerate_direction.transpose();
+  }
+  graph_.add_pose(s, id, tr.Z, pose_covariance);
+  // The frame drifts by the interval's reported uncertainty and the configured random walk; a
+  // perturbation w of Z_j (its own frame) is one of Ad_{Z_j}·w of the offset.
+  const OdometryErrorConfig& e = s == 0 ? config_.visual_error : config_.lidar_error;
+  const Matrix6d drift = diagonal_covariance(e.drift_translation_m_per_sqrt_s * std::sqrt(dt),
+                                             e.drift_rotation_rad_per_sqrt_s * std::sqrt(dt));
+  const Matrix6d Ad = adjoint_of(tr.Z);
+  graph_.inflate_offset(s, Ad * (c.reported_covariance + drift) * Ad.transpose());
+  if (c.degenerate) graph_.forget_offset_direction(s, Ad * c.degenerate_direction);
 }
 
 void FusionEstimator::push_output(const FusedPose& pose) {

@@ -65,8 +65,10 @@ class FusionEstimator {
     bool present = false;
     double from_s = 0;
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-    Matrix6d covariance = Matrix6d::Identity();
+    Matrix6d covariance = Matrix6d::Identity();           // with the degenerate direction inflated
+    Matrix6d reported_covariance = Matrix6d::Identity();  // without
     bool degenerate = false;
+    Vector6d degenerate_direction = Vector6d::Zero();  // unit, body frame
     OdometryHealth health = OdometryHealth::kOk;
   };
   struct PendingNode {
@@ -76,8 +78,33 @@ class FusionEstimator {
   struct Candidate {
     bool present = false;
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-    Matrix6d covariance = Matrix6d::Identity();
+    Matrix6d covariance = Matrix6d::Identity();  // as reported, scaled (and degenerate-inflated)
+    Matrix6d reported_covariance = Matrix6d::Identity();  // as reported, scaled
+    Matrix6d tested_covariance = Matrix6d::Identity();  // plus both ends' white pose noise
     double probability = 1.0;
+    bool degenerate = false;
+    Vector6d degenerate_direction = Vector6d::Zero();
+  };
+  // One sensor's trajectory in its own frame, composed from its admitted motions since it was
+  // last (re)started: Z at the latest node, and at recent nodes for motions over several.
+  struct Trajectory {
+    bool open = false;
+    bool broken = false;  // an interval without this sensor's motion: restart at its next use
+    Eigen::Isometry3d Z = Eigen::Isometry3d::Identity();
+    std::array<NodeId, 16> history_node{};
+    std::array<Eigen::Isometry3d, 16> history_Z{};
+    std::size_t history_next = 0;
+    void remember(NodeId id) {
+      history_node[history_next % history_node.size()] = id;
+      history_Z[history_next % history_Z.size()] = Z;
+      ++history_next;
+    }
+    const Eigen::Isometry3d* at(NodeId id) const {
+      for (std::size_t i = 0; i < history_node.size() && i < history_next; ++i) {
+        if (history_node[i] == id) return &history_Z[i];
+      }
+      return nullptr;
+    }
   };
 
   void add_visual(const OdometryMeasurement& m);
@@ -88,6 +115,10 @@ class FusionEstimator {
   void finalise(const PendingNode& node);
   void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, FusedPose& out);
   void push_output(const FusedPose& pose);
+  // Puts sensor s's motion over prev -> id into the graph as a pose of its trajectory.
+  void add_trajectory_pose(int s, const Candidate& c, NodeId prev, NodeId id, double dt,
+                           const Eigen::Isometry3d* Z_override);
+  Matrix6d pose_noise_of(int s) const;
 
   FusionConfig config_;
   Eigen::Isometry3d initial_pose_;
@@ -97,6 +128,7 @@ class FusionEstimator {
   SlidingWindowGraph graph_;
   VisualIntervalComposer visual_;
   std::array<SensorGate, kSensorCount> gates_;
+  std::array<Trajectory, kSensorCount> trajectories_{};
 
   std::array<PendingNode, 8> pending_{};  // nodes from the lidar waiting for the visual frames
   std::size_t pending_head_ = 0, pending_count_ = 0;

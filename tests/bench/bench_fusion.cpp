@@ -43,7 +43,7 @@ void BM_FusionUpdate(benchmark::State& state) {
   test::StreamOptions o;
   o.duration_s = 60.0;
   const std::vector<test::StreamEvent> events = test::make_streams(o);
-  est::fusion::FusionConfig config;
+  est::fusion::FusionConfig config = test::stream_fusion_config();
   config.window_nodes = static_cast<int>(state.range(0));
   std::vector<double> cpu, wall;
   for (auto _ : state) {

@@ -69,7 +69,7 @@ TEST(FusionEstimator, CorruptedLidarIsExcludedByTheGatesAndReadmittedAfterHyster
     error.translation().y() = 0.15;
     e.m.motion = e.m.motion * error;
   }
-  fu::FusionConfig config;
+  fu::FusionConfig config = stream_fusion_config();
   fu::FusionEstimator reference = make_estimator(config);
   const double reference_max_error = fused_max_error(run_fusion(reference, make_streams(o)));
   fu::FusionEstimator f = make_estimator(config);
@@ -94,8 +94,10 @@ TEST(FusionEstimator, CorruptedLidarIsExcludedByTheGatesAndReadmittedAfterHyster
   }
   EXPECT_TRUE(excluded);
   EXPECT_TRUE(readmitted);
-  // The corruption adds 3 m over 2 s; left out, it costs at most 2 cm more than a clean run.
-  EXPECT_LT(max_error, reference_max_error + 0.02) << "clean run " << reference_max_error;
+  // The corruption adds 3 m over 2 s; left out, it costs at most 3 cm more than a clean run
+  // (the lidar comes back on a new trajectory through the fused pose: what its old one knew of
+  // the past is gone, and the two runs' random walks part by 2 cm over the next 8 s).
+  EXPECT_LT(max_error, reference_max_error + 0.03) << "clean run " << reference_max_error;
 }
 
 TEST(FusionEstimator, CorruptedVisualOdometryIsExcludedWhenItDriftsSlowly) {
@@ -168,7 +170,7 @@ TEST(FusionEstimator, VisualTrackingLossLeavesTheLidarAloneAndTheCameraComesBack
     }
     events.push_back(e);
   }
-  fu::FusionConfig config;
+  fu::FusionConfig config = stream_fusion_config();
   fu::FusionEstimator f = make_estimator(config);
   const std::vector<fu::FusedPose> fused = run_fusion(f, events);
   bool back = false;
@@ -212,7 +214,7 @@ TEST(FusionEstimator, LidarDropoutKeepsNodesAtTheScanPeriodFromTheVisualOdometry
 TEST(FusionEstimator, WindowNeverGrows) {
   StreamOptions o;
   o.duration_s = 60.0;
-  fu::FusionConfig config;
+  fu::FusionConfig config = stream_fusion_config();
   config.window_nodes = 12;
   fu::FusionEstimator f = make_estimator(config);
   const std::size_t factor_capacity = f.graph().factor_capacity();
@@ -316,7 +318,7 @@ TEST(FusionEstimator, ScanToMapMotionSupersedesTheScanToScanMotionOfTheSameInter
     scan.m.motion = scan.m.motion * off;
     events.push_back(scan);
   }
-  fu::FusionConfig config;
+  fu::FusionConfig config = stream_fusion_config();
   config.use_lidar_map_factors = true;
   fu::FusionEstimator f = make_estimator(config);
   const std::vector<fu::FusedPose> fused = run_fusion(f, events);

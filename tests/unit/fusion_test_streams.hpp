@@ -103,8 +103,25 @@ inline std::vector<StreamEvent> make_streams(const StreamOptions& o) {
   return events;
 }
 
+// The fusion configured for these streams' error: each motion is the truth with independent
+// noise of the covariance it reports, so the odometries' trajectories are random walks with no
+// white noise of their own around them (the service's defaults describe the simulator's
+// odometries, which have a lot of it). The fusion holds a trajectory's frame fixed across its
+// window, so the pose noise stands for the walk within a window: the default noise (2 mm,
+// 0.2 mrad per interval) over about half the window's 10 intervals.
+inline fu::FusionConfig stream_fusion_config() {
+  fu::FusionConfig c;
+  for (fu::OdometryErrorConfig* e : {&c.visual_error, &c.lidar_error}) {
+    e->pose_sigma_translation_m = 0.005;
+    e->pose_sigma_rotation_rad = 0.0005;
+    e->drift_translation_m_per_sqrt_s = 1e-4;
+    e->drift_rotation_rad_per_sqrt_s = 1e-5;
+  }
+  return c;
+}
+
 // A fusion estimator on the test rig, starting at the truth.
-inline fu::FusionEstimator make_estimator(const fu::FusionConfig& config = {}) {
+inline fu::FusionEstimator make_estimator(const fu::FusionConfig& config = stream_fusion_config()) {
   fu::FusionEstimator f(config, truth_at(0.0), true, true);
   f.set_extrinsics(camera_mount(), lidar_mount());
   return f;
