@@ -2,10 +2,7 @@
 // painted-corner scene (calibration_test_scene.hpp, where MI is known to recover the truth), with
 // calib.txt's Tr 10 cm / 3 degrees off; and its errors for missing and corrupt files.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <iomanip>
 
@@ -13,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "calibration_test_scene.hpp"
+#include "cli_runner.hpp"
 #include "estimation/calibration/extrinsic_estimate.hpp"
 #include "estimation/calibration/mutual_information_calibration.hpp"
 #include "temp_dir.hpp"
@@ -22,25 +20,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result run(const std::string& args) {
-  const std::string err_file = std::filesystem::temp_directory_path() / ("deckloc_calib_err_" + std::to_string(getpid()));
-  const std::string cmd = std::string(DECKLOC_BINARY) + " " + args + " 2>" + err_file;
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream f(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(f), {});
-  std::filesystem::remove(err_file);
-  return r;
-}
+using Result = test::CliResult;
+using test::run_deckloc;
 
 std::string matrix_line(const Eigen::Matrix<double, 3, 4>& m) {
   std::ostringstream s;
@@ -93,7 +74,7 @@ TEST(CalibrateCommand, RecoversThePaintedCornerFromAGuessTenCentimetresThreeDegr
   Eigen::Matrix<double, 6, 1> off;
   off << 0.0577, -0.0577, 0.0577, 1.732 * kDeg, 1.732 * kDeg, -1.732 * kDeg;  // 10 cm, 3 degrees
   write_sequence(d / "seq", est::calib::perturbed_extrinsic(truth, off));
-  const Result r = run(calibrate_args(d));
+  const Result r = run_deckloc(calibrate_args(d));
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const YAML::Node y = YAML::LoadFile((d / "out/extrinsic.yaml").string());
   EXPECT_EQ(y["status"].as<std::string>(), "converged");
@@ -131,28 +112,28 @@ TEST(CalibrateCommand, NamesMissingAndCorruptFiles) {
   write_sequence(d / "seq", test::PaintedCorner::true_T_camera_lidar());
   // A scan whose size is not a whole number of points.
   std::ofstream(d / "seq/velodyne/000000.bin", std::ios::binary | std::ios::app) << "x";
-  Result r = run(calibrate_args(d));
+  Result r = run_deckloc(calibrate_args(d));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("velodyne/000000.bin"), std::string::npos) << r.err;
   // An image that is not a PNG.
   write_sequence(d / "seq", test::PaintedCorner::true_T_camera_lidar());
   std::ofstream(d / "seq/image_0/000000.png", std::ios::binary | std::ios::trunc) << "not an image";
-  r = run(calibrate_args(d));
+  r = run_deckloc(calibrate_args(d));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("image_0/000000.png"), std::string::npos) << r.err;
   // No lidar at all.
   write_sequence(d / "seq", test::PaintedCorner::true_T_camera_lidar());
   std::filesystem::remove_all(d / "seq/velodyne");
-  r = run(calibrate_args(d));
+  r = run_deckloc(calibrate_args(d));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("velodyne"), std::string::npos) << r.err;
   // No calib.txt.
   std::filesystem::remove(d / "seq/calib.txt");
-  r = run(calibrate_args(d));
+  r = run_deckloc(calibrate_args(d));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("calib.txt"), std::string::npos) << r.err;
   // No sequence given.
-  r = run(std::string("calibrate --config ") + DECKLOC_SOURCE_DIR + "/config/kitti.yaml --out " + (d / "out").string());
+  r = run_deckloc(std::string("calibrate --config ") + DECKLOC_SOURCE_DIR + "/config/kitti.yaml --out " + (d / "out").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("replay.sequence_dir"), std::string::npos) << r.err;
 }
@@ -163,7 +144,7 @@ TEST(CalibrateCommand, RefusesWhenTheGuessLeavesTooFewPointsInView) {
   Eigen::Isometry3d away = test::PaintedCorner::true_T_camera_lidar();
   away.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() * away.linear();
   write_sequence(d / "seq", away);
-  const Result r = run(calibrate_args(d));
+  const Result r = run_deckloc(calibrate_args(d));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("no estimate"), std::string::npos) << r.err;
   const YAML::Node y = YAML::LoadFile((d / "out/extrinsic.yaml").string());

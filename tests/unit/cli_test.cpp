@@ -1,36 +1,16 @@
 // The deckloc binary as a user meets it: help, bad configs, bad arguments.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "cli_runner.hpp"
+
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result run_deckloc(const std::string& args) {
-  const std::string err_file = std::filesystem::temp_directory_path() /
-                               ("deckloc_cli_err_" + std::to_string(getpid()));
-  const std::string cmd = std::string(DECKLOC_BINARY) + " " + args + " 2>" + err_file;
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream f(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(f), {});
-  std::filesystem::remove(err_file);
-  return r;
-}
+using Result = deckloc::test::CliResult;
+using deckloc::test::run_deckloc;
 
 int lines(const std::string& s) {
   int n = 0;

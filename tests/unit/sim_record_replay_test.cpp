@@ -3,9 +3,7 @@
 // replay backend then delivers the same samples - images, scans with every point's ring and time
 // offset, IMU and ground truth - so the service produces the same outputs from either.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/service/backend_factory.hpp"
 #include "temp_dir.hpp"
@@ -26,10 +25,12 @@ const std::string kScenario = std::string(DECKLOC_SOURCE_DIR) + "/config/scenari
 // Three seconds at a tenth of the resolution: 90 frames, 30 scans, 300 IMU samples.
 const std::vector<std::string> kShort = {"sim.duration_s=3", "sim.camera_scale=0.1"};
 
-int run_deckloc(const std::string& args) {
-  const std::string cmd = std::string(DECKLOC_BINARY) + " " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+// deckloc's exit code, with what it wrote to stderr shown when it fails.
+::testing::AssertionResult deckloc_succeeds(const std::string& args) {
+  const test::CliResult r = test::run_deckloc(args);
+  if (r.status == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "deckloc " << args << " exited " << r.status << ":\n"
+                                       << r.err;
 }
 
 std::string set_args(const std::vector<std::string>& overrides) {
@@ -60,9 +61,8 @@ bool same_points(const hal::LidarScan& a, const hal::LidarScan& b) {
 class SimRecordReplay : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_EQ(run_deckloc("record --config " + kScenario + set_args(kShort) + " --out " +
-                          (dir_ / "data").string()),
-              0);
+    ASSERT_TRUE(deckloc_succeeds("record --config " + kScenario + set_args(kShort) + " --out " +
+                                 (dir_ / "data").string()));
   }
   std::vector<std::string> replay_overrides() const {
     std::vector<std::string> o = kShort;
@@ -149,10 +149,10 @@ TEST_F(SimRecordReplay, TheReplayDeliversTheLiveSamplesExactly) {
 // timing) is byte-identical between the live simulator and its recording.
 TEST_F(SimRecordReplay, TheServiceWritesTheSameOutputsLiveAndFromTheRecording) {
   const fs::path live = dir_ / "live", replayed = dir_ / "replay";
-  ASSERT_EQ(run_deckloc("run --config " + kScenario + set_args(kShort) + " --out " + live.string()), 0);
-  ASSERT_EQ(run_deckloc("run --config " + kScenario + set_args(replay_overrides()) + " --out " +
-                        replayed.string()),
-            0);
+  ASSERT_TRUE(
+      deckloc_succeeds("run --config " + kScenario + set_args(kShort) + " --out " + live.string()));
+  ASSERT_TRUE(deckloc_succeeds("run --config " + kScenario + set_args(replay_overrides()) +
+                               " --out " + replayed.string()));
   std::vector<std::string> compared;
   for (const auto& e : fs::directory_iterator(live)) {
     const std::string name = e.path().filename().string();
