@@ -9,7 +9,6 @@
 #include "firmware_app/commands/calibrate_command_inputs.hpp"
 #include "firmware_app/commands/calibrate_command_outputs.hpp"
 #include "firmware_app/commands/run_arguments.hpp"
-#include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/config/transform_config.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
@@ -59,21 +58,13 @@ void print_difference(std::ostream& out, const char* what, const est::Isometry3&
 }  // namespace
 
 int run_calibrate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  RunArguments a;
-  if (const std::string e = parse_run_arguments(args, a); !e.empty() || a.config_path.empty()) {
-    err << "deckloc calibrate: " << (e.empty() ? "--config FILE is required" : e) << "\n" << kUsage << "\n";
-    return 2;
-  }
-  ServiceConfig cfg;
-  try {
-    cfg = load_config(a.config_path, a.overrides);
-  } catch (const ConfigError& e) {
-    err << "deckloc: config error: " << e.what() << "\n";
-    return 2;
-  }
+  const CommandStart start = start_config_command("calibrate", kUsage, args, err);
+  if (!start.ok()) return start.exit_code;
+  const RunArguments& a = start.arguments;
+  const ServiceConfig& cfg = start.config;
   if (cfg.replay.sequence_dir.empty()) {
     err << "deckloc calibrate: replay.sequence_dir is required (--set replay.sequence_dir=DIR)\n" << kUsage << "\n";
-    return 2;
+    return kCommandExitUsageError;
   }
 
   CalibrationReport report;

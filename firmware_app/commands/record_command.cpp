@@ -6,7 +6,6 @@
 
 #include "firmware_app/commands/run_arguments.hpp"
 #include "firmware_app/commands/stop_signals.hpp"
-#include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/config/transform_config.hpp"
 #include "firmware_app/service/backend_factory.hpp"
 #include "sim_hal/replay/kitti_writer.hpp"
@@ -102,19 +101,10 @@ std::ofstream open_csv(const std::string& path, const char* header) {
 }  // namespace
 
 int run_record_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  RunArguments a;
-  if (const std::string e = parse_run_arguments(args, a); !e.empty() || a.config_path.empty()) {
-    err << "deckloc record: " << (e.empty() ? "--config FILE is required" : e) << "\n"
-        << kUsage << "\n";
-    return 2;
-  }
-  ServiceConfig cfg;
-  try {
-    cfg = load_config(a.config_path, a.overrides);
-  } catch (const ConfigError& e) {
-    err << "deckloc: config error: " << e.what() << "\n";
-    return 2;
-  }
+  const CommandStart start = start_config_command("record", kUsage, args, err);
+  if (!start.ok()) return start.exit_code;
+  const RunArguments& a = start.arguments;
+  const ServiceConfig& cfg = start.config;
   try {
     std::unique_ptr<hal::Backend> backend = open_backend(cfg);
     sim::KittiWriterOptions wo;

@@ -110,32 +110,24 @@ std::string default_config_path() { return std::string(DECKLOC_SOURCE_DIR) + "/c
 
 int run_run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   RunArguments a;
-  if (const std::string e = parse_run_arguments(args, a); !e.empty()) {
-    err << "deckloc run: " << e << "\n" << kRunUsage << "\n";
-    return 2;
+  if (!parse_command_arguments("run", kRunUsage, ConfigFlag::kOptional, args, a, err)) {
+    return kCommandExitUsageError;
   }
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);
   if (ec) {
     err << "deckloc run: cannot create output directory " << a.out_dir << ": " << ec.message() << "\n";
-    return 1;
+    return kCommandExitFailure;
   }
-  ServiceConfig cfg;
-  try {
-    std::vector<std::string> overrides = a.overrides;
-    if (a.config_path.empty()) {
-      // The embedded default: the simulator's nominal deck scenario, shortened (config/demo.yaml).
-      out << "deckloc run: no --config, using the embedded default " << default_config_path() << "\n";
-      a.config_path = default_config_path();
-    }
-    cfg = load_config(a.config_path, overrides);
-  } catch (const ConfigError& e) {
-    err << "deckloc: config error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "deckloc run: " << e.what() << "\n";
-    return 1;
+  if (a.config_path.empty()) {
+    // The embedded default: the simulator's nominal deck scenario, shortened (config/demo.yaml).
+    out << "deckloc run: no --config, using the embedded default " << default_config_path() << "\n";
+    a.config_path = default_config_path();
   }
+  int exit_code = 0;
+  const std::optional<ServiceConfig> loaded = load_command_config("run", a, err, exit_code);
+  if (!loaded) return exit_code;
+  const ServiceConfig& cfg = *loaded;
 
   try {
     write_text_file(a.out_dir + "/config.yaml", to_yaml(cfg));
