@@ -109,6 +109,12 @@ fusion:
   lidar_map_factors: true       # scan-to-map motions instead of scan-to-scan (off: the lidar alone is
                                 # its scan-to-scan motions; camera_freeze fused 1.85 m instead of 0.18)
   max_iterations: 10            # Ceres iterations per node
+  # Each odometry's trajectory ties to the nodes through its own frame (estimation/fusion/
+  # fusion_config.hpp): white noise per node around it, and a random walk of that frame. Measured
+  # on nominal: the camera's interval motions err by ~7 mm and 0.2 mrad, the lidar's by ~21 mm and
+  # 2.5 mrad (constant-velocity deskew does not follow the airframe's shake within a sweep).
+  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.01, drift_deg_per_sqrt_s: 0.029}
+  lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.02, drift_deg_per_sqrt_s: 0.057}
 
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate

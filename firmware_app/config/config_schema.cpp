@@ -77,6 +77,8 @@ constexpr NumberRange kFusionGateSigma = NumberRange::above(0, 20);
 constexpr NumberRange kFusionReadmitIntervals = NumberRange::closed(1, 1000);
 constexpr NumberRange kFusionCovarianceScale = NumberRange::above(0, 1e6);
 constexpr NumberRange kFusionIterations = NumberRange::closed(1, 100);
+constexpr NumberRange kFusionErrorM = NumberRange::above(0, 10);
+constexpr NumberRange kFusionErrorDeg = NumberRange::above(0, 90);
 // A sensor mount lies on the airframe: within 100 m of the body origin. Pitch stays within
 // +-90 degrees so that every rotation has one spelling (the one rpy_from_rotation returns).
 constexpr NumberRange kMountOffsetM = NumberRange::closed(-100, 100);
@@ -268,6 +270,15 @@ void read_calibration(FieldReader& top, CalibrationConfig& c) {
   reader.finish();
 }
 
+void read_odometry_error(FieldReader& fusion, const char* key, OdometryErrorTaskConfig& e) {
+  FieldReader reader = fusion.section(key);
+  reader.read_number("pose_sigma_m", e.pose_sigma_m, kFusionErrorM);
+  reader.read_number("pose_sigma_deg", e.pose_sigma_deg, kFusionErrorDeg);
+  reader.read_number("drift_m_per_sqrt_s", e.drift_m_per_sqrt_s, kFusionErrorM);
+  reader.read_number("drift_deg_per_sqrt_s", e.drift_deg_per_sqrt_s, kFusionErrorDeg);
+  reader.finish();
+}
+
 void read_fusion(FieldReader& top, FusionTaskConfig& f) {
   FieldReader reader = top.section("fusion");
   reader.read_flag("enabled", f.enabled);
@@ -286,6 +297,8 @@ void read_fusion(FieldReader& top, FusionTaskConfig& f) {
   reader.read_number("visual_covariance_scale", f.visual_covariance_scale, kFusionCovarianceScale);
   reader.read_number("lidar_covariance_scale", f.lidar_covariance_scale, kFusionCovarianceScale);
   reader.read_flag("lidar_map_factors", f.lidar_map_factors);
+  read_odometry_error(reader, "visual_error", f.visual_error);
+  read_odometry_error(reader, "lidar_error", f.lidar_error);
   reader.read_whole_number("max_iterations", f.max_iterations, kFusionIterations);
   reader.finish();
 }

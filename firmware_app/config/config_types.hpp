@@ -216,6 +216,15 @@ struct CalibrationConfig {
   double capture_blur_px = 24.0;
 };
 
+// How one odometry's trajectory errs, for fusion (estimation/fusion/fusion_config.hpp
+// OdometryErrorConfig): white noise around a trajectory whose frame drifts as a random walk.
+struct OdometryErrorTaskConfig {
+  double pose_sigma_m = 0.005;           // (0, 10]; white position noise per node
+  double pose_sigma_deg = 0.017;         // (0, 90]; white attitude noise per node
+  double drift_m_per_sqrt_s = 0.01;      // (0, 10]; random walk of the trajectory's frame
+  double drift_deg_per_sqrt_s = 0.029;   // (0, 90]
+};
+
 // Fusion (issue 7, paper section 4): the sliding-window factor graph over lidar-rate nodes. The
 // parameters are those of estimation/fusion/fusion_config.hpp, which documents each one.
 struct FusionTaskConfig {
@@ -232,6 +241,8 @@ struct FusionTaskConfig {
   double visual_covariance_scale = 1.0;   // (0, 1e6]; on the visual odometry's covariances
   double lidar_covariance_scale = 1.0;    // (0, 1e6]; on the lidar odometry's covariances
   bool lidar_map_factors = true;          // scan-to-map motions as factors (fusion_config.hpp)
+  OdometryErrorTaskConfig visual_error;   // measured on nominal (fusion_config.hpp)
+  OdometryErrorTaskConfig lidar_error{0.015, 0.115, 0.02, 0.057};
   int max_iterations = 10;                // [1, 100]; Ceres iterations per node
 };
 

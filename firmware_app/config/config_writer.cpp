@@ -220,6 +220,15 @@ void put_calibration(YAML::Emitter& out, const CalibrationConfig& c) {
   out << YAML::EndMap;
 }
 
+void put_odometry_error(YAML::Emitter& out, const char* key, const OdometryErrorTaskConfig& e) {
+  out << YAML::Key << key << YAML::Value << YAML::BeginMap;
+  put_number(out, "pose_sigma_m", e.pose_sigma_m);
+  put_number(out, "pose_sigma_deg", e.pose_sigma_deg);
+  put_number(out, "drift_m_per_sqrt_s", e.drift_m_per_sqrt_s);
+  put_number(out, "drift_deg_per_sqrt_s", e.drift_deg_per_sqrt_s);
+  out << YAML::EndMap;
+}
+
 void put_fusion(YAML::Emitter& out, const FusionTaskConfig& f) {
   out << YAML::Key << "fusion" << YAML::Value << YAML::BeginMap;
   put_flag(out, "enabled", f.enabled);
@@ -234,6 +243,8 @@ void put_fusion(YAML::Emitter& out, const FusionTaskConfig& f) {
   put_number(out, "visual_covariance_scale", f.visual_covariance_scale);
   put_number(out, "lidar_covariance_scale", f.lidar_covariance_scale);
   put_flag(out, "lidar_map_factors", f.lidar_map_factors);
+  put_odometry_error(out, "visual_error", f.visual_error);
+  put_odometry_error(out, "lidar_error", f.lidar_error);
   put_number(out, "max_iterations", f.max_iterations);
   out << YAML::EndMap;
 }

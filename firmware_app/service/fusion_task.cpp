@@ -20,6 +20,15 @@ namespace fu = est::fusion;
 
 constexpr double kDegreesToRadians = 3.14159265358979323846 / 180.0;
 
+fu::OdometryErrorConfig error_model_of(const OdometryErrorTaskConfig& e) {
+  fu::OdometryErrorConfig c;
+  c.pose_sigma_translation_m = e.pose_sigma_m;
+  c.pose_sigma_rotation_rad = e.pose_sigma_deg * kDegreesToRadians;
+  c.drift_translation_m_per_sqrt_s = e.drift_m_per_sqrt_s;
+  c.drift_rotation_rad_per_sqrt_s = e.drift_deg_per_sqrt_s * kDegreesToRadians;
+  return c;
+}
+
 fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
   const FusionTaskConfig& t = cfg.fusion;
   fu::FusionConfig c;
@@ -34,6 +43,8 @@ fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
   c.visual_covariance_scale = t.visual_covariance_scale;
   c.lidar_covariance_scale = t.lidar_covariance_scale;
   c.use_lidar_map_factors = t.lidar_map_factors;
+  c.visual_error = error_model_of(t.visual_error);
+  c.lidar_error = error_model_of(t.lidar_error);
   c.max_iterations = t.max_iterations;
   // A node waits for the camera frame after its stamp: at least one camera period and a half.
   c.visual_wait_s = std::max(c.visual_wait_s, 1.5 / cfg.sensors.camera.rate_hz);
