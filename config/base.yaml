@@ -112,9 +112,10 @@ fusion:
   # Each odometry's trajectory ties to the nodes through its own frame (estimation/fusion/
   # fusion_config.hpp): white noise per node around it, and a random walk of that frame. Measured
   # on nominal: the camera's interval motions err by ~7 mm and 0.2 mrad, the lidar's by ~21 mm and
-  # 2.5 mrad (constant-velocity deskew does not follow the airframe's shake within a sweep).
-  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.01, drift_deg_per_sqrt_s: 0.029}
-  lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.02, drift_deg_per_sqrt_s: 0.057}
+  # 2.5 mrad (constant-velocity deskew does not follow the airframe's shake within a sweep); the
+  # camera's heading wanders ~0.2 deg over 40 s, the lidar's +-0.5 deg within 10 s.
+  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.025, drift_deg_per_sqrt_s: 0.029}
+  lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.035, drift_deg_per_sqrt_s: 0.15}
 
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate

@@ -21,6 +21,19 @@ add_test(NAME scenario_lidar_odometry
           -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/lidar_odometry_scenario.cmake)
 set_tests_properties(scenario_lidar_odometry PROPERTIES LABELS scenario TIMEOUT 300)
 
+# Fusion on every scenario of config/scenarios/ at CI size, one test each so that ctest runs them
+# in parallel (tests/scenario/fusion_scenario.cmake, which holds each one's CI size and bounds;
+# ~1-2 min each on one core).
+file(GLOB DECKLOC_SCENARIO_FILES CONFIGURE_DEPENDS ${DECKLOC_ROOT}/config/scenarios/*.yaml)
+foreach(file IN LISTS DECKLOC_SCENARIO_FILES)
+  get_filename_component(name ${file} NAME_WE)
+  add_test(NAME scenario_fusion_${name}
+    COMMAND ${CMAKE_COMMAND} -DDECKLOC=$<TARGET_FILE:deckloc> -DSOURCE_DIR=${DECKLOC_ROOT}
+            -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_fusion -DSCENARIO=${name}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/fusion_scenario.cmake)
+  set_tests_properties(scenario_fusion_${name} PROPERTIES LABELS "scenario;fusion" TIMEOUT 900)
+endforeach()
+
 if(DECKLOC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -26,7 +26,7 @@ struct MotionModelTestConfig {
 struct OdometryErrorConfig {
   double pose_sigma_translation_m = 0.005;
   double pose_sigma_rotation_rad = 0.0003;
-  double drift_translation_m_per_sqrt_s = 0.01;
+  double drift_translation_m_per_sqrt_s = 0.025;
   double drift_rotation_rad_per_sqrt_s = 0.0005;
 };
 
@@ -74,8 +74,10 @@ struct FusionConfig {
   // visual alone 0.019 m): they pass the gates more often and carry the lidar's along-deck bias.
   bool use_lidar_map_factors = true;
   // The odometries' error models (see OdometryErrorConfig).
-  OdometryErrorConfig visual_error{0.005, 0.0003, 0.01, 0.0005};
-  OdometryErrorConfig lidar_error{0.015, 0.002, 0.02, 0.001};
+  // The drifts from nominal's whole run: the camera's heading wanders by ~0.2 degrees over 40 s,
+  // the lidar's by ±0.5 degrees within 10 s; both positions by 0.15-0.25 m over 45 s.
+  OdometryErrorConfig visual_error{0.005, 0.0003, 0.025, 0.0005};
+  OdometryErrorConfig lidar_error{0.015, 0.002, 0.035, 0.0026};
   // A sensor's trajectory starts (first use, or use again after it was left out) with its frame
   // placed at the fused pose this loosely: its own pose factors then place it.
   double offset_open_sigma_translation_m = 1.0;

@@ -206,8 +206,12 @@ void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_deg
     const double threshold = chi_square_quantile(std::max(d.dof, 1), config_.disagreement_gate_z);
     vs.disagreement_chi2 = ls.disagreement_chi2 = d.chi2;
     vs.chi2_threshold = ls.chi2_threshold = threshold;
-    if (d.chi2 <= threshold && !visual_pass && !lidar_pass) {
-      // Both leave the motion model the same way: the aircraft's motion changed; keep both.
+    if (d.chi2 <= threshold && (!visual_pass || !lidar_pass)) {
+      // One or both leave the motion model, but the two agree: the aircraft's motion changed
+      // (two independent sensors saying so outweigh the model); keep both. On the nominal deck
+      // at 81.8 s the camera failed the model (p 0.64) against fused motion dragged by a
+      // degenerate lidar it agreed with (chi2 9.9 of 20.7); leaving it out left that lidar
+      // alone, and the fused heading went 3.4 degrees off.
       visual_pass = lidar_pass = true;
       vs.verdict = ls.verdict = SensorVerdict::kUsed;
     } else if (d.chi2 > threshold && visual_pass && lidar_pass) {

@@ -23,7 +23,7 @@ constexpr const char* kRunUsage =
     "usage: deckloc run [--config FILE] [--set key.path=value]... --out DIR";
 
 // The estimate files a run may write, best first; each is judged against groundtruth.tum.
-constexpr const char* kEstimateFiles[] = {"fused.tum", "vo.tum", "lo.tum"};
+constexpr const char* kEstimateFiles[] = {"fused.tum", "predicted.tum", "vo.tum", "lo.tum"};
 
 struct EstimateAccuracy {
   std::string file;
@@ -55,7 +55,7 @@ void print_accuracy(std::ostream& out, const std::vector<EstimateAccuracy>& accu
   out << "\n  accuracy against ground truth (ATE after SE(3) alignment; deckloc eval for more):\n";
   for (const EstimateAccuracy& a : accuracy) {
     const auto& aligned = a.summary.ate.aligned;
-    out << "    " << std::left << std::setw(10) << a.file << std::right << std::setprecision(3)
+    out << "    " << std::left << std::setw(15) << a.file << std::right << std::setprecision(3)
         << "ATE RMSE " << aligned.position_m.rmse << " m, max " << aligned.position_m.max
         << " m over " << a.summary.association.matched() << " poses";
     if (a.summary.drift_percent_per_10m) {

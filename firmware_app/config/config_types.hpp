@@ -221,7 +221,7 @@ struct CalibrationConfig {
 struct OdometryErrorTaskConfig {
   double pose_sigma_m = 0.005;           // (0, 10]; white position noise per node
   double pose_sigma_deg = 0.017;         // (0, 90]; white attitude noise per node
-  double drift_m_per_sqrt_s = 0.01;      // (0, 10]; random walk of the trajectory's frame
+  double drift_m_per_sqrt_s = 0.025;     // (0, 10]; random walk of the trajectory's frame
   double drift_deg_per_sqrt_s = 0.029;   // (0, 90]
 };
 
@@ -242,7 +242,7 @@ struct FusionTaskConfig {
   double lidar_covariance_scale = 1.0;    // (0, 1e6]; on the lidar odometry's covariances
   bool lidar_map_factors = true;          // scan-to-map motions as factors (fusion_config.hpp)
   OdometryErrorTaskConfig visual_error;   // measured on nominal (fusion_config.hpp)
-  OdometryErrorTaskConfig lidar_error{0.015, 0.115, 0.02, 0.057};
+  OdometryErrorTaskConfig lidar_error{0.015, 0.115, 0.035, 0.15};
   int max_iterations = 10;                // [1, 100]; Ceres iterations per node
 };
 

@@ -53,7 +53,9 @@ struct FixedText {
   const char* c_str() const { return chars.data(); }
 };
 
-enum class TrajectoryStream : std::uint8_t { kGroundTruth, kFused, kVisual, kLidar };
+// kPredicted: the latest fused node carried forward by the visual increments since, at
+// output.pose_rate_hz (fusion_task.cpp).
+enum class TrajectoryStream : std::uint8_t { kGroundTruth, kFused, kVisual, kLidar, kPredicted };
 
 struct TrajectorySample {
   TrajectoryStream stream = TrajectoryStream::kGroundTruth;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "estimation/fusion/fusion_estimator.hpp"
 #include "firmware_app/config/transform_config.hpp"
@@ -103,6 +104,7 @@ class FusionRunner {
     fusion_.add(measurement_of(msg));
     fu::FusedPose fused;
     while (fusion_.pop_fused(fused)) publish(fused);
+    publish_prediction();
   }
 
  private:
@@ -113,6 +115,23 @@ class FusionRunner {
     pose.pose.pose = sim::pose_from_isometry(f.T_deck_body);
     p_.send_output(pose);
     publish_health(pose.pose.stamp, f);
+  }
+
+  // The forward-predicted pose, at most at output.pose_rate_hz (in data time), whenever the
+  // visual increments reach past the latest node.
+  void publish_prediction() {
+    const std::optional<fu::FusedPose> ahead = fusion_.predicted();
+    if (!ahead) return;
+    const TimeNs stamp = from_seconds(ahead->stamp_s);
+    // Half a camera period of slack: frames do not fall exactly on the output period.
+    if (predicted_any_ && stamp < last_predicted_ + prediction_period_ - prediction_slack_) return;
+    predicted_any_ = true;
+    last_predicted_ = stamp;
+    TrajectorySample pose;
+    pose.stream = TrajectoryStream::kPredicted;
+    pose.pose.stamp = stamp;
+    pose.pose.pose = sim::pose_from_isometry(ahead->T_deck_body);
+    p_.send_output(pose);
   }
 
   void publish_health(TimeNs stamp, const fu::FusedPose& f) {
@@ -140,6 +159,10 @@ class FusionRunner {
 
   Pipeline& p_;
   fu::FusionEstimator fusion_;
+  const TimeNs prediction_period_ = from_seconds(1.0 / p_.config.output.pose_rate_hz);
+  const TimeNs prediction_slack_ = from_seconds(0.5 / p_.config.sensors.camera.rate_hz);
+  bool predicted_any_ = false;
+  TimeNs last_predicted_ = 0;
   bool reported_ = false;
   FusionState last_state_ = FusionState::kOk;
   fu::SensorVerdict last_camera_ = fu::SensorVerdict::kUsed, last_lidar_ = fu::SensorVerdict::kUsed;

@@ -34,6 +34,11 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
         out_dir + "/fused.tum", "fusion (factor graph, issue 7): T_deck_body at each lidar-rate node, "
                                 "from fusion.initial_pose");
   }
+  if (p_.config.fusion.enabled && p_.config.visual_odometry.enabled && p_.config.sensors.camera.enabled) {
+    predicted_ = std::make_unique<TumTrajectoryWriter>(
+        out_dir + "/predicted.tum", "fusion's forward prediction (issue 7): the latest fused node carried forward "
+                                    "by the visual increments since, at output.pose_rate_hz");
+  }
   if (p_.config.lidar_odometry.enabled && p_.config.sensors.lidar.enabled) {
     lidar_odometry_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/lo.tum", "lidar odometry (LOAM, issue 4): T_deck_body at each scan's start, "
@@ -106,6 +111,8 @@ void OutputTask::write_trajectory(const TrajectorySample& s) {
     groundtruth_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kFused && fused_) {
     fused_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
+  } else if (s.stream == TrajectoryStream::kPredicted && predicted_) {
+    predicted_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kVisual && visual_odometry_) {
     visual_odometry_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kLidar && lidar_odometry_) {

@@ -38,6 +38,7 @@ class OutputTask {
   Pipeline& p_;
   std::unique_ptr<TumTrajectoryWriter> groundtruth_;
   std::unique_ptr<TumTrajectoryWriter> fused_;  // fused.tum, when fusion runs
+  std::unique_ptr<TumTrajectoryWriter> predicted_;  // predicted.tum, when fusion has a camera
   std::unique_ptr<TumTrajectoryWriter> visual_odometry_;  // vo.tum, when visual odometry runs
   std::unique_ptr<TumTrajectoryWriter> lidar_odometry_;  // lo.tum, when lidar odometry runs
   std::unique_ptr<can::CanOutput> can_;  // when can.enabled: poses and status over SocketCAN

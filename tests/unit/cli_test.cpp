@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 
 #include "cli_runner.hpp"
@@ -85,7 +86,8 @@ TEST(Cli, RunWithoutConfigRunsTheSimulatorDefault) {
   EXPECT_NE(r.out.find("deck_sim"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out + "/groundtruth.tum"));
   // The accuracy summary judges each estimate the run wrote against the ground truth.
-  EXPECT_NE(r.out.find("lo.tum    ATE RMSE "), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n +lo\\.tum +ATE RMSE [0-9.]+ m"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n +fused\\.tum +ATE RMSE [0-9.]+ m"))) << r.out;
   std::filesystem::remove_all(out);
 }
 
