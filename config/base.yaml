@@ -19,6 +19,7 @@ capacity:
   lidar_queue: 4
   imu_queue: 256
   odometry_queue: 64
+  calibration_queue: 128  # odometry motions to the calibration task, drained once per its period
   output_queue: 1024
 
 # The static thread table for a 2-core machine. Core 0 carries acquisition, lidar odometry and
@@ -79,8 +80,10 @@ lidar_odometry:
   keyframe_distance_m: 2.0   # a new keyframe after this much travel...
   keyframe_angle_deg: 5.0    # ...or this much rotation
 
-# Camera-lidar calibration (paper section 2; estimation/calibration/), used by `deckloc calibrate`.
-# Ranges in firmware_app/config/config_types.hpp (CalibrationConfig).
+# Camera-lidar calibration (paper section 2; estimation/calibration/). The MI keys are used by
+# `deckloc calibrate`; the rest by the live calibration task of `deckloc run`, which solves hand-eye
+# once per period of the `calibration` thread above. Ranges in firmware_app/config/config_types.hpp
+# (CalibrationConfig).
 calibration:
   max_frames: 5                   # scans (with their nearest images) in one MI histogram
   max_translation_offset_m: 0.20  # MI search box around the initial guess, per axis...
@@ -88,6 +91,18 @@ calibration:
   min_projected_points: 150       # fewer lidar points in the camera's view and MI refuses
   max_range_m: 40                 # farther returns are left out of MI (their intensity follows incidence)
   capture_blur_px: 24             # an extra coarsest MI level with this blur (0 = none)
+  online: true                    # the live hand-eye calibration task of `deckloc run`
+  window_pairs: 60                # motion pairs per solve, the latest (60 x 0.5 s: the last 30 s)
+  pair_span_s: 0.5                # a motion pair spans at least this long
+  max_interpolation_gap_s: 0.25   # camera poses are not interpolated across longer gaps
+  min_new_pairs: 2                # new pairs since the last solve before the next one
+  rotation_sigma_deg: 0.115       # 1 sigma of one odometry motion (whitens hand-eye residuals)
+  translation_sigma_m: 0.01
+  change_gate_chi2: 22.46         # tracker gate (6 dof, 99.9 %); outside it twice = a mount change
+  change_confirmations: 2
+  apply_to_fusion: false          # hand the estimate to fusion when converged / tracking a change
+  write_overlay: true             # overlay.png: the scan at overlay_at_s on its camera frame...
+  overlay_at_s: 10                # ...drawn at the end of the run with the latest estimate
 
 # Fusion (paper section 4; estimation/fusion/): a Ceres factor graph over lidar-rate nodes with
 # the lidar's scan-to-scan and scan-to-map motions and the camera's frames composed over each node

@@ -67,6 +67,15 @@ constexpr NumberRange kCalibMaxRotationDeg = NumberRange::above(0, 45);
 constexpr NumberRange kCalibMinPoints = NumberRange::closed(10, 10000000);
 constexpr NumberRange kCalibMaxRangeM = NumberRange::above(0, 10000);
 constexpr NumberRange kCalibCaptureBlurPx = NumberRange::closed(0, 200);
+constexpr NumberRange kCalibWindowPairs = NumberRange::closed(4, 1000);
+constexpr NumberRange kCalibPairSpanS = NumberRange::above(0, 10);
+constexpr NumberRange kCalibGapS = NumberRange::above(0, 5);
+constexpr NumberRange kCalibNewPairs = NumberRange::closed(1, 1000);
+constexpr NumberRange kCalibRotationSigmaDeg = NumberRange::above(0, 10);
+constexpr NumberRange kCalibTranslationSigmaM = NumberRange::above(0, 1);
+constexpr NumberRange kCalibGateChi2 = NumberRange::above(0, 1000);
+constexpr NumberRange kCalibConfirmations = NumberRange::closed(1, 100);
+constexpr NumberRange kCalibOverlayAtS = NumberRange::closed(0, 86400);
 
 // fusion: (config_types.hpp, FusionTaskConfig)
 constexpr NumberRange kFusionWindowNodes = NumberRange::closed(3, 200);
@@ -204,6 +213,7 @@ void read_capacity(FieldReader& top, CapacityConfig& capacity) {
   reader.read_whole_number("lidar_queue", capacity.lidar_queue, kSensorQueueSize);
   reader.read_whole_number("imu_queue", capacity.imu_queue, kMessageQueueSize);
   reader.read_whole_number("odometry_queue", capacity.odometry_queue, kMessageQueueSize);
+  reader.read_whole_number("calibration_queue", capacity.calibration_queue, kMessageQueueSize);
   reader.read_whole_number("output_queue", capacity.output_queue, kMessageQueueSize);
   reader.finish();
 }
@@ -265,6 +275,18 @@ void read_calibration(FieldReader& top, CalibrationConfig& c) {
   reader.read_whole_number("min_projected_points", c.min_projected_points, kCalibMinPoints);
   reader.read_number("max_range_m", c.max_range_m, kCalibMaxRangeM);
   reader.read_number("capture_blur_px", c.capture_blur_px, kCalibCaptureBlurPx);
+  reader.read_flag("online", c.online);
+  reader.read_whole_number("window_pairs", c.window_pairs, kCalibWindowPairs);
+  reader.read_number("pair_span_s", c.pair_span_s, kCalibPairSpanS);
+  reader.read_number("max_interpolation_gap_s", c.max_interpolation_gap_s, kCalibGapS);
+  reader.read_whole_number("min_new_pairs", c.min_new_pairs, kCalibNewPairs);
+  reader.read_number("rotation_sigma_deg", c.rotation_sigma_deg, kCalibRotationSigmaDeg);
+  reader.read_number("translation_sigma_m", c.translation_sigma_m, kCalibTranslationSigmaM);
+  reader.read_number("change_gate_chi2", c.change_gate_chi2, kCalibGateChi2);
+  reader.read_whole_number("change_confirmations", c.change_confirmations, kCalibConfirmations);
+  reader.read_flag("apply_to_fusion", c.apply_to_fusion);
+  reader.read_flag("write_overlay", c.write_overlay);
+  reader.read_number("overlay_at_s", c.overlay_at_s, kCalibOverlayAtS);
   reader.finish();
 }
 

@@ -124,6 +124,9 @@ struct CapacityConfig {
   int lidar_queue = 4;         // [1, 1024]
   int imu_queue = 256;         // [1, 65536]
   int odometry_queue = 64;     // [1, 65536]
+  // [1, 65536]; the odometries' motions to the calibration task, drained once per calibration
+  // period (1 s: ~40 motions at 30 + 10 Hz); full, it drops the oldest (counted), never blocking.
+  int calibration_queue = 128;
   int output_queue = 1024;     // [1, 65536]
 };
 
@@ -214,6 +217,27 @@ struct CalibrationConfig {
   // two, so a 3-degree start error (~70 px at 960x540 on the deck camera) is inside its basin
   // (measured on nominal: 16 px left 5- and 20-frame runs 1.7 degrees off in roll, 48 px diverged).
   double capture_blur_px = 24.0;
+
+  // The live calibration task of `deckloc run` (hand-eye over a sliding window of motion pairs,
+  // estimation/calibration/online_hand_eye_calibration.hpp). It solves once per period of the
+  // `calibration` thread in the thread table.
+  bool online = true;
+  int window_pairs = 60;                  // [4, 1000]; motion pairs in each solve (the latest)
+  double pair_span_s = 0.5;               // (0, 10]; a motion pair spans at least this long
+  double max_interpolation_gap_s = 0.25;  // (0, 5]; no camera pose is interpolated across a longer gap
+  int min_new_pairs = 2;                  // [1, 1000]; new pairs since the last solve before the next
+  double rotation_sigma_deg = 0.115;      // (0, 10]; 1 sigma of one odometry motion's rotation
+  double translation_sigma_m = 0.01;      // (0, 1]; 1 sigma of one odometry motion's translation
+  double change_gate_chi2 = 22.46;        // (0, 1000]; tracker gate on d^2 (6 dof; 99.9 %)
+  int change_confirmations = 2;           // [1, 100]; consecutive updates outside the gate = a mount change
+  // Hand the estimate to fusion (as T_body_camera = T_body_lidar T_camera_lidar^-1, the lidar mount
+  // kept as configured) when its status is converged or tracking a change.
+  bool apply_to_fusion = false;
+  // overlay.png: the lidar scan at or after overlay_at_s (seconds after the first sample, [0,
+  // 86400]) and the camera frame nearest its mid-sweep, drawn at the end of the run with the
+  // latest estimate.
+  bool write_overlay = true;
+  double overlay_at_s = 10.0;
 };
 
 // Fusion (issue 7, paper section 4): the sliding-window factor graph over lidar-rate nodes. The

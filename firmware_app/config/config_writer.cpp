@@ -150,6 +150,7 @@ void put_capacity(YAML::Emitter& out, const CapacityConfig& capacity) {
   put_number(out, "lidar_queue", capacity.lidar_queue);
   put_number(out, "imu_queue", capacity.imu_queue);
   put_number(out, "odometry_queue", capacity.odometry_queue);
+  put_number(out, "calibration_queue", capacity.calibration_queue);
   put_number(out, "output_queue", capacity.output_queue);
   out << YAML::EndMap;
 }
@@ -217,6 +218,18 @@ void put_calibration(YAML::Emitter& out, const CalibrationConfig& c) {
   put_number(out, "min_projected_points", c.min_projected_points);
   put_number(out, "max_range_m", c.max_range_m);
   put_number(out, "capture_blur_px", c.capture_blur_px);
+  put_flag(out, "online", c.online);
+  put_number(out, "window_pairs", c.window_pairs);
+  put_number(out, "pair_span_s", c.pair_span_s);
+  put_number(out, "max_interpolation_gap_s", c.max_interpolation_gap_s);
+  put_number(out, "min_new_pairs", c.min_new_pairs);
+  put_number(out, "rotation_sigma_deg", c.rotation_sigma_deg);
+  put_number(out, "translation_sigma_m", c.translation_sigma_m);
+  put_number(out, "change_gate_chi2", c.change_gate_chi2);
+  put_number(out, "change_confirmations", c.change_confirmations);
+  put_flag(out, "apply_to_fusion", c.apply_to_fusion);
+  put_flag(out, "write_overlay", c.write_overlay);
+  put_number(out, "overlay_at_s", c.overlay_at_s);
   out << YAML::EndMap;
 }
 

@@ -48,4 +48,14 @@ const char* to_string(FusionState s) {
   return "?";
 }
 
+const char* to_string(CalibrationStatus s) {
+  switch (s) {
+    case CalibrationStatus::kConverging: return "converging";
+    case CalibrationStatus::kConverged: return "converged";
+    case CalibrationStatus::kTrackingChange: return "tracking_change";
+    case CalibrationStatus::kUnobservableAxes: return "unobservable_axes";
+  }
+  return "?";
+}
+
 }  // namespace deckloc::app

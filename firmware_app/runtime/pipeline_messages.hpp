@@ -99,13 +99,39 @@ struct TimingSample {
   bool slipped = false;
 };
 
+// The online calibration's estimate of T_camera_lidar (issue 6), one per published update: what
+// the calibration task hands to fusion through its seqlock slot and to extrinsic.csv.
+enum class CalibrationStatus : std::uint8_t { kConverging, kConverged, kTrackingChange, kUnobservableAxes };
+
+// The hand-off to fusion (Pipeline::calibration_slot): the latest estimate with its full covariance.
+struct CalibrationHandoff {
+  TimeNs stamp = 0;                     // data time of the newest motion pair in the solve
+  hal::Pose3 T_camera_lidar;            // maps lidar points into the camera's optical frame
+  std::array<double, 36> covariance{};  // row-major, of [dt, dw] in the camera frame (m^2, rad^2)
+  CalibrationStatus status = CalibrationStatus::kConverging;
+};
+
+// The row of extrinsic.csv for one published estimate (the output queue carries no 6x6).
+struct ExtrinsicSample {
+  TimeNs stamp = 0;
+  std::uint64_t version = 0;            // the slot's version this estimate was published as
+  hal::Pose3 T_camera_lidar;
+  std::array<double, 6> std_dev{};      // sqrt of the covariance's diagonal: m, m, m, rad, rad, rad
+  CalibrationStatus status = CalibrationStatus::kConverging;
+  bool hand_eye_ok = false;             // this update's hand-eye solve succeeded
+  std::uint32_t pairs = 0;              // motion pairs in the solve's window
+  std::uint32_t changes_detected = 0;   // mount changes the tracker has detected so far
+  double solve_cpu_ms = 0.0;            // CPU time of this update's hand-eye solve
+};
+
 using OutputRecord = std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample,
-                                  EstimatorHealthSample, FusionHealthSample>;
+                                  EstimatorHealthSample, FusionHealthSample, ExtrinsicSample>;
 
 const char* to_string(SensorId s);
 const char* to_string(SensorState s);
 const char* to_string(EstimatorId e);
 const char* to_string(EstimatorState s);
 const char* to_string(FusionState s);
+const char* to_string(CalibrationStatus s);
 
 }  // namespace deckloc::app

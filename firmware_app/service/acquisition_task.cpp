@@ -138,7 +138,14 @@ void AcquisitionTask::read_pooled(SensorId sensor, TimeNs stamp, Device& device,
   if (st == hal::ReadStatus::kError) return report_error(sensor, stamp, device.error());
   if (st != hal::ReadStatus::kOk || !slot) return;
   note_sample(sensor, stamp);
+  observe_for_overlay(*slot);
   p_.send(queue, wrap(std::move(slot)), consumer);
+}
+
+void AcquisitionTask::observe_for_overlay(const hal::StereoFrame& frame) { p_.overlay_snapshot.offer_frame(frame); }
+
+void AcquisitionTask::observe_for_overlay(const hal::LidarScan& scan) {
+  p_.overlay_snapshot.offer_scan(scan, result_.first_stamp + from_seconds(p_.config.calibration.overlay_at_s));
 }
 
 void AcquisitionTask::read_camera(TimeNs stamp) {

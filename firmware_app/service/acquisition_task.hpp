@@ -40,6 +40,9 @@ class AcquisitionTask {
   void wait_until_due(TimeNs stamp);
   void run_periodic_tasks_due(TimeNs stamp);
   void read_one(SensorId sensor, TimeNs stamp);
+  // Copies the sample into the overlay snapshot when it is the one overlay.png wants.
+  void observe_for_overlay(const hal::StereoFrame& frame);
+  void observe_for_overlay(const hal::LidarScan& scan);
   template <typename Device, typename Pool, typename Scratch, typename Queue, typename Wrap>
   void read_pooled(SensorId sensor, TimeNs stamp, Device& device, Pool& pool, Scratch& scratch,
                    Queue& queue, TaskId consumer, Wrap wrap);

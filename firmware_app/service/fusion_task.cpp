@@ -79,22 +79,37 @@ class FusionRunner {
  public:
   explicit FusionRunner(Pipeline& p)
       : p_(p),
+        T_body_lidar_(body_lidar_of(p.config, p.rig)),
         fusion_(fusion_config_of(p.config), sim::isometry_from_pose(to_pose(p.config.fusion.initial_pose)),
                 p.config.visual_odometry.enabled && p.config.sensors.camera.enabled && p.rig.camera &&
                     p.rig.camera->has_right,
                 p.config.lidar_odometry.enabled && p.config.sensors.lidar.enabled && p.rig.lidar.has_value()) {
     // The configured camera mount until the calibration task hands over its estimate.
     fusion_.set_extrinsics(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera)),
-                           body_lidar_of(p.config, p.rig));
+                           T_body_lidar_);
   }
 
   void process(const OdometryMessage& msg) {
+    take_calibration();
     fusion_.add(measurement_of(msg));
     fu::FusedPose fused;
     while (fusion_.pop_fused(fused)) publish(fused);
   }
 
  private:
+  // The calibration task's latest estimate, when there is a new one (calibration.apply_to_fusion):
+  // used once it is converged or tracking a change. Calibration estimates T_camera_lidar; fusion
+  // wants both mounts in the body frame, so the lidar mount stays as configured and the camera's
+  // follows from it: T_body_camera = T_body_lidar T_camera_lidar^-1.
+  void take_calibration() {
+    if (!p_.config.calibration.apply_to_fusion) return;
+    if (p_.calibration_slot.version() == calibration_version_) return;
+    CalibrationHandoff h;
+    calibration_version_ = p_.calibration_slot.read(h);
+    if (h.status != CalibrationStatus::kConverged && h.status != CalibrationStatus::kTrackingChange) return;
+    fusion_.set_extrinsics(T_body_lidar_ * sim::isometry_from_pose(h.T_camera_lidar).inverse(), T_body_lidar_);
+  }
+
   void publish(const fu::FusedPose& f) {
     TrajectorySample pose;
     pose.stream = TrajectoryStream::kFused;
@@ -128,6 +143,8 @@ class FusionRunner {
   }
 
   Pipeline& p_;
+  const Eigen::Isometry3d T_body_lidar_;
+  std::uint64_t calibration_version_ = 0;  // of the last estimate taken from the slot
   fu::FusionEstimator fusion_;
   bool reported_ = false;
   FusionState last_state_ = FusionState::kOk;

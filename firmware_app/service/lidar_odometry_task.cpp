@@ -98,7 +98,11 @@ class LidarOdometryRunner {
   // Hands the staged motions to fusion: called after the activation has been timed (see
   // run_queue_task), so the order of the output records does not depend on thread timing.
   void publish_staged() {
-    for (std::size_t i = 0; i < staged_count_; ++i) p_.send(p_.odometry_queue, staged_[i], TaskId::kFusion);
+    for (std::size_t i = 0; i < staged_count_; ++i) {
+      p_.send(p_.odometry_queue, staged_[i], TaskId::kFusion);
+      // Calibration chains the scan-to-scan motions (consecutive sweeps) into the lidar's path.
+      if (staged_[i].source == OdometryMessage::Source::kLidarScan) p_.send_to_calibration(staged_[i]);
+    }
     staged_count_ = 0;
   }
 

@@ -1,10 +1,15 @@
 #include "firmware_app/service/output_task.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <iomanip>
 #include <stdexcept>
 
 #include "firmware_app/can/can_output.hpp"
+#include "firmware_app/config/transform_config.hpp"
+#include "firmware_app/output/run_report_overlay.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
+#include "firmware_app/service/processing_tasks.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
@@ -21,10 +26,13 @@ std::ofstream open_csv(const std::string& path, const char* header) {
 
 }  // namespace
 
-OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
+OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtrinsicSource true_extrinsic)
     : p_(pipeline),
+      out_dir_(out_dir),
       health_path_(out_dir + "/health.csv"),
-      timing_path_(out_dir + "/timing.csv") {
+      timing_path_(out_dir + "/timing.csv"),
+      extrinsic_path_(out_dir + "/extrinsic.csv"),
+      true_extrinsic_(std::move(true_extrinsic)) {
   if (p_.config.output.write_groundtruth) {
     groundtruth_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/groundtruth.tum", "ground truth T_deck_body from the input (not an estimate)");
@@ -46,6 +54,18 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir)
   }
   health_csv_ = open_csv(health_path_, "stamp_s,sensor,state,reason");
   timing_csv_ = open_csv(timing_path_, "task,data_stamp_s,wall_ms,cpu_ms,deadline_slip");
+  if (p_.config.calibration.online) {
+    // The columns run_report_inputs.hpp reads (stamp_s, the pose, true_* when known), then the
+    // calibration's own.
+    extrinsic_csv_ = open_csv(extrinsic_path_,
+                              true_extrinsic_ ? "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,"
+                                                "changes_detected,std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,"
+                                                "std_rz_rad,solve_cpu_ms,true_tx,true_ty,true_tz,true_qx,true_qy,"
+                                                "true_qz,true_qw"
+                                              : "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,"
+                                                "changes_detected,std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,"
+                                                "std_rz_rad,solve_cpu_ms");
+  }
   health_csv_ << std::fixed << std::setprecision(9);
   timing_csv_ << std::fixed;
   if (p_.config.can.enabled) {
@@ -77,6 +97,7 @@ void OutputTask::run() {
     if (p_.stopping.load(std::memory_order_acquire)) {
       drain();
       if (can_) can_->tick();
+      write_overlay();
       flush();
       return;
     }
@@ -99,6 +120,53 @@ void OutputTask::write(const OutputRecord& record) {
   if (const auto* m = std::get_if<TimingSample>(&record)) return write_timing(*m);
   if (const auto* e = std::get_if<EstimatorHealthSample>(&record)) return write_estimator_health(*e);
   if (const auto* f = std::get_if<FusionHealthSample>(&record)) return write_fusion_health(*f);
+  if (const auto* e = std::get_if<ExtrinsicSample>(&record)) return write_extrinsic(*e);
+}
+
+void OutputTask::write_extrinsic(const ExtrinsicSample& e) {
+  if (!extrinsic_csv_.is_open()) return;
+  last_stamp_ = std::max(last_stamp_, e.stamp);
+  auto& f = extrinsic_csv_;
+  const hal::Pose3& T = e.T_camera_lidar;
+  f << std::setprecision(9) << to_seconds(e.stamp) << std::setprecision(7);
+  for (double v : T.translation) f << ',' << v;
+  for (double v : T.quaternion_xyzw) f << ',' << v;
+  f << ',' << to_string(e.status) << ',' << e.version << ',' << e.pairs << ',' << (e.hand_eye_ok ? 1 : 0) << ','
+    << e.changes_detected;
+  for (double v : e.std_dev) f << ',' << v;
+  f << ',' << std::setprecision(4) << e.solve_cpu_ms << std::setprecision(7);
+  if (true_extrinsic_) {
+    const std::optional<hal::Pose3> truth = true_extrinsic_(e.stamp);
+    if (truth) {
+      for (double v : truth->translation) f << ',' << v;
+      for (double v : truth->quaternion_xyzw) f << ',' << v;
+    } else {
+      f << ",,,,,,,";
+    }
+  }
+  f << '\n';
+}
+
+// overlay.png: the snapshot's scan on its camera frame through the latest estimate (the configured
+// extrinsic when calibration published none). A failure is reported, never fatal.
+void OutputTask::write_overlay() {
+  if (!p_.config.calibration.write_overlay || !p_.rig.camera) return;
+  if (!p_.overlay_snapshot.ready()) {
+    write_health_row(last_stamp_, "calibration", "warning",
+                     "no overlay.png: the run ended before a scan at calibration.overlay_at_s and its camera frame");
+    return;
+  }
+  CalibrationHandoff h;
+  Eigen::Isometry3d T_camera_lidar =
+      sim::isometry_from_pose(to_pose(p_.config.sensors.camera.T_body_camera)).inverse() *
+      body_lidar_of(p_.config, p_.rig);
+  if (p_.calibration_slot.read(h) > 0) T_camera_lidar = sim::isometry_from_pose(h.T_camera_lidar);
+  const std::string error = write_lidar_camera_overlay(out_dir_ + "/overlay.png", p_.overlay_snapshot.image(),
+                                                       *p_.rig.camera, p_.overlay_snapshot.scan(), T_camera_lidar);
+  if (!error.empty()) {
+    std::fprintf(stderr, "deckloc: warning: %s\n", error.c_str());
+    write_health_row(last_stamp_, "calibration", "error", error.c_str());
+  }
 }
 
 void OutputTask::write_trajectory(const TrajectorySample& s) {
@@ -146,6 +214,10 @@ void OutputTask::flush() {
   if (lidar_odometry_) lidar_odometry_->close();
   health_csv_.flush();
   timing_csv_.flush();
+  if (extrinsic_csv_.is_open()) {
+    extrinsic_csv_.flush();
+    if (!extrinsic_csv_) throw std::runtime_error(extrinsic_path_ + ": write failed");
+  }
   if (!health_csv_) throw std::runtime_error(health_path_ + ": write failed");
   if (!timing_csv_) throw std::runtime_error(timing_path_ + ": write failed");
 }

@@ -3,7 +3,9 @@
 // in real time; on every record in lock-step) and writes trajectories, health and timing rows.
 // File I/O therefore never happens on an estimation thread.
 #include <fstream>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "firmware_app/service/pipeline.hpp"
@@ -15,11 +17,15 @@ namespace can {
 class CanOutput;
 }
 
+// The true T_camera_lidar at a data time, when the input knows it (the simulator): for the true_*
+// columns of extrinsic.csv only, never an input of an estimate.
+using TrueExtrinsicSource = std::function<std::optional<hal::Pose3>(TimeNs)>;
+
 class OutputTask {
  public:
   // Opens the output files in `out_dir` (which must exist); throws std::runtime_error naming the
   // file that cannot be written.
-  OutputTask(Pipeline& pipeline, const std::string& out_dir);
+  OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtrinsicSource true_extrinsic = {});
   ~OutputTask();
   void run();
   std::uint64_t records_written() const { return records_written_; }
@@ -31,6 +37,8 @@ class OutputTask {
   void write_health(const HealthSample& h);
   void write_estimator_health(const EstimatorHealthSample& h);
   void write_fusion_health(const FusionHealthSample& h);
+  void write_extrinsic(const ExtrinsicSample& e);
+  void write_overlay();
   void write_health_row(TimeNs stamp, const char* source, const char* state, const char* reason);
   void write_timing(const TimingSample& t);
   void flush();
@@ -41,8 +49,10 @@ class OutputTask {
   std::unique_ptr<TumTrajectoryWriter> visual_odometry_;  // vo.tum, when visual odometry runs
   std::unique_ptr<TumTrajectoryWriter> lidar_odometry_;  // lo.tum, when lidar odometry runs
   std::unique_ptr<can::CanOutput> can_;  // when can.enabled: poses and status over SocketCAN
-  std::ofstream health_csv_, timing_csv_;
-  std::string health_path_, timing_path_;
+  std::ofstream health_csv_, timing_csv_, extrinsic_csv_;
+  std::string out_dir_, health_path_, timing_path_, extrinsic_path_;
+  TrueExtrinsicSource true_extrinsic_;
+  TimeNs last_stamp_ = 0;  // newest data time written (stamps the overlay's health row)
   std::uint64_t records_written_ = 0;
 };
 

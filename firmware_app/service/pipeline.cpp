@@ -60,7 +60,12 @@ Pipeline::Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig_at_s
       lidar_queue("lidar", static_cast<std::size_t>(cfg.capacity.lidar_queue)),
       imu_queue("imu", static_cast<std::size_t>(cfg.capacity.imu_queue)),
       odometry_queue("odometry", static_cast<std::size_t>(cfg.capacity.odometry_queue)),
-      output_queue("output", static_cast<std::size_t>(cfg.capacity.output_queue)) {
+      output_queue("output", static_cast<std::size_t>(cfg.capacity.output_queue)),
+      calibration_queue("calibration", static_cast<std::size_t>(cfg.capacity.calibration_queue)),
+      overlay_snapshot(static_cast<std::size_t>(cfg.sensors.camera.max_width) *
+                           static_cast<std::size_t>(cfg.sensors.camera.max_height),
+                       static_cast<std::size_t>(cfg.sensors.lidar.max_points),
+                       cfg.calibration.write_overlay && rig_at_start.camera.has_value() && rig_at_start.lidar.has_value()) {
   const auto& names = task_names();
   for (const ThreadConfig& t : cfg.threads) {
     for (std::size_t i = 0; i < names.size(); ++i) {

@@ -13,8 +13,10 @@
 #include "firmware_app/runtime/drop_oldest_queue.hpp"
 #include "firmware_app/runtime/in_flight_tracker.hpp"
 #include "firmware_app/runtime/pipeline_messages.hpp"
+#include "firmware_app/runtime/seqlock_slot.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
 #include "firmware_app/runtime/task_wakeup.hpp"
+#include "firmware_app/service/overlay_snapshot.hpp"
 #include "hal/clock.hpp"
 #include "hal/devices.hpp"
 
@@ -52,6 +54,15 @@ struct Pipeline {
   DropOldestQueue<hal::ImuSample> imu_queue;
   DropOldestQueue<OdometryMessage> odometry_queue;
   DropOldestQueue<OutputRecord> output_queue;
+  // The odometries' motions to the calibration task (issue 6). Not a wake-up queue: the periodic
+  // calibration task drains it each period. Always drop-oldest (counted), in lock-step too: the
+  // odometries never wait for calibration, and in lock-step it is drained while the pipeline is
+  // idle (the periodic activation), so what is dropped is the same on every run.
+  DropOldestQueue<OdometryMessage> calibration_queue;
+  // The calibration's latest estimate for fusion: written by the calibration task, read by fusion
+  // before each message; the version tells a reader whether there is a new one.
+  SeqlockSlot<CalibrationHandoff> calibration_slot;
+  OverlaySnapshot overlay_snapshot;
 
   InFlightTracker in_flight;
   std::array<TaskWakeup, kTaskCount> wakeups;
@@ -84,6 +95,10 @@ struct Pipeline {
     if (consumer != TaskId::kOutput || lock_step) wakeups[index_of(consumer)].post();
   }
   void send_output(OutputRecord record) { send(output_queue, std::move(record), TaskId::kOutput); }
+  // An odometry's motion to the calibration task, when it runs: never waits, never wakes it.
+  void send_to_calibration(const OdometryMessage& msg) {
+    if (config.calibration.online) calibration_queue.push(msg);
+  }
   // Lock-step only: the consumer is always making progress (threads run with normal scheduling
   // in lock-step, so it gets the CPU); spin briefly, then back off so a wait costs no CPU.
   template <typename Queue, typename Message>

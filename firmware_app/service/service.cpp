@@ -11,6 +11,7 @@
 #include "firmware_app/runtime/stepped_clock.hpp"
 #include "firmware_app/service/output_task.hpp"
 #include "firmware_app/service/processing_tasks.hpp"
+#include "sim_hal/sim_backend/sim_backend.hpp"
 
 namespace deckloc::app {
 namespace {
@@ -75,7 +76,13 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
     clock = std::make_unique<drivers::MonotonicClock>();
   }
   Pipeline p(cfg, rig, *clock);
-  OutputTask output(p, out_dir);
+  // The simulator knows the true extrinsic over time (mount shifts included): extrinsic.csv's
+  // true_* columns. Evaluation only: no estimator sees it.
+  TrueExtrinsicSource true_extrinsic;
+  if (const auto* sim_backend = dynamic_cast<const sim::SimBackend*>(&backend)) {
+    true_extrinsic = [sim_backend](TimeNs t) -> std::optional<hal::Pose3> { return sim_backend->true_T_camera_lidar(t); };
+  }
+  OutputTask output(p, out_dir, std::move(true_extrinsic));
   AcquisitionTask acquisition(p, backend, stop_request);
 
   RunReport report;
@@ -123,9 +130,9 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
   for (std::size_t i = 0; i < kTaskCount; ++i) report.tasks.push_back(p.stats[i]->summary());
   report.tasks.push_back(p.local_ba_stats.summary());
   report.queues = {p.camera_queue.counters(), p.lidar_queue.counters(), p.imu_queue.counters(),
-                   p.odometry_queue.counters(), p.output_queue.counters()};
+                   p.odometry_queue.counters(), p.output_queue.counters(), p.calibration_queue.counters()};
   report.queue_names = {p.camera_queue.name(), p.lidar_queue.name(), p.imu_queue.name(),
-                        p.odometry_queue.name(), p.output_queue.name()};
+                        p.odometry_queue.name(), p.output_queue.name(), p.calibration_queue.name()};
   report.output_records = output.records_written();
   report.task_errors = errors.take();
   return report;

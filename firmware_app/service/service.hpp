@@ -23,7 +23,7 @@ struct ThreadReport {
 struct RunReport {
   AcquisitionResult acquisition;
   std::vector<TaskTimingSummary> tasks;       // by TaskId
-  std::vector<QueueCounters> queues;          // camera, lidar, imu, odometry, output
+  std::vector<QueueCounters> queues;          // camera, lidar, imu, odometry, output, calibration
   std::vector<std::string> queue_names;
   std::vector<ThreadReport> threads;
   std::vector<std::string> warnings;          // scheduling/memory-lock downgrades

@@ -102,7 +102,10 @@ class VisualOdometryRunner {
 
   // Hands the staged motion to fusion after the activation was timed (see run_queue_task).
   void publish_staged() {
-    for (std::size_t i = 0; i < staged_count_; ++i) p_.send(p_.odometry_queue, staged_[i], TaskId::kFusion);
+    for (std::size_t i = 0; i < staged_count_; ++i) {
+      p_.send(p_.odometry_queue, staged_[i], TaskId::kFusion);
+      p_.send_to_calibration(staged_[i]);  // losses too: they break the camera's chain there
+    }
     staged_count_ = 0;
   }
 

@@ -1,0 +1,118 @@
+#include "estimation/calibration/online_hand_eye_calibration.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "estimation/calibration/calibration_fusion.hpp"
+
+namespace deckloc::est::calib {
+namespace {
+
+constexpr double kNsPerS = 1e9;
+
+ExtrinsicEstimate initial_estimate(const Isometry3& T, const OnlineHandEyeConfig& c) {
+  ExtrinsicEstimate e;
+  e.T_camera_lidar = T;
+  e.covariance.setZero();
+  const double st = c.initial_translation_sigma_m, sr = c.initial_rotation_sigma_rad;
+  e.covariance.diagonal() << st * st, st * st, st * st, sr * sr, sr * sr, sr * sr;
+  e.valid = true;
+  return e;
+}
+
+}  // namespace
+
+OnlineHandEyeCalibration::OnlineHandEyeCalibration(const Isometry3& initial_T_camera_lidar,
+                                                   const OnlineHandEyeConfig& config)
+    : config_(config),
+      window_(config.window_pairs),
+      tracker_(initial_estimate(initial_T_camera_lidar, config), config.tracker) {
+  camera_.history.reserve(config_.history_capacity);
+  lidar_.history.reserve(config_.history_capacity);
+  window_pairs_.reserve(config_.window_pairs);
+}
+
+void OnlineHandEyeCalibration::add_camera_motion(std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T,
+                                                 bool usable) {
+  ++counters_.camera_motions;
+  add_motion(camera_, from_ns, to_ns, T, usable);
+}
+
+void OnlineHandEyeCalibration::add_lidar_motion(std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T,
+                                                bool usable) {
+  ++counters_.lidar_motions;
+  add_motion(lidar_, from_ns, to_ns, T, usable);
+}
+
+void OnlineHandEyeCalibration::add_motion(Chain& chain, std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T,
+                                          bool usable) {
+  if (!usable || to_ns <= from_ns) {
+    if (chain.started) ++counters_.chain_breaks;
+    chain.history.clear();
+    chain.started = false;
+    return;
+  }
+  const auto tolerance_ns = static_cast<std::int64_t>(config_.chain_tolerance_s * kNsPerS);
+  if (!chain.started || std::llabs(from_ns - chain.last_ns) > tolerance_ns) {
+    // A new chain: its world is the sensor's frame at from_ns.
+    if (chain.started) ++counters_.chain_breaks;
+    chain.history.clear();
+    append(chain, StampedPose{from_ns, Isometry3::Identity()});
+    chain.started = true;
+  }
+  append(chain, StampedPose{to_ns, chain.history.back().T_world_sensor * T});
+  chain.last_ns = to_ns;
+}
+
+void OnlineHandEyeCalibration::append(Chain& chain, const StampedPose& pose) {
+  if (chain.history.size() == config_.history_capacity) {
+    chain.history.erase(chain.history.begin());
+    ++counters_.history_dropped;
+  }
+  chain.history.push_back(pose);
+}
+
+void OnlineHandEyeCalibration::cut_pairs() {
+  if (camera_.history.size() < 2 || lidar_.history.size() < 2) return;
+  const std::vector<MotionPair> pairs = make_motion_pairs(camera_.history, lidar_.history, config_.pairing);
+  if (pairs.empty()) return;
+  for (const MotionPair& p : pairs) window_.push(p);
+  new_pairs_ += pairs.size();
+  counters_.pairs_cut += pairs.size();
+  // The last pair's end starts the next pair: keep the lidar poses from it on, and the camera
+  // poses from the one at or before it (it brackets the interpolation there).
+  const std::int64_t t1 = pairs.back().t1_ns;
+  newest_pair_ns_ = t1;
+  auto& lh = lidar_.history;
+  lh.erase(lh.begin(), std::lower_bound(lh.begin(), lh.end(), t1,
+                                        [](const StampedPose& p, std::int64_t t) { return p.t_ns < t; }));
+  auto& ch = camera_.history;
+  auto after = std::upper_bound(ch.begin(), ch.end(), t1,
+                                [](std::int64_t t, const StampedPose& p) { return t < p.t_ns; });
+  if (after != ch.begin()) ch.erase(ch.begin(), after - 1);
+}
+
+std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
+  cut_pairs();
+  const auto min_pairs = static_cast<std::size_t>(std::max(config_.hand_eye.min_pairs, 1));
+  if (window_.size() < min_pairs || new_pairs_ < std::max<std::size_t>(config_.min_new_pairs, 1)) return std::nullopt;
+  OnlineHandEyeUpdate u;
+  u.pairs = window_.size();
+  u.new_pairs = new_pairs_;
+  u.newest_pair_ns = newest_pair_ns_;
+  new_pairs_ = 0;
+  window_.copy_to(window_pairs_);
+  ++counters_.solves;
+  u.hand_eye = calibrate_hand_eye(window_pairs_, tracker_.state().estimate.T_camera_lidar, config_.hand_eye);
+  u.measurement = estimate_of(u.hand_eye);
+  if (!u.hand_eye.ok()) ++counters_.failed_solves;
+  // Successive solves share most of their pairs: offered as independent measurements they would
+  // count each pair window/new times. Scaling each solve's covariance by that factor makes every
+  // pair's information count once on average in the tracker.
+  const double overlap = std::max(1.0, static_cast<double>(u.pairs) / static_cast<double>(u.new_pairs));
+  u.measurement.covariance *= overlap;
+  u.state = tracker_.update(u.measurement);
+  return u;
+}
+
+}  // namespace deckloc::est::calib

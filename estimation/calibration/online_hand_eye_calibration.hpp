@@ -1,0 +1,99 @@
+#pragma once
+// The online (in-run) hand-eye calibration of X = T_camera_lidar (paper §2.1, eq. 1, AX = XB):
+// relative motions of the two odometries arrive one by one; they are chained into a pose history
+// per sensor (each in its own odometry world), the camera's poses are interpolated to the lidar's
+// stamps (stamped_pose_interpolation.hpp), the motion pairs cut from them go into a sliding window
+// of fixed capacity (motion_pair_window.hpp), and each solve over the window (hand-eye + robust
+// refinement, hand_eye_calibration.hpp) feeds the tracker (extrinsic_tracker.hpp: gate, change
+// detection, status).
+//
+// Every buffer is allocated at construction with capacities from the config: nothing grows with the
+// length of the run. The caller decides when to call solve() (the service: at its configured rate).
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "estimation/calibration/extrinsic_tracker.hpp"
+#include "estimation/calibration/hand_eye_calibration.hpp"
+#include "estimation/calibration/motion_pair_window.hpp"
+#include "estimation/calibration/stamped_pose_interpolation.hpp"
+
+namespace deckloc::est::calib {
+
+struct OnlineHandEyeConfig {
+  MotionPairingConfig pairing;
+  HandEyeConfig hand_eye;
+  ExtrinsicTrackerConfig tracker;
+  // Motion pairs the hand-eye solve runs over: the most recent ones. 60 pairs of 0.5 s span the
+  // last 30 s of motion; a mount shift has left the window after that.
+  std::size_t window_pairs = 60;
+  // New pairs since the previous solve before the next one is worth running.
+  std::size_t min_new_pairs = 2;
+  // Poses kept per sensor while waiting to be cut into pairs (a camera outage leaves the lidar's
+  // piling up: the oldest are dropped and counted). 256 poses hold 8 s of camera frames at 30 Hz.
+  std::size_t history_capacity = 256;
+  // Two motions chain when the second starts within this of the first's end; otherwise the chain
+  // restarts (a new odometry world: no pair spans the break).
+  double chain_tolerance_s = 0.001;
+  // 1 sigma of the initial (configured) extrinsic the tracker starts from.
+  double initial_translation_sigma_m = 0.05;
+  double initial_rotation_sigma_rad = 0.035;
+};
+
+// One solve's outcome: what hand-eye gave over the window and what the tracker made of it.
+struct OnlineHandEyeUpdate {
+  HandEyeResult hand_eye;
+  ExtrinsicEstimate measurement;  // as offered to the tracker (covariance scaled for the overlap)
+  ExtrinsicState state;
+  std::size_t pairs = 0;       // in the window
+  std::size_t new_pairs = 0;   // since the previous solve
+  std::int64_t newest_pair_ns = 0;  // end of the newest pair in the window
+};
+
+struct OnlineHandEyeCounters {
+  std::uint64_t camera_motions = 0, lidar_motions = 0;
+  std::uint64_t chain_breaks = 0;       // motions that did not continue their sensor's chain
+  std::uint64_t history_dropped = 0;    // poses dropped because a history was full
+  std::uint64_t pairs_cut = 0;
+  std::uint64_t solves = 0, failed_solves = 0;
+};
+
+class OnlineHandEyeCalibration {
+ public:
+  OnlineHandEyeCalibration(const Isometry3& initial_T_camera_lidar, const OnlineHandEyeConfig& config = {});
+
+  // A relative motion T_from_to of one odometry, in its sensor frame. `usable` false (tracking
+  // lost, degenerate): it is not a measurement; the chain restarts after it.
+  void add_camera_motion(std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T_from_to, bool usable);
+  void add_lidar_motion(std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T_from_to, bool usable);
+
+  // Cuts the pairs the histories now allow and, when enough are new, solves over the window and
+  // updates the tracker. nullopt when no solve ran.
+  std::optional<OnlineHandEyeUpdate> solve();
+
+  const ExtrinsicState& state() const { return tracker_.state(); }
+  const OnlineHandEyeCounters& counters() const { return counters_; }
+  std::size_t window_size() const { return window_.size(); }
+
+ private:
+  struct Chain {
+    std::vector<StampedPose> history;
+    std::int64_t last_ns = 0;
+    bool started = false;
+  };
+  void add_motion(Chain& chain, std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T, bool usable);
+  void append(Chain& chain, const StampedPose& pose);
+  void cut_pairs();
+
+  OnlineHandEyeConfig config_;
+  Chain camera_, lidar_;
+  MotionPairWindow window_;
+  std::vector<MotionPair> window_pairs_;  // scratch for the solve, reserved to the window's capacity
+  ExtrinsicTracker tracker_;
+  std::size_t new_pairs_ = 0;
+  std::int64_t newest_pair_ns_ = 0;
+  OnlineHandEyeCounters counters_;
+};
+
+}  // namespace deckloc::est::calib
