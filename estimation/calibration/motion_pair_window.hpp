@@ -20,6 +20,10 @@ class MotionPairWindow {
     if (size_ < ring_.size()) ++size_;
   }
   void clear() { size_ = next_ = 0; }
+  // Forgets all but the newest `n` pairs (after a mount change: the older ones saw the old mount).
+  void keep_latest(std::size_t n) {
+    if (n < size_) size_ = n;
+  }
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return ring_.size(); }
 

@@ -92,6 +92,20 @@ void OnlineHandEyeCalibration::cut_pairs() {
   if (after != ch.begin()) ch.erase(ch.begin(), after - 1);
 }
 
+void OnlineHandEyeCalibration::remember_new_pairs(std::size_t n) {
+  recent_new_pairs_[recent_next_] = n;
+  recent_next_ = (recent_next_ + 1) % recent_new_pairs_.size();
+}
+
+std::size_t OnlineHandEyeCalibration::recent_new_pairs(std::size_t solves) const {
+  // The current solve's pairs (not yet remembered) and those of the solves before it.
+  std::size_t n = new_pairs_of_current_;
+  for (std::size_t k = 1; k < std::min(solves, recent_new_pairs_.size() + 1); ++k) {
+    n += recent_new_pairs_[(recent_next_ + recent_new_pairs_.size() - k) % recent_new_pairs_.size()];
+  }
+  return n;
+}
+
 std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
   cut_pairs();
   const auto min_pairs = static_cast<std::size_t>(std::max(config_.hand_eye.min_pairs, 1));
@@ -99,6 +113,7 @@ std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
   OnlineHandEyeUpdate u;
   u.pairs = window_.size();
   u.new_pairs = new_pairs_;
+  new_pairs_of_current_ = new_pairs_;
   u.newest_pair_ns = newest_pair_ns_;
   new_pairs_ = 0;
   window_.copy_to(window_pairs_);
@@ -106,12 +121,21 @@ std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
   u.hand_eye = calibrate_hand_eye(window_pairs_, tracker_.state().estimate.T_camera_lidar, config_.hand_eye);
   u.measurement = estimate_of(u.hand_eye);
   if (!u.hand_eye.ok()) ++counters_.failed_solves;
-  // Successive solves share most of their pairs: offered as independent measurements they would
-  // count each pair window/new times. Scaling each solve's covariance by that factor makes every
-  // pair's information count once on average in the tracker.
-  const double overlap = std::max(1.0, static_cast<double>(u.pairs) / static_cast<double>(u.new_pairs));
-  u.measurement.covariance *= overlap;
+  // Successive solves share most of their pairs, so the tracker's covariance, which takes them as
+  // independent, is optimistic by up to window / new pairs; scaling each solve's covariance by
+  // that factor (config overlap_scaling) keeps it honest but makes the tracker creep.
+  if (config_.overlap_scaling) {
+    u.measurement.covariance *= std::max(1.0, static_cast<double>(u.pairs) / static_cast<double>(u.new_pairs));
+  }
+  const std::int64_t changes_before = tracker_.state().changes_detected;
   u.state = tracker_.update(u.measurement);
+  if (u.state.changes_detected > changes_before) {
+    // The mount moved: the pairs from before the first out-of-gate solve describe the old mount
+    // and would hold the next solves between the two. Keep those of the confirming solves only.
+    const auto confirming = static_cast<std::size_t>(std::max(config_.tracker.change_confirmations, 1));
+    window_.keep_latest(recent_new_pairs(confirming));
+  }
+  remember_new_pairs(u.new_pairs);
   return u;
 }
 

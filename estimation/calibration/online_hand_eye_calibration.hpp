@@ -9,6 +9,7 @@
 //
 // Every buffer is allocated at construction with capacities from the config: nothing grows with the
 // length of the run. The caller decides when to call solve() (the service: at its configured rate).
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -30,6 +31,12 @@ struct OnlineHandEyeConfig {
   std::size_t window_pairs = 60;
   // New pairs since the previous solve before the next one is worth running.
   std::size_t min_new_pairs = 2;
+  // Successive solves share most of their pairs. true: each solve's covariance is scaled by
+  // window / new pairs before the tracker takes it, so every pair counts once (an honest tracker
+  // covariance, but the estimate creeps: a synthetic start 5 cm off was still 0.6 cm off after
+  // 40 s of noise-free motion). false: the tracker follows the window's solve within a few
+  // updates and its covariance is optimistic by up to that factor.
+  bool overlap_scaling = false;
   // Poses kept per sensor while waiting to be cut into pairs (a camera outage leaves the lidar's
   // piling up: the oldest are dropped and counted). 256 poses hold 8 s of camera frames at 30 Hz.
   std::size_t history_capacity = 256;
@@ -85,6 +92,8 @@ class OnlineHandEyeCalibration {
   void add_motion(Chain& chain, std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T, bool usable);
   void append(Chain& chain, const StampedPose& pose);
   void cut_pairs();
+  void remember_new_pairs(std::size_t n);
+  std::size_t recent_new_pairs(std::size_t solves) const;
 
   OnlineHandEyeConfig config_;
   Chain camera_, lidar_;
@@ -93,6 +102,9 @@ class OnlineHandEyeCalibration {
   ExtrinsicTracker tracker_;
   std::size_t new_pairs_ = 0;
   std::int64_t newest_pair_ns_ = 0;
+  // New pairs of the last solves (a ring), to cut the window back to them after a mount change.
+  std::array<std::size_t, 16> recent_new_pairs_{};
+  std::size_t recent_next_ = 0, new_pairs_of_current_ = 0;
   OnlineHandEyeCounters counters_;
 };
 

@@ -74,7 +74,7 @@ constexpr NumberRange kCalibNewPairs = NumberRange::closed(1, 1000);
 constexpr NumberRange kCalibRotationSigmaDeg = NumberRange::above(0, 10);
 constexpr NumberRange kCalibTranslationSigmaM = NumberRange::above(0, 1);
 constexpr NumberRange kCalibGateChi2 = NumberRange::above(0, 1000);
-constexpr NumberRange kCalibConfirmations = NumberRange::closed(1, 100);
+constexpr NumberRange kCalibConfirmations = NumberRange::closed(1, 16);
 constexpr NumberRange kCalibOverlayAtS = NumberRange::closed(0, 86400);
 
 // fusion: (config_types.hpp, FusionTaskConfig)

@@ -229,7 +229,7 @@ struct CalibrationConfig {
   double rotation_sigma_deg = 0.115;      // (0, 10]; 1 sigma of one odometry motion's rotation
   double translation_sigma_m = 0.01;      // (0, 1]; 1 sigma of one odometry motion's translation
   double change_gate_chi2 = 22.46;        // (0, 1000]; tracker gate on d^2 (6 dof; 99.9 %)
-  int change_confirmations = 2;           // [1, 100]; consecutive updates outside the gate = a mount change
+  int change_confirmations = 2;           // [1, 16]; consecutive updates outside the gate = a mount change
   // Hand the estimate to fusion (as T_body_camera = T_body_lidar T_camera_lidar^-1, the lidar mount
   // kept as configured) when its status is converged or tracking a change.
   bool apply_to_fusion = false;

@@ -109,6 +109,12 @@ inline auto fields_of(const LidarConfig& l) {
       std::tie(l.enabled, l.rate_hz, l.beams, l.max_points, l.min_range_m, l.max_range_m),
       fields_of(l.T_body_lidar));
 }
+inline auto fields_of(const CalibrationConfig& c) {
+  return std::tie(c.max_frames, c.max_translation_offset_m, c.max_rotation_offset_deg, c.min_projected_points,
+                  c.max_range_m, c.capture_blur_px, c.online, c.window_pairs, c.pair_span_s,
+                  c.max_interpolation_gap_s, c.min_new_pairs, c.rotation_sigma_deg, c.translation_sigma_m,
+                  c.change_gate_chi2, c.change_confirmations, c.apply_to_fusion, c.write_overlay, c.overlay_at_s);
+}
 inline auto fields_of(const ThreadConfig& t) {
   return std::tie(t.name, t.cpu, t.priority, t.trigger, t.period_ms, t.deadline_ms);
 }
@@ -152,9 +158,10 @@ inline bool same_values(const ServiceConfig& a, const ServiceConfig& b) {
          a.sim.lighting == b.sim.lighting && a.sim.camera_scale == b.sim.camera_scale &&
          a.sim.route == b.sim.route && same_events(a.sim, b.sim) &&
          std::tie(ca.stereo_frame_pool, ca.lidar_scan_pool, ca.camera_queue, ca.lidar_queue,
-                  ca.imu_queue, ca.odometry_queue, ca.output_queue) ==
+                  ca.imu_queue, ca.odometry_queue, ca.output_queue, ca.calibration_queue) ==
              std::tie(cb.stereo_frame_pool, cb.lidar_scan_pool, cb.camera_queue, cb.lidar_queue,
-                      cb.imu_queue, cb.odometry_queue, cb.output_queue) &&
+                      cb.imu_queue, cb.odometry_queue, cb.output_queue, cb.calibration_queue) &&
+         fields_of(a.calibration) == fields_of(b.calibration) &&
          a.output.pose_rate_hz == b.output.pose_rate_hz &&
          a.output.write_groundtruth == b.output.write_groundtruth &&
          a.output.write_report == b.output.write_report;

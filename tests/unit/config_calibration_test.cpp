@@ -1,0 +1,55 @@
+// The live calibration keys of the calibration: section and capacity.calibration_queue: their
+// documented defaults, and a clear error naming the file, line, key, value and range.
+#include <gtest/gtest.h>
+
+#include "config_test_support.hpp"
+
+namespace deckloc::app {
+namespace {
+
+using config_test::contains_all;
+using config_test::kMinimalConfig;
+using config_test::kTestSource;
+using config_test::load_error;
+
+TEST(ConfigCalibration, LiveKeysHaveTheirDocumentedDefaults) {
+  const ServiceConfig cfg = load_config_from_string(kMinimalConfig, kTestSource, {});
+  const CalibrationConfig& c = cfg.calibration;
+  EXPECT_TRUE(c.online);
+  EXPECT_EQ(c.window_pairs, 60);
+  EXPECT_EQ(c.pair_span_s, 0.5);
+  EXPECT_EQ(c.min_new_pairs, 2);
+  EXPECT_FALSE(c.apply_to_fusion);
+  EXPECT_TRUE(c.write_overlay);
+  EXPECT_EQ(cfg.capacity.calibration_queue, 128);
+}
+
+TEST(ConfigCalibration, ReadsTheLiveKeys) {
+  const ServiceConfig cfg = load_config_from_string(
+      kMinimalConfig + "calibration: {online: false, window_pairs: 20, pair_span_s: 0.3, apply_to_fusion: true, "
+                       "overlay_at_s: 3, change_confirmations: 4}\ncapacity: {calibration_queue: 16}\n",
+      kTestSource, {});
+  EXPECT_FALSE(cfg.calibration.online);
+  EXPECT_EQ(cfg.calibration.window_pairs, 20);
+  EXPECT_EQ(cfg.calibration.pair_span_s, 0.3);
+  EXPECT_TRUE(cfg.calibration.apply_to_fusion);
+  EXPECT_EQ(cfg.calibration.overlay_at_s, 3.0);
+  EXPECT_EQ(cfg.calibration.change_confirmations, 4);
+  EXPECT_EQ(cfg.capacity.calibration_queue, 16);
+}
+
+TEST(ConfigCalibration, BadLiveValuesNameTheKeyValueAndRange) {
+  EXPECT_EQ(load_error(kMinimalConfig + "calibration: {window_pairs: 2}\n"),
+            "test.yaml:9: calibration.window_pairs: out of range (got '2'; allowed [4, 1000])");
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {pair_span_s: 0}\n"),
+                           {"calibration.pair_span_s: out of range", "(0, 10]"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {apply_to_fusion: maybe}\n"),
+                           {"calibration.apply_to_fusion"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "capacity: {calibration_queue: 0}\n"),
+                           {"capacity.calibration_queue: out of range", "[1, 65536]"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig, {"calibration.overlay_at_s=-1"}),
+                           {"calibration.overlay_at_s: out of range", "[0, 86400]"}));
+}
+
+}  // namespace
+}  // namespace deckloc::app
