@@ -32,11 +32,13 @@ struct OnlineHandEyeConfig {
   // New pairs since the previous solve before the next one is worth running.
   std::size_t min_new_pairs = 2;
   // Successive solves share most of their pairs. true: each solve's covariance is scaled by
-  // window / new pairs before the tracker takes it, so every pair counts once (an honest tracker
-  // covariance, but the estimate creeps: a synthetic start 5 cm off was still 0.6 cm off after
-  // 40 s of noise-free motion). false: the tracker follows the window's solve within a few
-  // updates and its covariance is optimistic by up to that factor.
-  bool overlap_scaling = false;
+  // window / new pairs before the tracker takes it, so every pair counts once on average (an
+  // honest tracker covariance; the estimate moves more slowly: a synthetic start 5 cm / 2 degrees
+  // off needs ~60 s to come within 3 cm / 0.1 degree). false: the tracker follows the window's
+  // solve within a few updates, its covariance optimistic by up to that factor - on the simulated
+  // nominal deck this made the tracker take a swing of the hand-eye solve for a mount change
+  // (a false change at 14 s, then 29 cm off along the poorly observed axes).
+  bool overlap_scaling = true;
   // Poses kept per sensor while waiting to be cut into pairs (a camera outage leaves the lidar's
   // piling up: the oldest are dropped and counted). 256 poses hold 8 s of camera frames at 30 Hz.
   std::size_t history_capacity = 256;

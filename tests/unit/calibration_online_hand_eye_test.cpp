@@ -100,7 +100,7 @@ TEST(OnlineHandEye, ConvergesToTheTrueExtrinsicFromAStartOff) {
   Stream s(1);
   const Eigen::Isometry3d start = offset(s.X, {0.05, -0.04, 0.03}, {0.03, -0.02, 0.025});
   OnlineHandEyeCalibration c(start, test_config());
-  s.run(c, 0.0, 40.0);
+  s.run(c, 0.0, 60.0);
   const est::calib::Vector6 e = error_of(c, s.X);
   EXPECT_LT(e.head<3>().cwiseAbs().maxCoeff(), kTranslationBoundM) << e.transpose();
   EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), kRotationBoundRad) << e.transpose();
@@ -117,18 +117,19 @@ TEST(OnlineHandEye, FollowsAMountShift) {
   s.run(c, 0.0, 30.0);
   ASSERT_LT(error_of(c, s.X).head<3>().cwiseAbs().maxCoeff(), kTranslationBoundM);
   s.X = offset(s.X, {0.03, -0.03, 0.028}, {0.021, -0.017, 0.021});  // 5 cm, ~2 degrees
-  // Measured with the default 60-pair window (30 s of pairs): the change is confirmed 13-15 s
-  // after the shift (the window's solve moves only as new pairs replace old ones), then the window
-  // is cut to the confirming solves' pairs and the estimate is back within the bounds; issue 6's
-  // 10 s is not reached this way (a shorter window detects sooner, at more noise).
+  // Measured with the default config (a 60-pair window, 30 s of pairs, covariances scaled for the
+  // overlap): the change is confirmed 17 s after the shift (the window's solve moves only as new
+  // pairs replace old ones; 13 s without the overlap scaling), then the window is cut to the
+  // confirming solves' pairs and the estimate converges on the new mount. Issue 6's 10 s is not
+  // reached this way (a shorter window detects sooner, at more noise).
   double detected_after_s = -1.0;
-  for (int k = 30; k < 60; ++k) {
+  for (int k = 30; k < 70; ++k) {
     s.run(c, k, k + 1);
     if (detected_after_s < 0.0 && c.state().changes_detected > 0) detected_after_s = k + 1 - 30.0;
   }
   const est::calib::Vector6 e = error_of(c, s.X);
   EXPECT_GT(detected_after_s, 0.0) << "no change detected";
-  EXPECT_LE(detected_after_s, 18.0);
+  EXPECT_LE(detected_after_s, 25.0);
   EXPECT_LT(e.head<3>().cwiseAbs().maxCoeff(), kTranslationBoundM) << e.transpose();
   EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), kRotationBoundRad) << e.transpose();
 }
@@ -138,7 +139,7 @@ TEST(OnlineHandEye, ALostStretchBreaksTheChainWithoutSpoilingTheEstimate) {
   s.lost_from_s = 10.0;
   s.lost_to_s = 12.0;
   OnlineHandEyeCalibration c(offset(s.X, {0.03, 0.0, 0.0}, {0.0, 0.02, 0.0}), test_config());
-  s.run(c, 0.0, 40.0);
+  s.run(c, 0.0, 60.0);
   EXPECT_GE(c.counters().chain_breaks, 1u);
   const est::calib::Vector6 e = error_of(c, s.X);
   EXPECT_LT(e.head<3>().cwiseAbs().maxCoeff(), kTranslationBoundM) << e.transpose();
