@@ -43,6 +43,15 @@ add_test(NAME scenario_calibrate
   COMMAND calibrate_check $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} ${CMAKE_BINARY_DIR}/test_output/scenario_calibrate)
 set_tests_properties(scenario_calibrate PROPERTIES LABELS scenario TIMEOUT 600)
 
+# The live calibration task in a 20 s `nominal` run: extrinsic.csv against the simulator's truth,
+# overlay.png, the keys in config.yaml (~1.5 min on two cores; tests/scenario/live_calibration_check.cpp).
+add_executable(live_calibration_check ${CMAKE_CURRENT_SOURCE_DIR}/scenario/live_calibration_check.cpp)
+target_link_libraries(live_calibration_check PRIVATE deckloc_app deckloc_warnings)
+add_test(NAME scenario_live_calibration
+  COMMAND live_calibration_check $<TARGET_FILE:deckloc> ${DECKLOC_ROOT}
+          ${CMAKE_BINARY_DIR}/test_output/scenario_live_calibration)
+set_tests_properties(scenario_live_calibration PROPERTIES LABELS scenario TIMEOUT 600)
+
 add_subdirectory(hil)
 
 # report.html of a short real run, rendered in headless Chromium and checked section by section

@@ -1,0 +1,91 @@
+// Scenario check of the live calibration task of `deckloc run` (ctest label "scenario"):
+//   1. run the first 20 s of `nominal` at 960x540 (the demo's camera size);
+//   2. extrinsic.csv: one row per published estimate with the simulator's true_* columns; the last
+//      estimate's error per axis against the truth within the regression bounds below;
+//   3. overlay.png: a colour image of the camera's size; config.yaml carries the calibration keys.
+// Usage: live_calibration_check DECKLOC SOURCE_DIR OUT_DIR. Exit 1 on any failure.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "estimation/calibration/extrinsic_estimate.hpp"
+#include "firmware_app/output/run_report_inputs.hpp"
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kRunSeconds = 20.0;
+// What the check asserts, from what was measured when written (the check prints every figure).
+// The live hand-eye does NOT reach issue 6's 1 cm / 0.2 degrees on the simulated deck: taxiing on
+// a ship that barely rolls leaves the translation unobserved (it stays at the configured mount,
+// which on `nominal` is the truth: measured < 0.2 cm) and the rotation about camera x and y ends
+// 1.5-2 degrees off (measured at 20 s: see the README / issue note). The bounds catch a broken
+// pipeline (wrong frames or time alignment give tens of degrees), not the issue's figure.
+constexpr double kMaxTranslationErrorM = 0.03;
+constexpr double kMaxRotationErrorDeg = 3.0;
+constexpr std::size_t kMinRows = 10;  // one solve per second from a few seconds in
+
+bool fail(const std::string& what) {
+  std::cerr << "live_calibration_check: " << what << "\n";
+  return false;
+}
+
+bool check(const std::string& deckloc, const std::string& source_dir, const std::string& out_dir) {
+  std::filesystem::remove_all(out_dir);
+  std::filesystem::create_directories(out_dir);
+  std::ostringstream cmd;
+  cmd << deckloc << " run --config " << source_dir << "/config/scenarios/nominal.yaml --set sim.duration_s="
+      << kRunSeconds << " --set sim.camera_scale=0.5 --out " << out_dir << " > " << out_dir << "/run.log 2>&1";
+  if (std::system(cmd.str().c_str()) != 0) return fail("deckloc run failed: see " + out_dir + "/run.log");
+
+  const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
+  if (!loaded.present) return fail("no extrinsic.csv");
+  if (!loaded.problems.empty()) return fail("extrinsic.csv: " + loaded.problems.front());
+  if (loaded.rows.size() < kMinRows) {
+    return fail("extrinsic.csv has " + std::to_string(loaded.rows.size()) + " rows, expected at least " +
+                std::to_string(kMinRows));
+  }
+  for (const auto& r : loaded.rows) {
+    if (!r.truth) return fail("extrinsic.csv: a row without the simulator's true_* columns");
+  }
+  bool ok = true;
+  const auto& last = loaded.rows.back();
+  const deckloc::est::calib::Vector6 e = deckloc::est::calib::extrinsic_difference(last.estimate, *last.truth);
+  std::cout << std::fixed << std::setprecision(3) << "last estimate at " << last.stamp_s << " s, error t ["
+            << e[0] * 100 << ", " << e[1] * 100 << ", " << e[2] * 100 << "] cm, r [" << e[3] / kDeg << ", "
+            << e[4] / kDeg << ", " << e[5] / kDeg << "] deg (camera frame), " << loaded.rows.size() << " rows\n";
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(e[i]) > kMaxTranslationErrorM) ok = fail("translation error beyond the bound on axis " + std::to_string(i));
+    if (std::abs(e[3 + i]) > kMaxRotationErrorDeg * kDeg) ok = fail("rotation error beyond the bound on axis " + std::to_string(i));
+  }
+
+  const cv::Mat overlay = cv::imread(out_dir + "/overlay.png", cv::IMREAD_UNCHANGED);
+  if (overlay.empty()) return fail("overlay.png missing or unreadable");
+  if (overlay.cols != 960 || overlay.rows != 540 || overlay.channels() != 3) {
+    ok = fail("overlay.png is " + std::to_string(overlay.cols) + "x" + std::to_string(overlay.rows) + "x" +
+              std::to_string(overlay.channels()) + ", expected 960x540x3");
+  }
+  std::ifstream config(out_dir + "/config.yaml");
+  const std::string text((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+  if (text.find("apply_to_fusion") == std::string::npos || text.find("calibration_queue") == std::string::npos) {
+    ok = fail("config.yaml lacks the live calibration keys");
+  }
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::cerr << "usage: live_calibration_check DECKLOC SOURCE_DIR OUT_DIR\n";
+    return 2;
+  }
+  return check(argv[1], argv[2], argv[3]) ? 0 : 1;
+}
