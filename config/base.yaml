@@ -100,7 +100,8 @@ calibration:
   translation_sigma_m: 0.01
   change_gate_chi2: 22.46         # tracker gate (6 dof, 99.9 %); outside it twice = a mount change
   change_confirmations: 2
-  apply_to_fusion: false          # hand the estimate to fusion when converged / tracking a change
+  apply_to_fusion: false          # hand the estimate to fusion when converged / tracking a change (off:
+                                  # on nominal it is worse than the configured mount, 1.6 deg off)
   write_overlay: true             # overlay.png: the scan at overlay_at_s on its camera frame...
   overlay_at_s: 10                # ...drawn at the end of the run with the latest estimate
 

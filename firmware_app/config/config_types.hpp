@@ -231,7 +231,9 @@ struct CalibrationConfig {
   double change_gate_chi2 = 22.46;        // (0, 1000]; tracker gate on d^2 (6 dof; 99.9 %)
   int change_confirmations = 2;           // [1, 16]; consecutive updates outside the gate = a mount change
   // Hand the estimate to fusion (as T_body_camera = T_body_lidar T_camera_lidar^-1, the lidar mount
-  // kept as configured) when its status is converged or tracking a change.
+  // kept as configured) when its status is converged or tracking a change. Off by default: on the
+  // simulated `nominal` deck the live estimate is worse than the configured mount (rotation 1.6
+  // degrees off about camera x after 40 s, translation unobserved by taxiing).
   bool apply_to_fusion = false;
   // overlay.png: the lidar scan at or after overlay_at_s (seconds after the first sample, [0,
   // 86400]) and the camera frame nearest its mid-sweep, drawn at the end of the run with the

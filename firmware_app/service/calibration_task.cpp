@@ -5,10 +5,10 @@
 // and publishes the tracked estimate: to fusion through the pipeline's seqlock slot, and to
 // extrinsic.csv through the output queue.
 //
-// Mutual information is not run here: on simulated frames its peak was unreliable (from starts
-// 10 cm / 3 degrees off, one frame ended within 0.7 cm / 0.09 degrees, two others 1-3 degrees off;
-// tests/scenario/calibrate_check.cpp), and one MI update costs more than a calibration period's
-// idle time on the shared core.
+// Mutual information is not run here (yet): on simulated frames its peak was unreliable (from
+// starts 10 cm / 3 degrees off, one frame ended within 0.7 cm / 0.09 degrees, two others 1-3
+// degrees off; tests/scenario/calibrate_check.cpp), so it would feed the tracker wrong
+// measurements in the directions hand-eye cannot check. It was not measured inside the service.
 #include "firmware_app/service/processing_tasks.hpp"
 
 #include <cmath>

@@ -7,7 +7,10 @@
 // to lo.tum and its health (ok / degenerate along a deck axis / lost) to health.csv; visual
 // odometry (#5, visual_odometry_task.cpp) frame-to-frame motions, vo.tum and its health (ok /
 // weak / lost). Fusion (#7, fusion_task.cpp) turns both into the fused T_deck_body at lidar rate
-// (fused.tum, the kFused stream) and its health. Calibration (#6) still only reports timing.
+// (fused.tum, the kFused stream) and its health. Calibration (#6, calibration_task.cpp) pairs the
+// two odometries' motions from its own queue, solves hand-eye over a sliding window once per
+// period and publishes T_camera_lidar with covariance and status to fusion (Pipeline's seqlock
+// slot, taken when calibration.apply_to_fusion) and extrinsic.csv.
 #include <Eigen/Geometry>
 
 #include "firmware_app/service/pipeline.hpp"
