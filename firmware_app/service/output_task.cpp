@@ -150,7 +150,11 @@ void OutputTask::write_extrinsic(const ExtrinsicSample& e) {
 // overlay.png: the snapshot's scan on its camera frame through the latest estimate (the configured
 // extrinsic when calibration published none). A failure is reported, never fatal.
 void OutputTask::write_overlay() {
-  if (!p_.config.calibration.write_overlay || !p_.rig.camera) return;
+  const auto& c = p_.config;
+  if (!c.calibration.write_overlay || !c.sensors.camera.enabled || !c.sensors.lidar.enabled || !p_.rig.camera ||
+      !p_.rig.lidar) {
+    return;
+  }
   if (!p_.overlay_snapshot.ready()) {
     write_health_row(last_stamp_, "calibration", "warning",
                      "no overlay.png: the run ended before a scan at calibration.overlay_at_s and its camera frame");

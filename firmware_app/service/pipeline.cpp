@@ -65,7 +65,8 @@ Pipeline::Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig_at_s
       overlay_snapshot(static_cast<std::size_t>(cfg.sensors.camera.max_width) *
                            static_cast<std::size_t>(cfg.sensors.camera.max_height),
                        static_cast<std::size_t>(cfg.sensors.lidar.max_points),
-                       cfg.calibration.write_overlay && rig_at_start.camera.has_value() && rig_at_start.lidar.has_value()) {
+                       cfg.calibration.write_overlay && cfg.sensors.camera.enabled && cfg.sensors.lidar.enabled &&
+                           rig_at_start.camera.has_value() && rig_at_start.lidar.has_value()) {
   const auto& names = task_names();
   for (const ThreadConfig& t : cfg.threads) {
     for (std::size_t i = 0; i < names.size(); ++i) {
