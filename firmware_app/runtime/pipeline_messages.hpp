@@ -115,7 +115,8 @@ struct CalibrationHandoff {
 struct ExtrinsicSample {
   TimeNs stamp = 0;
   std::uint64_t version = 0;            // the slot's version this estimate was published as
-  hal::Pose3 T_camera_lidar;
+  hal::Pose3 T_camera_lidar;            // the tracked estimate (what fusion is handed)
+  hal::Pose3 hand_eye_T_camera_lidar;   // this update's window solve, before the tracker
   std::array<double, 6> std_dev{};      // sqrt of the covariance's diagonal: m, m, m, rad, rad, rad
   CalibrationStatus status = CalibrationStatus::kConverging;
   bool hand_eye_ok = false;             // this update's hand-eye solve succeeded

@@ -95,6 +95,7 @@ class CalibrationRunner {
     s.stamp = h.stamp;
     s.version = p_.calibration_slot.version();
     s.T_camera_lidar = h.T_camera_lidar;
+    s.hand_eye_T_camera_lidar = sim::pose_from_isometry(u.hand_eye.T_camera_lidar);
     for (int i = 0; i < 6; ++i) s.std_dev[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, e.covariance(i, i)));
     s.status = h.status;
     s.hand_eye_ok = u.hand_eye.ok();

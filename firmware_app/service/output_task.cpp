@@ -56,15 +56,17 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
   timing_csv_ = open_csv(timing_path_, "task,data_stamp_s,wall_ms,cpu_ms,deadline_slip");
   if (p_.config.calibration.online) {
     // The columns run_report_inputs.hpp reads (stamp_s, the pose, true_* when known), then the
-    // calibration's own.
+    // calibration's own: status, slot version, window size, whether the solve succeeded, changes
+    // detected, the tracked standard deviations, the solve's CPU time and the window's raw
+    // hand-eye solve (he_*, before the tracker's gate and smoothing).
     extrinsic_csv_ = open_csv(extrinsic_path_,
                               true_extrinsic_ ? "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,"
                                                 "changes_detected,std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,"
-                                                "std_rz_rad,solve_cpu_ms,true_tx,true_ty,true_tz,true_qx,true_qy,"
+                                                "std_rz_rad,solve_cpu_ms,he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw,true_tx,true_ty,true_tz,true_qx,true_qy,"
                                                 "true_qz,true_qw"
                                               : "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,"
                                                 "changes_detected,std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,"
-                                                "std_rz_rad,solve_cpu_ms");
+                                                "std_rz_rad,solve_cpu_ms,he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw");
   }
   health_csv_ << std::fixed << std::setprecision(9);
   timing_csv_ << std::fixed;
@@ -135,6 +137,8 @@ void OutputTask::write_extrinsic(const ExtrinsicSample& e) {
     << e.changes_detected;
   for (double v : e.std_dev) f << ',' << v;
   f << ',' << std::setprecision(4) << e.solve_cpu_ms << std::setprecision(7);
+  for (double v : e.hand_eye_T_camera_lidar.translation) f << ',' << v;
+  for (double v : e.hand_eye_T_camera_lidar.quaternion_xyzw) f << ',' << v;
   if (true_extrinsic_) {
     const std::optional<hal::Pose3> truth = true_extrinsic_(e.stamp);
     if (truth) {
