@@ -59,14 +59,12 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
     // calibration's own: status, slot version, window size, whether the solve succeeded, changes
     // detected, the tracked standard deviations, the solve's CPU time and the window's raw
     // hand-eye solve (he_*, before the tracker's gate and smoothing).
-    extrinsic_csv_ = open_csv(extrinsic_path_,
-                              true_extrinsic_ ? "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,"
-                                                "changes_detected,std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,"
-                                                "std_rz_rad,solve_cpu_ms,he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw,true_tx,true_ty,true_tz,true_qx,true_qy,"
-                                                "true_qz,true_qw"
-                                              : "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,"
-                                                "changes_detected,std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,"
-                                                "std_rz_rad,solve_cpu_ms,he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw");
+    const std::string header =
+        std::string("stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,changes_detected,") +
+        "std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,std_rz_rad,solve_cpu_ms," +
+        "he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw" +
+        (true_extrinsic_ ? ",true_tx,true_ty,true_tz,true_qx,true_qy,true_qz,true_qw" : "");
+    extrinsic_csv_ = open_csv(extrinsic_path_, header.c_str());
   }
   health_csv_ << std::fixed << std::setprecision(9);
   timing_csv_ << std::fixed;
