@@ -377,6 +377,16 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
     if (tr.open) tr.broken = true;
     return;
   }
+  if (c.degenerate) {
+    // A degenerate odometry's errors pile up along directions that change from one interval to
+    // the next, and leak into the others: composed into its trajectory they pulled the nodes
+    // (lidar_degenerate, 4 s: the lidar had lost 2 m along the deck, and the fused pose 0.46 m).
+    // Its interval motion enters alone, as a between factor without the degenerate direction,
+    // and its trajectory starts again once it is whole.
+    graph_.add_between(prev, id, c.motion, c.tested_covariance);
+    if (tr.open) tr.broken = true;
+    return;
+  }
   const Matrix6d white = pose_noise_of(s);
   if (!tr.open || tr.broken || !graph_.offset_open(s)) {
     // (Re)start from the fused pose: the trajectory's frame is placed so that it passes through
@@ -390,11 +400,7 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
   }
   tr.Z = Z_override ? *Z_override : tr.Z * c.motion;
   tr.remember(id);
-  Matrix6d pose_covariance = white;
-  if (c.degenerate) {
-    pose_covariance += config_.degenerate_variance * c.degenerate_direction * c.degenerate_direction.transpose();
-  }
-  graph_.add_pose(s, id, tr.Z, pose_covariance);
+  graph_.add_pose(s, id, tr.Z, white);
   // The frame drifts by the interval's reported uncertainty and the configured random walk; a
   // perturbation w of Z_j (its own frame) is one of Ad_{Z_j}·w of the offset.
   const OdometryErrorConfig& e = s == 0 ? config_.visual_error : config_.lidar_error;
@@ -402,7 +408,6 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
                                              e.drift_rotation_rad_per_sqrt_s * std::sqrt(dt));
   const Matrix6d Ad = adjoint_of(tr.Z);
   graph_.inflate_offset(s, Ad * (c.reported_covariance + drift) * Ad.transpose());
-  if (c.degenerate) graph_.forget_offset_direction(s, Ad * c.degenerate_direction);
 }
 
 void FusionEstimator::push_output(const FusedPose& pose) {

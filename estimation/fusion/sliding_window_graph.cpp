@@ -151,20 +151,6 @@ void SlidingWindowGraph::inflate_offset(int s, const Matrix6d& covariance) {
   prior_g_ = g;
 }
 
-void SlidingWindowGraph::forget_offset_direction(int s, const Vector6d& direction) {
-  if (!offset_open(s) || direction.squaredNorm() == 0) return;
-  // Rank-one Schur complement: eliminate the coordinate along v, H' = H − Hv·vᵀH / vᵀHv and
-  // g' = g − Hv·vᵀg / vᵀHv, leaving no information along v.
-  PriorSlotVector v = PriorSlotVector::Zero();
-  v.segment<6>(6 * (kOffsetSlot0 + s)) = direction;
-  const PriorSlotVector Hv = prior_H_ * v;
-  const double vHv = v.dot(Hv);
-  if (vHv <= kRegularisation * direction.squaredNorm()) return;  // nothing known along it
-  prior_g_ -= Hv * (v.dot(prior_g_) / vHv);
-  prior_H_ -= Hv * Hv.transpose() / vHv;
-  prior_H_ = 0.5 * (prior_H_ + prior_H_.transpose()).eval();
-}
-
 bool SlidingWindowGraph::add_pose(int s, NodeId id, const Eigen::Isometry3d& Z, const Matrix6d& covariance) {
   if (!offset_open(s) || !contains(id)) return false;
   if (pose_factors_.size() == pose_factors_.capacity()) return false;

@@ -72,10 +72,6 @@ class SlidingWindowGraph {
   // Adds process noise `covariance` (the offset's tangent) to what the prior knows of the offset:
   // the drift of that odometry since the last call.
   void inflate_offset(int s, const Matrix6d& covariance);
-  // Forgets everything the prior knows of sensor s's offset along `direction` (its tangent):
-  // that odometry's trajectory went astray along it (a degenerate lidar). Exact, unlike a huge
-  // inflation, whose information form would cancel catastrophically.
-  void forget_offset_direction(int s, const Vector6d& direction);
   // Sensor `s`'s trajectory pose Z = T_odometry_body at `node` with its white-noise covariance
   // (body frame); false when the offset is not open, the node has left the window, or the storage
   // is full.
