@@ -95,6 +95,9 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
   for (const char* file : kEstimateFiles) {
     if (std::filesystem::exists(std::filesystem::path(out_dir) / file)) out << ", " << file;
   }
+  for (const char* file : {"extrinsic.csv", "overlay.png"}) {
+    if (std::filesystem::exists(std::filesystem::path(out_dir) / file)) out << ", " << file;
+  }
   out << ", config.yaml)\n";
 }
 

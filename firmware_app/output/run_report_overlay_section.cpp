@@ -18,7 +18,8 @@ std::string overlay_section(const RunReportInputs& inputs) {
     return section("overlay", title, body);
   }
   body += paragraph("One scan's points projected into the left camera image through the extrinsic "
-                    "in use at that time, coloured by range (near red, far blue); edges of the "
+                    "estimated at the end of the run (calibration.overlay_at_s picks the scan), coloured by range "
+                    "(near red, far blue); edges of the "
                     "deck, crates and aircraft should meet their points.");
   body += "<img class=\"data\" alt=\"lidar points on a camera frame\" src=\"data:image/png;base64," +
           base64_encode(inputs.overlay_png) + "\">\n";
