@@ -181,6 +181,7 @@ void VisualOdometry::initialise(VoFrameResult& r, const Eigen::Isometry3d& T_pre
   r.health = first ? TrackingHealth::kOk : hinted ? TrackingHealth::kWeak : TrackingHealth::kLost;
   r.reason = TrackingReason::kInitialised;
   r.T_w_c = T_w_last_;
+  T_w_reported_ = T_w_last_;
   r.keyframe_inserted = true;
 }
 
@@ -275,6 +276,7 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
     // Lost: coast on the prediction (no jump) and start a new map on the next frame.
     r.reason = TrackingReason::kFewInliers;
     T_w_last_ = T_pred;
+    T_w_reported_ = T_pred;
     last_stamp_s_ = frame.stamp_s;
     initialised_ = false;
     return r;
@@ -295,15 +297,17 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
     r.reason = TrackingReason::kHighResidual;
   }
 
-  r.T_prev_curr = T_w_last_.inverse() * est.T_w_c;
+  r.T_prev_curr = T_w_reported_.inverse() * est.T_w_c;
   r.covariance = est.covariance;
   r.T_w_c = est.T_w_c;
   // Only a well-tracked frame teaches the motion model what to coast on: a weak one (a few noisy
-  // night-time stereo points) moves the pose but would steer the dead-reckoning off course.
+  // night-time stereo points) moves the pose but would steer the dead-reckoning off course. The
+  // velocity is the motion in the corrected map, without a BA's jump.
   const bool ok = r.health == TrackingHealth::kOk;
-  update_velocity(r.T_prev_curr, dt, ok);
+  update_velocity(T_w_last_.inverse() * est.T_w_c, dt, ok);
   if (ok) last_tracked_stamp_s_ = frame.stamp_s;
   T_w_last_ = est.T_w_c;
+  T_w_reported_ = est.T_w_c;
   last_stamp_s_ = frame.stamp_s;
 
   // Keyframe when the covisibility with the reference keyframe drops.

@@ -111,6 +111,12 @@ class VisualOdometry {
   bool initialised_ = false;
   std::optional<Eigen::Isometry3d> pose_hint_;
   Eigen::Isometry3d T_w_last_ = Eigen::Isometry3d::Identity();
+  // T_w_last_ as it was last reported (VoFrameResult::T_w_c). A local BA corrects T_w_last_ for
+  // tracking but not this: the next T_prev_curr starts here, so that the motions compose to the
+  // trajectory the odometry outputs, corrections included. Composed from T_w_last_ instead, they
+  // left every correction out (nominal, 25 s: fused on the camera alone 0.033 m ATE against the
+  // camera's own 0.020 m, drifting 8 cm along the deck from it).
+  Eigen::Isometry3d T_w_reported_ = Eigen::Isometry3d::Identity();
   double last_stamp_s_ = 0.0;          // of the last frame that moved the state (see prev_stamp_s)
   double last_tracked_stamp_s_ = 0.0;  // of the last frame tracked ok against the map
   Eigen::Matrix<double, 6, 1> velocity_ = Eigen::Matrix<double, 6, 1>::Zero();  // [ω; v] per s, in camera

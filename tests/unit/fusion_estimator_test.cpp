@@ -1,4 +1,6 @@
 // The fusion library on synthetic odometry streams with known truth (fusion_test_streams.hpp).
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "tests/unit/fusion_test_streams.hpp"
@@ -231,6 +233,57 @@ TEST(FusionEstimator, WindowNeverGrows) {
   EXPECT_EQ(nodes, 599u);
   EXPECT_EQ(f.graph().size(), 12u);
   EXPECT_EQ(f.counters().factors_outside_window, 0u);
+}
+
+TEST(FusionEstimator, ExactOdometriesAreReproducedAcrossMarginalisation) {
+  // Motions without error, under the service's error models (white pose noise and drifting
+  // frames): every factor is satisfied by the truth, so the fused path must stay on it however
+  // often the window marginalises and the frames' priors are loosened. Once the camera alone,
+  // once both sensors.
+  for (const bool with_lidar : {false, true}) {
+    StreamOptions o;
+    o.duration_s = 25.0;
+    o.camera_offset_s = 0.0;  // the first frame at the initial pose's stamp: no gap to bridge
+    o.visual.sigma_translation_m = o.lidar.sigma_translation_m = 1e-7;
+    o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad = 1e-8;
+    std::vector<StreamEvent> events = make_streams(o);
+    if (!with_lidar) {
+      events.erase(std::remove_if(events.begin(), events.end(),
+                                  [](const StreamEvent& e) { return e.m.kind == fu::MeasurementKind::kLidarScan; }),
+                   events.end());
+    }
+    fu::FusionEstimator f(fu::FusionConfig{}, truth_at(0.0), true, with_lidar);
+    f.set_extrinsics(camera_mount(), lidar_mount());
+    const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+    ASSERT_GT(fused.size(), 240u);
+    EXPECT_LT(fused_max_error(fused), 1e-4) << (with_lidar ? "camera and lidar" : "camera alone");
+  }
+}
+
+TEST(FusionEstimator, ALoneNoisyOdometryIsReproducedExactly) {
+  // With one sensor every node is that sensor's trajectory through its frame, and nothing else
+  // may move the frame: the fused path must be the odometry's own, noise and all, however the
+  // window marginalises.
+  StreamOptions o;
+  o.duration_s = 25.0;
+  o.camera_offset_s = 0.0;
+  o.visual.sigma_translation_m = 0.004;
+  std::vector<StreamEvent> events = make_streams(o);
+  events.erase(std::remove_if(events.begin(), events.end(),
+                              [](const StreamEvent& e) { return e.m.kind == fu::MeasurementKind::kLidarScan; }),
+               events.end());
+  fu::FusionEstimator f(fu::FusionConfig{}, truth_at(0.0), true, false);
+  f.set_extrinsics(camera_mount(), lidar_mount());
+  const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+  const DeadReckoning vo = dead_reckon(events, fu::MeasurementKind::kVisualFrame, camera_mount());
+  double worst = 0;
+  std::size_t j = 0;
+  for (const fu::FusedPose& p : fused) {
+    while (j < vo.stamps.size() && vo.stamps[j] < p.stamp_s - 1e-6) ++j;
+    if (j == vo.stamps.size()) break;
+    worst = std::max(worst, (p.T_deck_body.translation() - vo.poses[j].translation()).norm());
+  }
+  EXPECT_LT(worst, 1e-4) << fused_rmse(fused) << " vo " << position_rmse(vo.stamps, vo.poses);
 }
 
 TEST(FusionEstimator, PredictedPoseCarriesTheLatestNodeForwardWithTheVisualIncrements) {

@@ -87,7 +87,8 @@ TEST(VisualOdometryLocalBaHandoff, KeyframesAfterTheSnapshotMoveWithTheCorrectio
   const LocalBaProblem problem = vo.local_ba_problem();
   // Tracking goes on while the BA "runs": one more keyframe at least.
   long newest = problem.snapshot.newest_sequence;
-  for (; k < 7; ++k) vo.process(view(seq, k, k / kRate));
+  VoFrameResult last;
+  for (; k < 7; ++k) last = vo.process(view(seq, k, k / kRate));
   std::vector<int> later;
   for (int s = 0; s < vo.map().keyframe_capacity(); ++s)
     if (vo.map().keyframe(s).used && vo.map().keyframe(s).sequence > newest) later.push_back(s);
@@ -101,14 +102,22 @@ TEST(VisualOdometryLocalBaHandoff, KeyframesAfterTheSnapshotMoveWithTheCorrectio
   ASSERT_EQ(vo.apply_local_ba(moved_result(problem, D)), LocalBaOutcome::kApplied);
   EXPECT_TRUE(vo.map().keyframe(kf).T_w_c.isApprox(D * T_before, 1e-12));
   EXPECT_TRUE(vo.map().point(created).p_w.isApprox(D * p_before, 1e-12));
-  // The whole map and the tracking pose moved as one: tracking goes on, ok, with the motion
-  // unchanged by the correction, and the pose now in the corrected frame.
+  // The whole map and the tracking pose moved as one: tracking goes on, ok, with the pose now in
+  // the corrected frame, and the motion reported runs from the pose reported before the
+  // correction to it, so that the motions compose to the reported trajectory (jump included).
   const VoFrameResult r = vo.process(view(seq, k, k / kRate));
   ASSERT_EQ(r.health, TrackingHealth::kOk) << to_string(r.reason);
-  const Eigen::Isometry3d truth_step = seq.T_D_c[static_cast<std::size_t>(k - 1)].inverse() * seq.T_D_c[static_cast<std::size_t>(k)];
-  EXPECT_LT((r.T_prev_curr.translation() - truth_step.translation()).norm(), 0.01);
   const Eigen::Isometry3d truth = D * (seq.T_D_c[0].inverse() * seq.T_D_c[static_cast<std::size_t>(k)]);
   EXPECT_LT((r.T_w_c.translation() - truth.translation()).norm(), 0.03);
+  EXPECT_TRUE((last.T_w_c * r.T_prev_curr).isApprox(r.T_w_c, 1e-9));
+  const Eigen::Isometry3d truth_step = seq.T_D_c[static_cast<std::size_t>(k - 1)].inverse() * seq.T_D_c[static_cast<std::size_t>(k)];
+  const Eigen::Isometry3d corrected_step = last.T_w_c.inverse() * D * last.T_w_c * truth_step;
+  EXPECT_LT((r.T_prev_curr.translation() - corrected_step.translation()).norm(), 0.01);
+  // The next frame's motion is a plain step again.
+  const VoFrameResult next = vo.process(view(seq, k + 1, (k + 1) / kRate));
+  ASSERT_EQ(next.health, TrackingHealth::kOk) << to_string(next.reason);
+  const Eigen::Isometry3d next_step = seq.T_D_c[static_cast<std::size_t>(k)].inverse() * seq.T_D_c[static_cast<std::size_t>(k + 1)];
+  EXPECT_LT((next.T_prev_curr.translation() - next_step.translation()).norm(), 0.01);
 }
 
 TEST(VisualOdometryLocalBaHandoff, PointsEvictedWhileTheBaRanAreLeftAlone) {
