@@ -132,6 +132,10 @@ fusion:
   # camera's heading wanders ~0.2 deg over 40 s, the lidar's +-0.5 deg within 10 s.
   visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.025, drift_deg_per_sqrt_s: 0.029}
   lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.035, drift_deg_per_sqrt_s: 0.15}
+  # The aircraft on the deck: each node's height (that of initial_pose) and tilt held softly.
+  # Nothing else observes them; without it the fused pitch once stepped 1.2 deg on nominal and the
+  # height fell 1.2 m. The simulated body stays within 3 mm and 0.2 deg of it.
+  deck_contact: {enabled: true, sigma_height_m: 0.05, sigma_tilt_deg: 0.5}
 
 output:
   pose_rate_hz: 50          # forward-predicted pose output rate

@@ -30,6 +30,15 @@ struct OdometryErrorConfig {
   double drift_rotation_rad_per_sqrt_s = 0.0005;
 };
 
+// The body on the deck (deck_contact_factor.hpp): a soft prior on every node's height (that of
+// the initial pose) and tilt. The simulated aircraft's body stays within 3 mm and 0.2 degrees
+// of it (gear and shake); the sigmas leave room for a real deck's camber and the gear's give.
+struct DeckContactConfig {
+  bool enabled = true;
+  double sigma_height_m = 0.05;
+  double sigma_tilt_rad = 0.0087;  // 0.5 degrees
+};
+
 struct FusionConfig {
   // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
   // prior on the next one. Fixed at start-up: nothing grows with run length.
@@ -91,6 +100,7 @@ struct FusionConfig {
   // Standard deviations of the prior on the first node (the configured initial pose).
   double initial_sigma_translation_m = 1e-3;
   double initial_sigma_rotation_rad = 1e-4;
+  DeckContactConfig deck_contact;
   int max_iterations = 10;  // Ceres iterations per update
 };
 

@@ -7,6 +7,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "estimation/fusion/deck_contact_factor.hpp"
+
 namespace deckloc::est::fusion {
 namespace {
 
@@ -67,6 +69,7 @@ NodeId SlidingWindowGraph::start(double stamp_s, const Eigen::Isometry3d& pose, 
   for (Offset& o : offsets_) o.open = false;
   node(0).stamp_s = stamp_s;
   pose_to_params(pose, node(0).params);
+  deck_height_m_ = pose.translation().z();
   prior_H_.setZero();
   prior_g_.setZero();
   prior_H_.topLeftCorner<6, 6>() = (0.5 * (covariance + covariance.transpose())).inverse();
@@ -212,6 +215,9 @@ void SlidingWindowGraph::marginalise_oldest() {
                                node(next).params);
     }
   }
+  if (config_.deck_contact.enabled) {
+    problem.AddResidualBlock(DeckContactFactor::create(deck_height_m_, config_.deck_contact), nullptr, node(o).params);
+  }
   for (const PoseFactor& f : pose_factors_) {
     if (f.node != o) continue;
     problem.AddResidualBlock(OdometryFramePoseFactor::create(f.Z, f.sqrt_information), nullptr,
@@ -271,6 +277,11 @@ GraphSolveSummary SlidingWindowGraph::solve() {
   for (const PoseFactor& f : pose_factors_) {
     problem.AddResidualBlock(OdometryFramePoseFactor::create(f.Z, f.sqrt_information), nullptr,
                              offsets_[static_cast<std::size_t>(f.sensor)].params, node(f.node).params);
+  }
+  if (config_.deck_contact.enabled) {
+    for (NodeId id = oldest_; id <= latest(); ++id) {
+      problem.AddResidualBlock(DeckContactFactor::create(deck_height_m_, config_.deck_contact), nullptr, node(id).params);
+    }
   }
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;

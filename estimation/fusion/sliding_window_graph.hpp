@@ -8,7 +8,8 @@
 // every factor on the oldest node are linearised at the current estimate and the node is
 // eliminated (Schur complement), which leaves a joint prior over the next node and the offsets —
 // so what the window forgets still ties the sensors' frames to the past. The offsets then take
-// the drift their odometries accumulate (inflate_offset). Storage is allocated at construction.
+// the drift their odometries accumulate (inflate_offset). With deck contact on, every node also
+// has a deck contact factor (deck_contact_factor.hpp). Storage is allocated at construction.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -130,6 +131,7 @@ class SlidingWindowGraph {
   PriorSlotVector prior_g_ = PriorSlotVector::Zero();
   Matrix6d latest_covariance_ = Matrix6d::Identity();
   PoseManifold manifold_;
+  double deck_height_m_ = 0;  // the first node's height: the deck contact factors' reference
 };
 
 }  // namespace deckloc::est::fusion

@@ -301,6 +301,14 @@ void read_odometry_error(FieldReader& fusion, const char* key, OdometryErrorTask
   reader.finish();
 }
 
+void read_deck_contact(FieldReader& fusion, DeckContactTaskConfig& d) {
+  FieldReader reader = fusion.section("deck_contact");
+  reader.read_flag("enabled", d.enabled);
+  reader.read_number("sigma_height_m", d.sigma_height_m, kFusionErrorM);
+  reader.read_number("sigma_tilt_deg", d.sigma_tilt_deg, kFusionErrorDeg);
+  reader.finish();
+}
+
 void read_fusion(FieldReader& top, FusionTaskConfig& f) {
   FieldReader reader = top.section("fusion");
   reader.read_flag("enabled", f.enabled);
@@ -321,6 +329,7 @@ void read_fusion(FieldReader& top, FusionTaskConfig& f) {
   reader.read_flag("lidar_map_factors", f.lidar_map_factors);
   read_odometry_error(reader, "visual_error", f.visual_error);
   read_odometry_error(reader, "lidar_error", f.lidar_error);
+  read_deck_contact(reader, f.deck_contact);
   reader.read_whole_number("max_iterations", f.max_iterations, kFusionIterations);
   reader.finish();
 }

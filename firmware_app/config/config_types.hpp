@@ -251,6 +251,13 @@ struct OdometryErrorTaskConfig {
   double drift_deg_per_sqrt_s = 0.029;   // (0, 90]
 };
 
+// The body on the deck, for fusion (estimation/fusion/fusion_config.hpp DeckContactConfig).
+struct DeckContactTaskConfig {
+  bool enabled = true;
+  double sigma_height_m = 0.05;  // (0, 10]; height about the initial pose's
+  double sigma_tilt_deg = 0.5;   // (0, 90]; roll and pitch about level
+};
+
 // Fusion (issue 7, paper section 4): the sliding-window factor graph over lidar-rate nodes. The
 // parameters are those of estimation/fusion/fusion_config.hpp, which documents each one.
 struct FusionTaskConfig {
@@ -269,6 +276,7 @@ struct FusionTaskConfig {
   bool lidar_map_factors = true;          // scan-to-map motions as factors (fusion_config.hpp)
   OdometryErrorTaskConfig visual_error;   // measured on nominal (fusion_config.hpp)
   OdometryErrorTaskConfig lidar_error{0.015, 0.115, 0.035, 0.15};
+  DeckContactTaskConfig deck_contact;
   int max_iterations = 10;                // [1, 100]; Ceres iterations per node
 };
 

@@ -258,6 +258,11 @@ void put_fusion(YAML::Emitter& out, const FusionTaskConfig& f) {
   put_flag(out, "lidar_map_factors", f.lidar_map_factors);
   put_odometry_error(out, "visual_error", f.visual_error);
   put_odometry_error(out, "lidar_error", f.lidar_error);
+  out << YAML::Key << "deck_contact" << YAML::Value << YAML::BeginMap;
+  put_flag(out, "enabled", f.deck_contact.enabled);
+  put_number(out, "sigma_height_m", f.deck_contact.sigma_height_m);
+  put_number(out, "sigma_tilt_deg", f.deck_contact.sigma_tilt_deg);
+  out << YAML::EndMap;
   put_number(out, "max_iterations", f.max_iterations);
   out << YAML::EndMap;
 }

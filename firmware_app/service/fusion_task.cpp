@@ -46,6 +46,9 @@ fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
   c.use_lidar_map_factors = t.lidar_map_factors;
   c.visual_error = error_model_of(t.visual_error);
   c.lidar_error = error_model_of(t.lidar_error);
+  c.deck_contact.enabled = t.deck_contact.enabled;
+  c.deck_contact.sigma_height_m = t.deck_contact.sigma_height_m;
+  c.deck_contact.sigma_tilt_rad = t.deck_contact.sigma_tilt_deg * kDegreesToRadians;
   c.max_iterations = t.max_iterations;
   // A node waits for the camera frame after its stamp: at least one camera period and a half.
   c.visual_wait_s = std::max(c.visual_wait_s, 1.5 / cfg.sensors.camera.rate_hz);

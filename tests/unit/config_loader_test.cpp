@@ -202,5 +202,20 @@ TEST(ConfigErrors, DuplicateKeyInOneFileIsRejected) {
             "test.yaml:10: loop: duplicate key, first given on line 9 (allowed each key once)");
 }
 
+TEST(ConfigFusion, DeckContactIsReadAndRangeChecked) {
+  const ServiceConfig defaults = load_config_from_string(kMinimalConfig, "test.yaml", {});
+  EXPECT_TRUE(defaults.fusion.deck_contact.enabled);
+  const ServiceConfig cfg = load_config_from_string(
+      kMinimalConfig + "fusion:\n  deck_contact: {enabled: false, sigma_height_m: 0.2, sigma_tilt_deg: 2}\n",
+      "test.yaml", {});
+  EXPECT_FALSE(cfg.fusion.deck_contact.enabled);
+  EXPECT_EQ(cfg.fusion.deck_contact.sigma_height_m, 0.2);
+  EXPECT_EQ(cfg.fusion.deck_contact.sigma_tilt_deg, 2.0);
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  deck_contact: {sigma_tilt_deg: 0}\n"),
+                           {"fusion.deck_contact.sigma_tilt_deg: out of range", "got '0'", "(0, 90]"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  deck_contact: {sigma_height: 1}\n"),
+                           {"fusion.deck_contact", "sigma_height"}));
+}
+
 }  // namespace
 }  // namespace deckloc::app

@@ -252,7 +252,9 @@ TEST(FusionEstimator, ExactOdometriesAreReproducedAcrossMarginalisation) {
                                   [](const StreamEvent& e) { return e.m.kind == fu::MeasurementKind::kLidarScan; }),
                    events.end());
     }
-    fu::FusionEstimator f(fu::FusionConfig{}, truth_at(0.0), true, with_lidar);
+    fu::FusionConfig config;
+    config.deck_contact.enabled = false;  // the rig's truth rolls and pitches by up to 0.6 degrees
+    fu::FusionEstimator f(config, truth_at(0.0), true, with_lidar);
     f.set_extrinsics(camera_mount(), lidar_mount());
     const std::vector<fu::FusedPose> fused = run_fusion(f, events);
     ASSERT_GT(fused.size(), 240u);
@@ -272,7 +274,9 @@ TEST(FusionEstimator, ALoneNoisyOdometryIsReproducedExactly) {
   events.erase(std::remove_if(events.begin(), events.end(),
                               [](const StreamEvent& e) { return e.m.kind == fu::MeasurementKind::kLidarScan; }),
                events.end());
-  fu::FusionEstimator f(fu::FusionConfig{}, truth_at(0.0), true, false);
+  fu::FusionConfig config;
+  config.deck_contact.enabled = false;  // nothing but the odometry may place the nodes here
+  fu::FusionEstimator f(config, truth_at(0.0), true, false);
   f.set_extrinsics(camera_mount(), lidar_mount());
   const std::vector<fu::FusedPose> fused = run_fusion(f, events);
   const DeadReckoning vo = dead_reckon(events, fu::MeasurementKind::kVisualFrame, camera_mount());
@@ -284,6 +288,36 @@ TEST(FusionEstimator, ALoneNoisyOdometryIsReproducedExactly) {
     worst = std::max(worst, (p.T_deck_body.translation() - vo.poses[j].translation()).norm());
   }
   EXPECT_LT(worst, 1e-4) << fused_rmse(fused) << " vo " << position_rmse(vo.stamps, vo.poses);
+}
+
+TEST(FusionEstimator, DeckContactHoldsTheHeightThatNoOdometryObserves) {
+  // Both odometries' rotations err by a steady 0.2 mrad of pitch per interval (a bias no gate
+  // sees: they agree). Dead-reckoned, the pitch grows by 0.1 degrees a second and, over the
+  // distance taxied, the height walks off; the deck contact keeps it within its sigma.
+  StreamOptions o;
+  o.duration_s = 30.0;
+  o.camera_offset_s = 0.0;
+  o.visual.sigma_translation_m = o.lidar.sigma_translation_m = 1e-6;
+  o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad = 1e-7;
+  std::vector<StreamEvent> events = make_streams(o);
+  for (StreamEvent& e : events) {
+    const bool camera = e.m.kind == fu::MeasurementKind::kVisualFrame;
+    const Eigen::Isometry3d mount = camera ? camera_mount() : lidar_mount();
+    const double share = camera ? 1.0 / 3.0 : 1.0;  // three frames per interval
+    const Eigen::Isometry3d bias(Eigen::AngleAxisd(share * 2e-4, Eigen::Vector3d::UnitY()));
+    e.m.motion = e.m.motion * (mount.inverse() * bias * mount);
+  }
+  double worst_height[2] = {0, 0};
+  for (const bool contact : {false, true}) {
+    fu::FusionConfig config;
+    config.deck_contact.enabled = contact;
+    fu::FusionEstimator f = make_estimator(config);
+    for (const fu::FusedPose& p : run_fusion(f, events)) {
+      worst_height[contact] = std::max(worst_height[contact], std::abs(p.T_deck_body.translation().z()));
+    }
+  }
+  EXPECT_GT(worst_height[0], 0.5) << "the bias must show without the deck contact";
+  EXPECT_LT(worst_height[1], 0.05);
 }
 
 TEST(FusionEstimator, PredictedPoseCarriesTheLatestNodeForwardWithTheVisualIncrements) {
