@@ -37,3 +37,8 @@ replay:
   # sequence_dir: required, given with --set replay.sequence_dir=PATH
   ground_truth_file: ""     # empty = the sequence's poses/NN.txt when present
   playback_speed: 1         # realtime mode only
+
+fusion:
+  # A car on a road climbs and pitches with it; the deck contact (base.yaml) holds for an aircraft
+  # on a flight deck only.
+  deck_contact: {enabled: false}
