@@ -3,7 +3,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include "cli_runner.hpp"
@@ -77,6 +76,22 @@ namespace {
 
 // Without --config, `deckloc run` runs the simulator's nominal scenario (config/demo.yaml);
 // overrides still apply, which keeps this check short.
+// A summary line "  <name>  ATE RMSE <number> m" (column widths vary). Hand-written rather than
+// std::regex: GCC 12 warns inside <regex> under the sanitizer build, and warnings are errors.
+bool has_accuracy_line(const std::string& out, const std::string& name) {
+  for (std::size_t at = out.find("\n"); at != std::string::npos; at = out.find("\n", at + 1)) {
+    const std::size_t begin = out.find_first_not_of(' ', at + 1);
+    if (begin == std::string::npos || begin == at + 1 || out.compare(begin, name.size(), name) != 0) continue;
+    const std::size_t label = out.find_first_not_of(' ', begin + name.size());
+    const std::string ate = "ATE RMSE ";
+    if (label == begin + name.size() || label == std::string::npos || out.compare(label, ate.size(), ate) != 0) continue;
+    const std::size_t number = label + ate.size();
+    const std::size_t end = out.find_first_not_of("0123456789.", number);
+    if (end > number && end != std::string::npos && out.compare(end, 2, " m") == 0) return true;
+  }
+  return false;
+}
+
 TEST(Cli, RunWithoutConfigRunsTheSimulatorDefault) {
   const std::string out = std::filesystem::temp_directory_path() /
                           ("deckloc_cli_default_" + std::to_string(getpid()));
@@ -86,8 +101,8 @@ TEST(Cli, RunWithoutConfigRunsTheSimulatorDefault) {
   EXPECT_NE(r.out.find("deck_sim"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out + "/groundtruth.tum"));
   // The accuracy summary judges each estimate the run wrote against the ground truth.
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n +lo\\.tum +ATE RMSE [0-9.]+ m"))) << r.out;
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n +fused\\.tum +ATE RMSE [0-9.]+ m"))) << r.out;
+  EXPECT_TRUE(has_accuracy_line(r.out, "lo.tum")) << r.out;
+  EXPECT_TRUE(has_accuracy_line(r.out, "fused.tum")) << r.out;
   std::filesystem::remove_all(out);
 }
 
