@@ -1,6 +1,16 @@
 #include "estimation/fusion/pose_factors.hpp"
 
 namespace deckloc::est::fusion {
+namespace {
+
+// [v]×: the matrix of v × ·.
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+}  // namespace
 
 void pose_to_params(const Eigen::Isometry3d& T, double* params) {
   const Eigen::Quaterniond q(T.linear());
@@ -18,6 +28,28 @@ Eigen::Isometry3d params_to_pose(const double* params) {
   T.linear() = Eigen::Quaterniond(params[6], params[3], params[4], params[5]).normalized().toRotationMatrix();
   T.translation() = Eigen::Vector3d(params[0], params[1], params[2]);
   return T;
+}
+
+bool PoseManifold::PlusJacobian(const double* x, double* jacobian) const {
+  const Eigen::Quaterniond q(x[6], x[3], x[4], x[5]);
+  Eigen::Map<Eigen::Matrix<double, kPoseParams, 6, Eigen::RowMajor>> J(jacobian);
+  J.setZero();
+  J.topLeftCorner<3, 3>() = q.toRotationMatrix();
+  const Eigen::Vector3d v = q.vec();
+  J.block<3, 3>(3, 3) = 0.5 * (q.w() * Eigen::Matrix3d::Identity() + cross_matrix(v));
+  J.block<1, 3>(6, 3) = -0.5 * v.transpose();
+  return true;
+}
+
+bool PoseManifold::MinusJacobian(const double* x, double* jacobian) const {
+  const Eigen::Quaterniond q(x[6], x[3], x[4], x[5]);
+  Eigen::Map<Eigen::Matrix<double, 6, kPoseParams, Eigen::RowMajor>> J(jacobian);
+  J.setZero();
+  J.topLeftCorner<3, 3>() = q.toRotationMatrix().transpose();
+  const Eigen::Vector3d v = q.vec();
+  J.block<3, 3>(3, 3) = 2.0 * (q.w() * Eigen::Matrix3d::Identity() - cross_matrix(v));
+  J.block<3, 1>(3, 6) = -2.0 * v;
+  return true;
 }
 
 }  // namespace deckloc::est::fusion

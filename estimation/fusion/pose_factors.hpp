@@ -3,7 +3,7 @@
 // and perturbed on the right with δ = [δt; δθ] (se3_tangent.hpp), so a node's covariance from the
 // solver is in the body frame, as the odometries' covariances are.
 #include <ceres/autodiff_cost_function.h>
-#include <ceres/autodiff_manifold.h>
+#include <ceres/manifold.h>
 #include <ceres/rotation.h>
 
 #include <Eigen/Geometry>
@@ -41,7 +41,25 @@ struct RightPerturbedPose {
     return true;
   }
 };
-using PoseManifold = ceres::AutoDiffManifold<RightPerturbedPose, kPoseParams, 6>;
+// The manifold of RightPerturbedPose with its Jacobians at δ = 0 written out: automatic
+// differentiation of Plus was a tenth of the whole fusion update (bench_fusion under perf).
+class PoseManifold final : public ceres::Manifold {
+ public:
+  int AmbientSize() const override { return kPoseParams; }
+  int TangentSize() const override { return 6; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    return RightPerturbedPose().Plus(x, delta, x_plus_delta);
+  }
+  // ∂(x ⊞ δ)/∂δ at δ = 0, 7x6 row-major: t' = t + R·δt gives R; q' = q·(1, δθ/2) gives
+  // ½·(q_w·I + [q_v]×) for the vector part and -½·q_vᵀ for w.
+  bool PlusJacobian(const double* x, double* jacobian) const override;
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    return RightPerturbedPose().Minus(y, x, y_minus_x);
+  }
+  // ∂(y ⊟ x)/∂y at y = x, 6x7 row-major: Rᵀ for t; 2·vec(q_x⁻¹·q_y) gives 2·(q_w·I - [q_v]×) and
+  // -2·q_v for w. Its product with PlusJacobian is the identity.
+  bool MinusJacobian(const double* x, double* jacobian) const override;
+};
 
 void pose_to_params(const Eigen::Isometry3d& T, double* params);
 Eigen::Isometry3d params_to_pose(const double* params);
