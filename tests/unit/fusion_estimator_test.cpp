@@ -44,6 +44,61 @@ TEST(FusionEstimator, TwoConsistentNoisyOdometriesFuseToLowerErrorThanEither) {
   EXPECT_LT(fused_mse, 0.75 * std::min(vo_mse, lo_mse)) << "vo " << vo_mse << ", lo " << lo_mse << ", fused " << fused_mse;
 }
 
+TEST(FusionEstimator, OdometriesWithWhiteNoiseAroundADriftFuseOverAMinuteToLowerErrorThanEither) {
+  // The simulator's odometries err like this: white noise around a trajectory that drifts (the
+  // camera's white noise is small, the lidar's large), and over a minute the drift dominates.
+  // Under an error model that describes them, the two drift alike per node interval; fused, the
+  // mean squared error over the seeds must beat the better one by 25 %. (Under the service's
+  // error models, which think the lidar drifts four times faster than it does here, fused was
+  // 0.049 m² against the lidar's 0.030 m².)
+  double vo_mse = 0, lo_mse = 0, fused_mse = 0;
+  constexpr unsigned kSeeds = 3;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    StreamOptions o;
+    o.seed = seed;
+    o.duration_s = 60.0;
+    o.lidar.sigma_translation_m = 0.003;
+    o.lidar.sigma_rotation_rad = 0.0002;
+    o.visual.sigma_translation_m = o.lidar.sigma_translation_m / std::sqrt(3.0);
+    o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad / std::sqrt(3.0);
+    o.visual.white_translation_m = 0.005;
+    o.visual.white_rotation_rad = 0.0003;
+    o.lidar.white_translation_m = 0.015;
+    o.lidar.white_rotation_rad = 0.002;
+    const std::vector<StreamEvent> events = make_streams(o);
+    fu::FusionConfig config;
+    config.deck_contact.enabled = false;  // the rig's truth rolls and pitches by up to 0.6 degrees
+    for (fu::OdometryErrorConfig* e : {&config.visual_error, &config.lidar_error}) {
+      e->drift_translation_m_per_sqrt_s = 1e-4;  // the reported covariances are the whole walk
+      e->drift_rotation_rad_per_sqrt_s = 1e-6;
+    }
+    config.visual_error.pose_sigma_translation_m = 0.006;  // with the camera's 7 m lever arm
+    config.visual_error.pose_sigma_rotation_rad = 0.0003;
+    config.lidar_error.pose_sigma_translation_m = 0.016;
+    config.lidar_error.pose_sigma_rotation_rad = 0.002;
+    fu::FusionEstimator f = make_estimator(config);
+    const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+    ASSERT_GT(fused.size(), 590u);
+    const DeadReckoning vo = dead_reckon(events, fu::MeasurementKind::kVisualFrame, camera_mount());
+    const DeadReckoning lo = dead_reckon(events, fu::MeasurementKind::kLidarScan, lidar_mount());
+    const double vo_rmse = position_rmse(vo.stamps, vo.poses), lo_rmse = position_rmse(lo.stamps, lo.poses);
+    vo_mse += vo_rmse * vo_rmse / kSeeds;
+    lo_mse += lo_rmse * lo_rmse / kSeeds;
+    fused_mse += std::pow(fused_rmse(fused), 2) / kSeeds;
+    // The chi-square gate is at 99.9 %: over 600 intervals a false alarm or two may leave a
+    // sensor out (each for the re-admission hysteresis); more would say the error model is off.
+    int exclusions = 0;
+    for (std::size_t i = 8; i < fused.size(); ++i) {
+      for (const int s : {kCamera, kLidar}) {
+        exclusions += fused[i].sensors[s].verdict != fu::SensorVerdict::kUsed &&
+                      fused[i - 1].sensors[s].verdict == fu::SensorVerdict::kUsed;
+      }
+    }
+    EXPECT_LE(exclusions, 2) << "seed " << seed;
+  }
+  EXPECT_LT(fused_mse, 0.75 * std::min(vo_mse, lo_mse)) << "vo " << vo_mse << ", lo " << lo_mse << ", fused " << fused_mse;
+}
+
 TEST(FusionEstimator, FusedCovarianceIsBoundedByTheOdometriesNoise) {
   StreamOptions o;
   o.duration_s = 10.0;

@@ -37,8 +37,13 @@ inline Eigen::Isometry3d lidar_mount() {
 }
 
 struct NoiseModel {
+  // Per reported motion, independent: the odometry's trajectory walks off.
   double sigma_translation_m = 0.002;
   double sigma_rotation_rad = 0.0002;
+  // Per pose, independent: white noise around that walking trajectory (an odometry that
+  // registers against a local map errs this way; the service's error models expect both).
+  double white_translation_m = 0.0;
+  double white_rotation_rad = 0.0;
   fu::Matrix6d covariance() const {
     fu::Matrix6d c = fu::Matrix6d::Zero();
     c.diagonal() << Eigen::Vector3d::Constant(sigma_translation_m * sigma_translation_m),
@@ -47,16 +52,29 @@ struct NoiseModel {
   }
 };
 
-// The sensor-frame motion between t0 and t1 of a sensor on `mount`, perturbed on the right.
-inline Eigen::Isometry3d noisy_sensor_motion(double t0, double t1, const Eigen::Isometry3d& mount,
-                                             const NoiseModel& noise, std::mt19937& rng) {
-  const Eigen::Isometry3d body = truth_at(t0).inverse() * truth_at(t1);
-  const Eigen::Isometry3d sensor = mount.inverse() * body * mount;
+inline fu::Vector6d gaussian_tangent(double sigma_translation, double sigma_rotation, std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   fu::Vector6d xi;
-  for (int i = 0; i < 3; ++i) xi(i) = noise.sigma_translation_m * n(rng);
-  for (int i = 3; i < 6; ++i) xi(i) = noise.sigma_rotation_rad * n(rng);
-  return sensor * fu::exp_of(xi);
+  for (int i = 0; i < 3; ++i) xi(i) = sigma_translation * n(rng);
+  for (int i = 3; i < 6; ++i) xi(i) = sigma_rotation * n(rng);
+  return xi;
+}
+
+// The sensor-frame motion between t0 and t1 of a sensor on `mount`, perturbed on the right.
+// `white` holds the white pose error at t0 on entry and that at t1 on return: the motion is
+// that between the two perturbed poses.
+inline Eigen::Isometry3d noisy_sensor_motion(double t0, double t1, const Eigen::Isometry3d& mount,
+                                             const NoiseModel& noise, std::mt19937& rng, fu::Vector6d& white) {
+  const Eigen::Isometry3d body = truth_at(t0).inverse() * truth_at(t1);
+  const Eigen::Isometry3d sensor = mount.inverse() * body * mount;
+  const fu::Vector6d xi = gaussian_tangent(noise.sigma_translation_m, noise.sigma_rotation_rad, rng);
+  Eigen::Isometry3d motion = sensor * fu::exp_of(xi);
+  if (noise.white_translation_m > 0 || noise.white_rotation_rad > 0) {
+    const fu::Vector6d next = gaussian_tangent(noise.white_translation_m, noise.white_rotation_rad, rng);
+    motion = fu::exp_of(-white) * motion * fu::exp_of(next);
+    white = next;
+  }
+  return motion;
 }
 
 // One measurement of either odometry in time order, as the service delivers them.
@@ -78,13 +96,14 @@ inline std::vector<StreamEvent> make_streams(const StreamOptions& o) {
   std::mt19937 rng(o.seed);
   std::vector<StreamEvent> events;
   const double cam_dt = 1.0 / o.camera_rate_hz, lidar_dt = 1.0 / o.lidar_rate_hz;
+  fu::Vector6d camera_white = fu::Vector6d::Zero(), lidar_white = fu::Vector6d::Zero();
   for (double t = o.camera_offset_s + cam_dt; t <= o.duration_s; t += cam_dt) {
     StreamEvent e;
     e.stamp_s = t;
     e.m.kind = fu::MeasurementKind::kVisualFrame;
     e.m.from_s = t - cam_dt;
     e.m.to_s = t;
-    e.m.motion = noisy_sensor_motion(t - cam_dt, t, camera_mount(), o.visual, rng);
+    e.m.motion = noisy_sensor_motion(t - cam_dt, t, camera_mount(), o.visual, rng, camera_white);
     e.m.covariance = o.visual.covariance();
     events.push_back(e);
   }
@@ -94,7 +113,7 @@ inline std::vector<StreamEvent> make_streams(const StreamOptions& o) {
     e.m.kind = fu::MeasurementKind::kLidarScan;
     e.m.from_s = t - lidar_dt;
     e.m.to_s = t;
-    e.m.motion = noisy_sensor_motion(t - lidar_dt, t, lidar_mount(), o.lidar, rng);
+    e.m.motion = noisy_sensor_motion(t - lidar_dt, t, lidar_mount(), o.lidar, rng, lidar_white);
     e.m.covariance = o.lidar.covariance();
     events.push_back(e);
   }
