@@ -42,7 +42,7 @@ struct DeckContactConfig {
 struct FusionConfig {
   // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
   // prior on the next one. Fixed at start-up: nothing grows with run length.
-  int window_nodes = 10;  // 1 s at 10 Hz: p99 update 0.6 ms CPU (bench_fusion); 20 nodes: 2.4 ms
+  int window_nodes = 10;  // 1 s at 10 Hz: p99 update 2.7 ms CPU under load (bench_fusion); 20 nodes: 5.1 ms
   // Expected node spacing (the lidar's scan period); nodes are made from the visual odometry
   // alone at this spacing while no scan arrives.
   double node_period_s = 0.1;

@@ -388,26 +388,25 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
     return;
   }
   const Matrix6d white = pose_noise_of(s);
-  if (!tr.open || tr.broken || !graph_.offset_open(s)) {
+  if (!tr.open || tr.broken || !graph_.has_frame(s, prev)) {
     // (Re)start from the fused pose: the trajectory's frame is placed so that it passes through
     // the previous node (re-initialisation of the odometry from the fused pose, in its frame).
     tr = Trajectory{};
     tr.open = true;
-    graph_.open_offset(s, graph_.pose_of(prev),
-                       diagonal_covariance(config_.offset_open_sigma_translation_m, config_.offset_open_sigma_rotation_rad));
-    graph_.add_pose(s, prev, tr.Z, white);
+    graph_.open_trajectory(s, prev, graph_.pose_of(prev),
+                           diagonal_covariance(config_.offset_open_sigma_translation_m,
+                                               config_.offset_open_sigma_rotation_rad));
+    graph_.add_pose(s, prev, tr.Z, white, white);
     tr.remember(prev);
   }
   tr.Z = Z_override ? *Z_override : tr.Z * c.motion;
   tr.remember(id);
-  graph_.add_pose(s, id, tr.Z, white);
-  // The frame drifts by the interval's reported uncertainty and the configured random walk; a
-  // perturbation w of Z_j (its own frame) is one of Ad_{Z_j}·w of the offset.
+  // The frame drifts over the interval by the motion's reported uncertainty and the configured
+  // random walk (body frame at the node).
   const OdometryErrorConfig& e = s == 0 ? config_.visual_error : config_.lidar_error;
   const Matrix6d drift = diagonal_covariance(e.drift_translation_m_per_sqrt_s * std::sqrt(dt),
                                              e.drift_rotation_rad_per_sqrt_s * std::sqrt(dt));
-  const Matrix6d Ad = adjoint_of(tr.Z);
-  graph_.inflate_offset(s, Ad * (c.reported_covariance + drift) * Ad.transpose());
+  graph_.add_pose(s, id, tr.Z, white, c.reported_covariance + drift);
 }
 
 void FusionEstimator::push_output(const FusedPose& pose) {

@@ -10,8 +10,11 @@
 // stop cancelling and the fused path walks away (the nominal deck, 20 s: fused 0.070 m against
 // the camera's 0.019 m and the lidar's 0.043 m). Instead each sensor's trajectory Z_j (its motions
 // composed since it was admitted, in the body frame) is a measurement of the node pose through an
-// unknown offset O = T_deck_odometry of that trajectory: T_j ≈ O·Z_j, with white noise per node,
-// while O itself follows a random walk (the odometry's drift) across marginalisation steps.
+// unknown offset O_j = T_deck_odometry of that trajectory at that node: T_j ≈ O_j·Z_j, with white
+// noise per node, while O_j follows a random walk from node to node (the odometry's drift).
+// One offset per node and not one per window: within a window of 1 s an odometry drifts by more
+// than its white noise, and a rigid frame forced the nodes to the mean of the two rigid shapes
+// (clean streams over a minute, fused 0.31 m against the camera's 0.26 m and the lidar's 0.13 m).
 #include <ceres/autodiff_cost_function.h>
 
 #include <Eigen/Geometry>
@@ -56,6 +59,43 @@ struct OdometryFramePoseFactor {
   Eigen::Vector3d t_z;
   Eigen::Quaterniond q_z;
   Matrix6d L;
+};
+
+// The drift of one sensor's frame over a node interval: its frames O_a (previous node) and O_b
+// (this node) seen from the body at this node, e = Log((O_a·Z_b)⁻¹·(O_b·Z_b)), r = L·e. In the body
+// frame because that is where an odometry's drift happens: a heading error turns its frame about
+// the body, not about its origin, which may lie a kilometre behind.
+struct OdometryFrameWalkFactor {
+  OdometryFrameWalkFactor(const Eigen::Isometry3d& Z, const Matrix6d& sqrt_information)
+      : t_z(Z.translation()), q_z(Eigen::Quaterniond(Z.linear())), between(Eigen::Isometry3d::Identity(), sqrt_information) {}
+
+  template <typename T>
+  bool operator()(const T* offset_a, const T* offset_b, T* residual) const {
+    T pa[kPoseParams], pb[kPoseParams];
+    through(offset_a, pa);
+    through(offset_b, pb);
+    return between(pa, pb, residual);
+  }
+
+  // O·Z as parameters [t; q].
+  template <typename T>
+  void through(const T* offset, T* out) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_o(offset);
+    const Eigen::Map<const Eigen::Quaternion<T>> q_o(offset + 3);
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> t(out);
+    Eigen::Map<Eigen::Quaternion<T>> q(out + 3);
+    t = t_o + q_o * t_z.cast<T>();
+    q = q_o * q_z.cast<T>();
+  }
+
+  static ceres::CostFunction* create(const Eigen::Isometry3d& Z, const Matrix6d& sqrt_information) {
+    return new ceres::AutoDiffCostFunction<OdometryFrameWalkFactor, 6, kPoseParams, kPoseParams>(
+        new OdometryFrameWalkFactor(Z, sqrt_information));
+  }
+
+  Eigen::Vector3d t_z;
+  Eigen::Quaterniond q_z;
+  BetweenFactor between;
 };
 
 // What marginalisation leaves behind, as a Gaussian over the tangent δ = [x_1 ⊟ x̄_1; …] of

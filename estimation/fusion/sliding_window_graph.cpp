@@ -6,6 +6,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
 
 #include "estimation/fusion/deck_contact_factor.hpp"
 
@@ -15,7 +16,7 @@ namespace {
 // Added to an information diagonal that is not positive definite (a direction no factor
 // observes), so that factorisations exist; small against every real information.
 constexpr double kRegularisation = 1e-9;
-constexpr int kOffsetSlot0 = 1;  // slot of sensor 0's offset in the prior
+constexpr int kFrameSlot0 = 1;  // slot of sensor 0's frame (at the oldest node) in the prior
 
 // JᵀJ and Jᵀr of every residual of `problem` at the current parameter values, over `blocks` in
 // that order (the Jacobian is in the manifolds' tangent spaces).
@@ -34,6 +35,25 @@ bool information_of(ceres::Problem& problem, const std::vector<double*>& blocks,
       for (int b = J.rows[r]; b < J.rows[r + 1]; ++b) H(J.cols[a], J.cols[b]) += J.values[a] * J.values[b];
     }
   }
+  return true;
+}
+
+// JᵀJ of every residual of `problem` at the current parameter values over `blocks`, sparse.
+bool sparse_information_of(ceres::Problem& problem, const std::vector<double*>& blocks,
+                           Eigen::SparseMatrix<double>& H) {
+  ceres::Problem::EvaluateOptions eval;
+  eval.parameter_blocks = blocks;
+  ceres::CRSMatrix crs;
+  if (!problem.Evaluate(eval, nullptr, nullptr, nullptr, &crs)) return false;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> J(crs.num_rows, crs.num_cols);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(crs.values.size());
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int a = crs.rows[r]; a < crs.rows[r + 1]; ++a) entries.emplace_back(r, crs.cols[a], crs.values[a]);
+  }
+  J.setFromTriplets(entries.begin(), entries.end());
+  H = (J.transpose() * J).pruned();
+  for (int i = 0; i < H.cols(); ++i) H.coeffRef(i, i) += kRegularisation;
   return true;
 }
 
@@ -58,15 +78,21 @@ void eliminate(M& H, V& g, int k) {
 SlidingWindowGraph::SlidingWindowGraph(const FusionConfig& config)
     : config_(config), nodes_(static_cast<std::size_t>(std::max(config.window_nodes, 2))) {
   factors_.reserve(nodes_.size() * kFactorsPerNode);
-  pose_factors_.reserve(nodes_.size() * kOffsetCount);
+}
+
+std::size_t SlidingWindowGraph::factor_count() const {
+  std::size_t n = factors_.size();
+  for (NodeId id = oldest_; count_ > 0 && id <= latest(); ++id) {
+    for (const Frame& f : node(id).frames) n += static_cast<std::size_t>(f.has_pose) + static_cast<std::size_t>(f.linked);
+  }
+  return n;
 }
 
 NodeId SlidingWindowGraph::start(double stamp_s, const Eigen::Isometry3d& pose, const Matrix6d& covariance) {
   count_ = 1;
   oldest_ = 0;
   factors_.clear();
-  pose_factors_.clear();
-  for (Offset& o : offsets_) o.open = false;
+  node(0) = Node{};
   node(0).stamp_s = stamp_s;
   pose_to_params(pose, node(0).params);
   deck_height_m_ = pose.translation().z();
@@ -82,6 +108,7 @@ NodeId SlidingWindowGraph::add_node(double stamp_s, const Eigen::Isometry3d& gue
   if (count_ == nodes_.size()) marginalise_oldest();
   const NodeId id = oldest_ + static_cast<NodeId>(count_);
   ++count_;
+  node(id) = Node{};
   node(id).stamp_s = stamp_s;
   pose_to_params(guess, node(id).params);
   return id;
@@ -102,76 +129,55 @@ bool SlidingWindowGraph::add_between(NodeId from, NodeId to, const Eigen::Isomet
   return true;
 }
 
-void SlidingWindowGraph::open_offset(int s, const Eigen::Isometry3d& guess, const Matrix6d& covariance) {
-  if (offset_open(s)) close_offset(s);
-  Offset& o = offsets_[static_cast<std::size_t>(s)];
-  o.open = true;
-  pose_to_params(guess, o.params);
-  const int k = 6 * (kOffsetSlot0 + s);
-  prior_H_.block<6, 6>(k, k) = (0.5 * (covariance + covariance.transpose())).inverse();
-  prior_g_.segment<6>(k).setZero();
-  std::copy(o.params, o.params + kPoseParams, prior_points_ + kPoseParams * (kOffsetSlot0 + s));
+bool SlidingWindowGraph::open_trajectory(int s, NodeId at, const Eigen::Isometry3d& guess, const Matrix6d& covariance) {
+  if (!contains(at)) return false;
+  Frame& f = node(at).frames[static_cast<std::size_t>(s)];
+  const int k = 6 * (kFrameSlot0 + s);
+  if (at == oldest_ && f.present) eliminate(prior_H_, prior_g_, k);  // the replaced frame's share of the prior
+  // A frame after this node that walked from the replaced one walks from it no more.
+  if (contains(at + 1)) node(at + 1).frames[static_cast<std::size_t>(s)].linked = false;
+  f = Frame{};
+  f.present = true;
+  f.has_opening = true;
+  f.opening = guess;
+  f.opening_sqrt_information = sqrt_information_of(covariance, kRegularisation);
+  pose_to_params(guess, f.params);
+  if (at == oldest_) std::copy(f.params, f.params + kPoseParams, prior_points_ + kPoseParams * (kFrameSlot0 + s));
+  return true;
 }
 
-void SlidingWindowGraph::close_offset(int s) {
-  if (!offset_open(s)) return;
-  eliminate(prior_H_, prior_g_, 6 * (kOffsetSlot0 + s));
-  pose_factors_.erase(std::remove_if(pose_factors_.begin(), pose_factors_.end(),
-                                     [s](const PoseFactor& f) { return f.sensor == s; }),
-                      pose_factors_.end());
-  offsets_[static_cast<std::size_t>(s)].open = false;
-}
-
-void SlidingWindowGraph::inflate_offset(int s, const Matrix6d& covariance) {
-  if (!offset_open(s)) return;
-  // The offset x_k becomes x_k' = x_k ⊞ w, w ~ N(0, Q); eliminating x_k from the prior joined
-  // with that link leaves, with M = H_kk + Q⁻¹:
-  //   H_aa' = H_aa − H_ak M⁻¹ H_ka,  H_ak' = H_ak M⁻¹ Q⁻¹,  H_kk' = Q⁻¹ − Q⁻¹ M⁻¹ Q⁻¹,
-  //   g_a' = g_a − H_ak M⁻¹ g_k,     g_k' = Q⁻¹ M⁻¹ g_k,
-  // which needs no inverse of the prior itself (it may be singular along unobserved directions).
-  const int k = 6 * (kOffsetSlot0 + s);
-  Matrix6d Q = 0.5 * (covariance + covariance.transpose());
-  Q.diagonal().array() += kRegularisation;
-  const Matrix6d Q_inv = Q.inverse();
-  const Matrix6d M = prior_H_.block<6, 6>(k, k) + Q_inv;
-  const Eigen::LDLT<Matrix6d> M_ldlt(M);
-  Eigen::MatrixXd H_xk = prior_H_.middleCols(k, 6);
-  H_xk.middleRows(k, 6).setZero();  // H_ak over the other slots only
-  const Eigen::VectorXd g_k = prior_g_.segment<6>(k);
-  const Eigen::MatrixXd Minv_Hkx = M_ldlt.solve(H_xk.transpose());
-  const Vector6d Minv_gk = M_ldlt.solve(g_k);
-  const Matrix6d Minv_Qinv = M_ldlt.solve(Q_inv);
-  PriorSlots H = prior_H_;
-  PriorSlotVector g = prior_g_;
-  H -= H_xk * Minv_Hkx;
-  g -= H_xk * Minv_gk;
-  const Eigen::MatrixXd cross = H_xk * Minv_Qinv;
-  H.middleCols(k, 6) = cross;
-  H.middleRows(k, 6) = cross.transpose();
-  H.block<6, 6>(k, k) = Q_inv - Q_inv * Minv_Qinv;
-  g.segment<6>(k) = Q_inv * Minv_gk;
-  prior_H_ = 0.5 * (H + H.transpose());
-  prior_g_ = g;
-}
-
-bool SlidingWindowGraph::add_pose(int s, NodeId id, const Eigen::Isometry3d& Z, const Matrix6d& covariance) {
-  if (!offset_open(s) || !contains(id)) return false;
-  if (pose_factors_.size() == pose_factors_.capacity()) return false;
-  pose_factors_.push_back(PoseFactor{s, id, Z, sqrt_information_of(covariance, kRegularisation)});
+bool SlidingWindowGraph::add_pose(int s, NodeId id, const Eigen::Isometry3d& Z, const Matrix6d& covariance,
+                                  const Matrix6d& walk_covariance) {
+  if (!contains(id)) return false;
+  Frame& f = node(id).frames[static_cast<std::size_t>(s)];
+  if (!f.present) {
+    // A new frame along the trajectory: it walks from the previous node's, and starts there.
+    if (!has_frame(s, id - 1)) return false;
+    const Frame& before = node(id - 1).frames[static_cast<std::size_t>(s)];
+    f = Frame{};
+    f.present = true;
+    f.linked = true;
+    f.walk_sqrt_information = sqrt_information_of(walk_covariance, kRegularisation);
+    std::copy(before.params, before.params + kPoseParams, f.params);
+  }
+  f.has_pose = true;
+  f.Z = Z;
+  f.pose_sqrt_information = sqrt_information_of(covariance, kRegularisation);
   return true;
 }
 
 int SlidingWindowGraph::open_slots(int* slots) const {
   int n = 0;
   slots[n++] = 0;
-  for (int s = 0; s < kOffsetCount; ++s) {
-    if (offset_open(s)) slots[n++] = kOffsetSlot0 + s;
+  for (int s = 0; s < kFramesPerNode; ++s) {
+    if (node(oldest_).frames[static_cast<std::size_t>(s)].present) slots[n++] = kFrameSlot0 + s;
   }
   return n;
 }
 
 double* SlidingWindowGraph::slot_params(int slot) {
-  return slot == 0 ? node(oldest_).params : offsets_[static_cast<std::size_t>(slot - kOffsetSlot0)].params;
+  Node& o = node(oldest_);
+  return slot == 0 ? o.params : o.frames[static_cast<std::size_t>(slot - kFrameSlot0)].params;
 }
 
 void SlidingWindowGraph::add_prior_residual(ceres::Problem& problem) {
@@ -196,16 +202,50 @@ void SlidingWindowGraph::add_prior_residual(ceres::Problem& problem) {
   problem.AddResidualBlock(linearised_prior(n, points, U, r0), nullptr, blocks);
 }
 
+void SlidingWindowGraph::add_node_residuals(ceres::Problem& problem, NodeId id) {
+  Node& n = node(id);
+  for (std::size_t s = 0; s < n.frames.size(); ++s) {
+    Frame& f = n.frames[s];
+    if (!f.present) continue;
+    if (f.has_pose) {
+      problem.AddResidualBlock(OdometryFramePoseFactor::create(f.Z, f.pose_sqrt_information), nullptr, f.params,
+                               n.params);
+    }
+    if (f.has_opening) {
+      problem.AddResidualBlock(PriorFactor::create(f.opening, f.opening_sqrt_information), nullptr, f.params);
+    }
+    if (f.linked && contains(id - 1)) {
+      problem.AddResidualBlock(OdometryFrameWalkFactor::create(f.Z, f.walk_sqrt_information), nullptr,
+                               node(id - 1).frames[s].params, f.params);
+    }
+  }
+  if (config_.deck_contact.enabled) {
+    problem.AddResidualBlock(DeckContactFactor::create(deck_height_m_, config_.deck_contact), nullptr, n.params);
+  }
+}
+
 void SlidingWindowGraph::marginalise_oldest() {
   const NodeId o = oldest_, next = oldest_ + 1;
-  // Everything that touches the oldest node, linearised at the current estimate over
-  // [oldest, next, open offsets]; the oldest node is then eliminated.
+  // Everything that touches the oldest node or its frames, linearised at the current estimate
+  // over [oldest, its frames, next, its frames]; the oldest node and its frames are then
+  // eliminated.
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  std::vector<double*> blocks = {node(o).params, node(next).params};
-  for (Offset& off : offsets_) {
-    if (off.open) blocks.push_back(off.params);
+  std::vector<double*> blocks = {node(o).params};
+  for (Frame& f : node(o).frames) {
+    if (f.present) blocks.push_back(f.params);
+  }
+  const int eliminated = static_cast<int>(blocks.size());
+  int column_slot[2 * (1 + kFramesPerNode)];
+  int columns = eliminated;
+  blocks.push_back(node(next).params);
+  column_slot[columns++] = 0;
+  for (int s = 0; s < kFramesPerNode; ++s) {
+    Frame& f = node(next).frames[static_cast<std::size_t>(s)];
+    if (!f.present) continue;
+    blocks.push_back(f.params);
+    column_slot[columns++] = kFrameSlot0 + s;
   }
   for (double* b : blocks) problem.AddParameterBlock(b, kPoseParams, &manifold_);
   add_prior_residual(problem);
@@ -215,43 +255,36 @@ void SlidingWindowGraph::marginalise_oldest() {
                                node(next).params);
     }
   }
-  if (config_.deck_contact.enabled) {
-    problem.AddResidualBlock(DeckContactFactor::create(deck_height_m_, config_.deck_contact), nullptr, node(o).params);
-  }
-  for (const PoseFactor& f : pose_factors_) {
-    if (f.node != o) continue;
-    problem.AddResidualBlock(OdometryFramePoseFactor::create(f.Z, f.sqrt_information), nullptr,
-                             offsets_[static_cast<std::size_t>(f.sensor)].params, node(o).params);
+  add_node_residuals(problem, o);
+  for (std::size_t s = 0; s < node(next).frames.size(); ++s) {
+    Frame& f = node(next).frames[s];
+    if (f.present && f.linked) {
+      problem.AddResidualBlock(OdometryFrameWalkFactor::create(f.Z, f.walk_sqrt_information), nullptr,
+                               node(o).frames[s].params, f.params);
+    }
   }
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
   prior_H_.setZero();
   prior_g_.setZero();
   if (information_of(problem, blocks, H, g)) {
-    eliminate(H, g, 0);
-    // Columns of `blocks` after the oldest: next (slot 0), then the open offsets by sensor.
-    int column_slot[kMaxPriorBlocks + 1] = {-1, 0};
-    int n = 2;
-    for (int s = 0; s < kOffsetCount; ++s) {
-      if (offset_open(s)) column_slot[n++] = kOffsetSlot0 + s;
-    }
-    for (int a = 1; a < n; ++a) {
+    for (int b = 0; b < eliminated; ++b) eliminate(H, g, 6 * b);
+    for (int a = eliminated; a < columns; ++a) {
       prior_g_.segment<6>(6 * column_slot[a]) = g.segment<6>(6 * a);
-      for (int b = 1; b < n; ++b) {
+      for (int b = eliminated; b < columns; ++b) {
         prior_H_.block<6, 6>(6 * column_slot[a], 6 * column_slot[b]) = H.block<6, 6>(6 * a, 6 * b);
       }
     }
   }
   std::copy(node(next).params, node(next).params + kPoseParams, prior_points_);
-  for (int s = 0; s < kOffsetCount; ++s) {
-    const Offset& off = offsets_[static_cast<std::size_t>(s)];
-    if (off.open) std::copy(off.params, off.params + kPoseParams, prior_points_ + kPoseParams * (kOffsetSlot0 + s));
+  for (int s = 0; s < kFramesPerNode; ++s) {
+    Frame& f = node(next).frames[static_cast<std::size_t>(s)];
+    if (!f.present) continue;
+    std::copy(f.params, f.params + kPoseParams, prior_points_ + kPoseParams * (kFrameSlot0 + s));
+    f.linked = false;  // its walk from the oldest node's frame is in the prior now
   }
   factors_.erase(std::remove_if(factors_.begin(), factors_.end(), [o](const Factor& f) { return f.from == o; }),
                  factors_.end());
-  pose_factors_.erase(
-      std::remove_if(pose_factors_.begin(), pose_factors_.end(), [o](const PoseFactor& f) { return f.node == o; }),
-      pose_factors_.end());
   ++oldest_;
   --count_;
 }
@@ -262,29 +295,26 @@ GraphSolveSummary SlidingWindowGraph::solve() {
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  // Offsets first and the latest node last: its covariance is the last block below.
+  // In time order, each node's frames before it, so that the information is banded; the latest
+  // node is then the last block, whose covariance is wanted below.
   std::vector<double*> blocks;
-  for (Offset& off : offsets_) {
-    if (off.open) blocks.push_back(off.params);
+  for (NodeId id = oldest_; id <= latest(); ++id) {
+    for (Frame& f : node(id).frames) {
+      if (f.present) blocks.push_back(f.params);
+    }
+    blocks.push_back(node(id).params);
   }
-  for (NodeId id = oldest_; id <= latest(); ++id) blocks.push_back(node(id).params);
   for (double* b : blocks) problem.AddParameterBlock(b, kPoseParams, &manifold_);
   add_prior_residual(problem);
   for (const Factor& f : factors_) {
     problem.AddResidualBlock(BetweenFactor::create(f.measured, f.sqrt_information), nullptr, node(f.from).params,
                              node(f.to).params);
   }
-  for (const PoseFactor& f : pose_factors_) {
-    problem.AddResidualBlock(OdometryFramePoseFactor::create(f.Z, f.sqrt_information), nullptr,
-                             offsets_[static_cast<std::size_t>(f.sensor)].params, node(f.node).params);
-  }
-  if (config_.deck_contact.enabled) {
-    for (NodeId id = oldest_; id <= latest(); ++id) {
-      problem.AddResidualBlock(DeckContactFactor::create(deck_height_m_, config_.deck_contact), nullptr, node(id).params);
-    }
-  }
+  for (NodeId id = oldest_; id <= latest(); ++id) add_node_residuals(problem, id);
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  // Sparse: the window couples each node only with its neighbours and its own frames, and with
+  // three blocks per node the dense solver took 8 ms per update at 10 nodes (bench_fusion).
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.max_num_iterations = config_.max_iterations;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
@@ -293,13 +323,12 @@ GraphSolveSummary SlidingWindowGraph::solve() {
   summary.iterations = static_cast<int>(s.iterations.size());
   summary.converged = s.termination_type == ceres::CONVERGENCE;
   summary.final_cost = s.final_cost;
-  // The latest node's marginal covariance: the inverse of the information JᵀJ at the solution,
-  // its last 6x6 block. Dense: the window is small, and this costs less than Ceres' own
-  // covariance estimation on it.
-  Eigen::MatrixXd information;
-  Eigen::VectorXd gradient;
-  if (information_of(problem, blocks, information, gradient)) {
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
+  // The latest node's marginal covariance: the last 6x6 block of the inverse of the information
+  // JᵀJ at the solution, from a sparse factorisation in the banded order above (cheaper than
+  // Ceres' own covariance estimation on a window this small).
+  Eigen::SparseMatrix<double> information;
+  if (sparse_information_of(problem, blocks, information)) {
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt(information);
     if (ldlt.info() == Eigen::Success) {
       const Eigen::Index n = information.cols();
       Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(n, 6);
