@@ -113,7 +113,7 @@ calibration:
 fusion:
   enabled: true
   initial_pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}  # T_deck_body at the first node
-  window_nodes: 10              # fixed-lag window (1 s at 10 Hz; p99 update 0.6 ms CPU, 20: 2.4 ms)
+  window_nodes: 10              # fixed-lag window (1 s at 10 Hz; p99 update 1.7 ms CPU, 20: 3.1 ms)
   motion_sigma_xy_m: 0.25       # eq. 17 sigma on x and y per node interval (lidar scatter ~0.09 m)
   motion_sigma_yaw_deg: 1.5     # eq. 17 sigma on yaw per node interval
   motion_min_probability: 0.75  # the paper's threshold on p(S)

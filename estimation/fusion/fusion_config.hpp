@@ -16,8 +16,8 @@ struct MotionModelTestConfig {
   double min_probability = 0.75;   // the paper's threshold: below it the sensor has failed
 };
 
-// How one odometry's trajectory errs (odometry_frame_factors.hpp): white noise around a
-// trajectory whose frame drifts as a random walk. Measured on the simulator's nominal deck (20 s,
+// How one odometry's trajectory errs (sliding_window_graph.hpp): white noise around a
+// trajectory that drifts as a random walk. Measured on the simulator's nominal deck (20 s,
 // per 0.1 s node interval against the truth): the camera's interval motions err by 7/6/4 mm
 // (x/y/z) and 0.2 mrad, the lidar's by 21/9/12 mm and 2.5/2.6/1.4 mrad (roll/pitch/yaw) — far
 // more than the lidar's reported covariance (1.5 mm in z): constant-velocity deskew cannot follow
@@ -42,7 +42,7 @@ struct DeckContactConfig {
 struct FusionConfig {
   // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
   // prior on the next one. Fixed at start-up: nothing grows with run length.
-  int window_nodes = 10;  // 1 s at 10 Hz: p99 update 2.7 ms CPU under load (bench_fusion); 20 nodes: 5.1 ms
+  int window_nodes = 10;  // 1 s at 10 Hz: p99 update 1.7 ms CPU under load (bench_fusion); 20 nodes: 3.1 ms
   // Expected node spacing (the lidar's scan period); nodes are made from the visual odometry
   // alone at this spacing while no scan arrives.
   double node_period_s = 0.1;
@@ -87,8 +87,8 @@ struct FusionConfig {
   // the lidar's by ±0.5 degrees within 10 s; both positions by 0.15-0.25 m over 45 s.
   OdometryErrorConfig visual_error{0.005, 0.0003, 0.025, 0.0005};
   OdometryErrorConfig lidar_error{0.015, 0.002, 0.035, 0.0026};
-  // A sensor's trajectory starts (first use, or use again after it was left out) with its frame
-  // placed at the fused pose this loosely: its own pose factors then place it.
+  // A sensor's trajectory starts (first use, or use again after it was left out) at the fused
+  // pose this loosely: its own pose factors then place it.
   double offset_open_sigma_translation_m = 1.0;
   double offset_open_sigma_rotation_rad = 0.1;
   // Variance added along a degenerate direction of the lidar: leaves only that direction out.

@@ -388,9 +388,9 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
     return;
   }
   const Matrix6d white = pose_noise_of(s);
-  if (!tr.open || tr.broken || !graph_.has_frame(s, prev)) {
-    // (Re)start from the fused pose: the trajectory's frame is placed so that it passes through
-    // the previous node (re-initialisation of the odometry from the fused pose, in its frame).
+  if (!tr.open || tr.broken || !graph_.has_sensor_pose(s, prev)) {
+    // (Re)start from the fused pose: the trajectory's pose at the previous node starts there
+    // (re-initialisation of the odometry from the fused pose).
     tr = Trajectory{};
     tr.open = true;
     graph_.open_trajectory(s, prev, graph_.pose_of(prev),
@@ -401,8 +401,8 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
   }
   tr.Z = Z_override ? *Z_override : tr.Z * c.motion;
   tr.remember(id);
-  // The frame drifts over the interval by the motion's reported uncertainty and the configured
-  // random walk (body frame at the node).
+  // The trajectory drifts over the interval by the motion's reported uncertainty and the
+  // configured random walk (body frame at the node).
   const OdometryErrorConfig& e = s == 0 ? config_.visual_error : config_.lidar_error;
   const Matrix6d drift = diagonal_covariance(e.drift_translation_m_per_sqrt_s * std::sqrt(dt),
                                              e.drift_rotation_rad_per_sqrt_s * std::sqrt(dt));

@@ -12,8 +12,9 @@
 // interval before, and the chi-square disagreement with the other sensor; a sensor that fails is
 // left out and comes back only after passing for readmit_intervals intervals. When either sensor
 // fails the motion model but the two agree with each other, the motion changed and both are kept.
-// Each sensor enters the graph as its trajectory through its own frame (odometry_frame_factors.hpp);
-// after it was left out it starts a new one through the fused pose (its re-initialisation).
+// Each sensor enters the graph as its trajectory, a pose per node that walks by its motions and
+// ties to the node by its white noise (sliding_window_graph.hpp); after it was left out it starts
+// a new one at the fused pose (its re-initialisation).
 //
 // Measurements may arrive in any order between the two odometries; a node waits (visual_wait_s
 // in lidar data time) for the visual frames that cover it. Pure: no threads, clocks or I/O.

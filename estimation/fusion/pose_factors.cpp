@@ -1,16 +1,6 @@
 #include "estimation/fusion/pose_factors.hpp"
 
 namespace deckloc::est::fusion {
-namespace {
-
-// [v]×: the matrix of v × ·.
-Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-}  // namespace
 
 void pose_to_params(const Eigen::Isometry3d& T, double* params) {
   const Eigen::Quaterniond q(T.linear());
@@ -36,7 +26,7 @@ bool PoseManifold::PlusJacobian(const double* x, double* jacobian) const {
   J.setZero();
   J.topLeftCorner<3, 3>() = q.toRotationMatrix();
   const Eigen::Vector3d v = q.vec();
-  J.block<3, 3>(3, 3) = 0.5 * (q.w() * Eigen::Matrix3d::Identity() + cross_matrix(v));
+  J.block<3, 3>(3, 3) = 0.5 * (q.w() * Eigen::Matrix3d::Identity() + skew(v));
   J.block<1, 3>(6, 3) = -0.5 * v.transpose();
   return true;
 }
@@ -47,7 +37,7 @@ bool PoseManifold::MinusJacobian(const double* x, double* jacobian) const {
   J.setZero();
   J.topLeftCorner<3, 3>() = q.toRotationMatrix().transpose();
   const Eigen::Vector3d v = q.vec();
-  J.block<3, 3>(3, 3) = 2.0 * (q.w() * Eigen::Matrix3d::Identity() - cross_matrix(v));
+  J.block<3, 3>(3, 3) = 2.0 * (q.w() * Eigen::Matrix3d::Identity() - skew(v));
   J.block<3, 1>(3, 6) = -2.0 * v;
   return true;
 }

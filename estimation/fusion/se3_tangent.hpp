@@ -11,6 +11,9 @@ namespace deckloc::est::fusion {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+// [v]×: the matrix of v × ·.
+Eigen::Matrix3d skew(const Eigen::Vector3d& v);
+
 // [t; rotation vector] of T: the translation as is and the rotation's axis-angle (a "pseudo-log",
 // exact for the rotation; adequate for the short motions between nodes).
 Vector6d log_of(const Eigen::Isometry3d& T);

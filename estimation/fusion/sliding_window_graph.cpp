@@ -9,6 +9,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "estimation/fusion/deck_contact_factor.hpp"
+#include "estimation/fusion/pose_costs.hpp"
 
 namespace deckloc::est::fusion {
 namespace {
@@ -16,7 +17,7 @@ namespace {
 // Added to an information diagonal that is not positive definite (a direction no factor
 // observes), so that factorisations exist; small against every real information.
 constexpr double kRegularisation = 1e-9;
-constexpr int kFrameSlot0 = 1;  // slot of sensor 0's frame (at the oldest node) in the prior
+constexpr int kSensorPoseSlot0 = 1;  // slot of sensor 0's pose (at the oldest node) in the prior
 
 // JᵀJ and Jᵀr of every residual of `problem` at the current parameter values, over `blocks` in
 // that order (the Jacobian is in the manifolds' tangent spaces).
@@ -83,7 +84,7 @@ SlidingWindowGraph::SlidingWindowGraph(const FusionConfig& config)
 std::size_t SlidingWindowGraph::factor_count() const {
   std::size_t n = factors_.size();
   for (NodeId id = oldest_; count_ > 0 && id <= latest(); ++id) {
-    for (const Frame& f : node(id).frames) n += static_cast<std::size_t>(f.has_pose) + static_cast<std::size_t>(f.linked);
+    for (const SensorPose& f : node(id).sensor_poses) n += static_cast<std::size_t>(f.has_pose) + static_cast<std::size_t>(f.linked);
   }
   return n;
 }
@@ -131,34 +132,35 @@ bool SlidingWindowGraph::add_between(NodeId from, NodeId to, const Eigen::Isomet
 
 bool SlidingWindowGraph::open_trajectory(int s, NodeId at, const Eigen::Isometry3d& guess, const Matrix6d& covariance) {
   if (!contains(at)) return false;
-  Frame& f = node(at).frames[static_cast<std::size_t>(s)];
-  const int k = 6 * (kFrameSlot0 + s);
-  if (at == oldest_ && f.present) eliminate(prior_H_, prior_g_, k);  // the replaced frame's share of the prior
-  // A frame after this node that walked from the replaced one walks from it no more.
-  if (contains(at + 1)) node(at + 1).frames[static_cast<std::size_t>(s)].linked = false;
-  f = Frame{};
+  SensorPose& f = node(at).sensor_poses[static_cast<std::size_t>(s)];
+  const int k = 6 * (kSensorPoseSlot0 + s);
+  if (at == oldest_ && f.present) eliminate(prior_H_, prior_g_, k);  // the replaced pose's share of the prior
+  // A pose after this node that walked from the replaced one walks from it no more.
+  if (contains(at + 1)) node(at + 1).sensor_poses[static_cast<std::size_t>(s)].linked = false;
+  f = SensorPose{};
   f.present = true;
   f.has_opening = true;
   f.opening = guess;
   f.opening_sqrt_information = sqrt_information_of(covariance, kRegularisation);
   pose_to_params(guess, f.params);
-  if (at == oldest_) std::copy(f.params, f.params + kPoseParams, prior_points_ + kPoseParams * (kFrameSlot0 + s));
+  if (at == oldest_) std::copy(f.params, f.params + kPoseParams, prior_points_ + kPoseParams * (kSensorPoseSlot0 + s));
   return true;
 }
 
 bool SlidingWindowGraph::add_pose(int s, NodeId id, const Eigen::Isometry3d& Z, const Matrix6d& covariance,
                                   const Matrix6d& walk_covariance) {
   if (!contains(id)) return false;
-  Frame& f = node(id).frames[static_cast<std::size_t>(s)];
+  SensorPose& f = node(id).sensor_poses[static_cast<std::size_t>(s)];
   if (!f.present) {
-    // A new frame along the trajectory: it walks from the previous node's, and starts there.
-    if (!has_frame(s, id - 1)) return false;
-    const Frame& before = node(id - 1).frames[static_cast<std::size_t>(s)];
-    f = Frame{};
+    // A new pose along the trajectory: it walks from the previous node's, and starts there.
+    if (!has_sensor_pose(s, id - 1)) return false;
+    const SensorPose& before = node(id - 1).sensor_poses[static_cast<std::size_t>(s)];
+    f = SensorPose{};
     f.present = true;
     f.linked = true;
+    f.motion = before.Z.inverse() * Z;
     f.walk_sqrt_information = sqrt_information_of(walk_covariance, kRegularisation);
-    std::copy(before.params, before.params + kPoseParams, f.params);
+    pose_to_params(params_to_pose(before.params) * f.motion, f.params);
   }
   f.has_pose = true;
   f.Z = Z;
@@ -169,15 +171,15 @@ bool SlidingWindowGraph::add_pose(int s, NodeId id, const Eigen::Isometry3d& Z, 
 int SlidingWindowGraph::open_slots(int* slots) const {
   int n = 0;
   slots[n++] = 0;
-  for (int s = 0; s < kFramesPerNode; ++s) {
-    if (node(oldest_).frames[static_cast<std::size_t>(s)].present) slots[n++] = kFrameSlot0 + s;
+  for (int s = 0; s < kSensorPosesPerNode; ++s) {
+    if (node(oldest_).sensor_poses[static_cast<std::size_t>(s)].present) slots[n++] = kSensorPoseSlot0 + s;
   }
   return n;
 }
 
 double* SlidingWindowGraph::slot_params(int slot) {
   Node& o = node(oldest_);
-  return slot == 0 ? o.params : o.frames[static_cast<std::size_t>(slot - kFrameSlot0)].params;
+  return slot == 0 ? o.params : o.sensor_poses[static_cast<std::size_t>(slot - kSensorPoseSlot0)].params;
 }
 
 void SlidingWindowGraph::add_prior_residual(ceres::Problem& problem) {
@@ -204,19 +206,19 @@ void SlidingWindowGraph::add_prior_residual(ceres::Problem& problem) {
 
 void SlidingWindowGraph::add_node_residuals(ceres::Problem& problem, NodeId id) {
   Node& n = node(id);
-  for (std::size_t s = 0; s < n.frames.size(); ++s) {
-    Frame& f = n.frames[s];
+  for (std::size_t s = 0; s < n.sensor_poses.size(); ++s) {
+    SensorPose& f = n.sensor_poses[s];
     if (!f.present) continue;
     if (f.has_pose) {
-      problem.AddResidualBlock(OdometryFramePoseFactor::create(f.Z, f.pose_sqrt_information), nullptr, f.params,
+      problem.AddResidualBlock(new BetweenCost(Eigen::Isometry3d::Identity(), f.pose_sqrt_information), nullptr, f.params,
                                n.params);
     }
     if (f.has_opening) {
-      problem.AddResidualBlock(PriorFactor::create(f.opening, f.opening_sqrt_information), nullptr, f.params);
+      problem.AddResidualBlock(new PosePriorCost(f.opening, f.opening_sqrt_information), nullptr, f.params);
     }
     if (f.linked && contains(id - 1)) {
-      problem.AddResidualBlock(OdometryFrameWalkFactor::create(f.Z, f.walk_sqrt_information), nullptr,
-                               node(id - 1).frames[s].params, f.params);
+      problem.AddResidualBlock(new BetweenCost(f.motion, f.walk_sqrt_information), nullptr,
+                               node(id - 1).sensor_poses[s].params, f.params);
     }
   }
   if (config_.deck_contact.enabled) {
@@ -226,41 +228,41 @@ void SlidingWindowGraph::add_node_residuals(ceres::Problem& problem, NodeId id) 
 
 void SlidingWindowGraph::marginalise_oldest() {
   const NodeId o = oldest_, next = oldest_ + 1;
-  // Everything that touches the oldest node or its frames, linearised at the current estimate
-  // over [oldest, its frames, next, its frames]; the oldest node and its frames are then
-  // eliminated.
+  // Everything that touches the oldest node or its sensor poses, linearised at the current
+  // estimate over [oldest, its sensor poses, next, its sensor poses]; the oldest node and its
+  // sensor poses are then eliminated.
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
   std::vector<double*> blocks = {node(o).params};
-  for (Frame& f : node(o).frames) {
+  for (SensorPose& f : node(o).sensor_poses) {
     if (f.present) blocks.push_back(f.params);
   }
   const int eliminated = static_cast<int>(blocks.size());
-  int column_slot[2 * (1 + kFramesPerNode)];
+  int column_slot[2 * (1 + kSensorPosesPerNode)];
   int columns = eliminated;
   blocks.push_back(node(next).params);
   column_slot[columns++] = 0;
-  for (int s = 0; s < kFramesPerNode; ++s) {
-    Frame& f = node(next).frames[static_cast<std::size_t>(s)];
+  for (int s = 0; s < kSensorPosesPerNode; ++s) {
+    SensorPose& f = node(next).sensor_poses[static_cast<std::size_t>(s)];
     if (!f.present) continue;
     blocks.push_back(f.params);
-    column_slot[columns++] = kFrameSlot0 + s;
+    column_slot[columns++] = kSensorPoseSlot0 + s;
   }
   for (double* b : blocks) problem.AddParameterBlock(b, kPoseParams, &manifold_);
   add_prior_residual(problem);
   for (const Factor& f : factors_) {
     if (f.from == o && f.to == next) {
-      problem.AddResidualBlock(BetweenFactor::create(f.measured, f.sqrt_information), nullptr, node(o).params,
+      problem.AddResidualBlock(new BetweenCost(f.measured, f.sqrt_information), nullptr, node(o).params,
                                node(next).params);
     }
   }
   add_node_residuals(problem, o);
-  for (std::size_t s = 0; s < node(next).frames.size(); ++s) {
-    Frame& f = node(next).frames[s];
+  for (std::size_t s = 0; s < node(next).sensor_poses.size(); ++s) {
+    SensorPose& f = node(next).sensor_poses[s];
     if (f.present && f.linked) {
-      problem.AddResidualBlock(OdometryFrameWalkFactor::create(f.Z, f.walk_sqrt_information), nullptr,
-                               node(o).frames[s].params, f.params);
+      problem.AddResidualBlock(new BetweenCost(f.motion, f.walk_sqrt_information), nullptr,
+                               node(o).sensor_poses[s].params, f.params);
     }
   }
   Eigen::MatrixXd H;
@@ -277,11 +279,11 @@ void SlidingWindowGraph::marginalise_oldest() {
     }
   }
   std::copy(node(next).params, node(next).params + kPoseParams, prior_points_);
-  for (int s = 0; s < kFramesPerNode; ++s) {
-    Frame& f = node(next).frames[static_cast<std::size_t>(s)];
+  for (int s = 0; s < kSensorPosesPerNode; ++s) {
+    SensorPose& f = node(next).sensor_poses[static_cast<std::size_t>(s)];
     if (!f.present) continue;
-    std::copy(f.params, f.params + kPoseParams, prior_points_ + kPoseParams * (kFrameSlot0 + s));
-    f.linked = false;  // its walk from the oldest node's frame is in the prior now
+    std::copy(f.params, f.params + kPoseParams, prior_points_ + kPoseParams * (kSensorPoseSlot0 + s));
+    f.linked = false;  // its walk from the oldest node's pose is in the prior now
   }
   factors_.erase(std::remove_if(factors_.begin(), factors_.end(), [o](const Factor& f) { return f.from == o; }),
                  factors_.end());
@@ -295,11 +297,11 @@ GraphSolveSummary SlidingWindowGraph::solve() {
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  // In time order, each node's frames before it, so that the information is banded; the latest
+  // In time order, each node's sensor poses before it, so that the information is banded; the latest
   // node is then the last block, whose covariance is wanted below.
   std::vector<double*> blocks;
   for (NodeId id = oldest_; id <= latest(); ++id) {
-    for (Frame& f : node(id).frames) {
+    for (SensorPose& f : node(id).sensor_poses) {
       if (f.present) blocks.push_back(f.params);
     }
     blocks.push_back(node(id).params);
@@ -307,12 +309,12 @@ GraphSolveSummary SlidingWindowGraph::solve() {
   for (double* b : blocks) problem.AddParameterBlock(b, kPoseParams, &manifold_);
   add_prior_residual(problem);
   for (const Factor& f : factors_) {
-    problem.AddResidualBlock(BetweenFactor::create(f.measured, f.sqrt_information), nullptr, node(f.from).params,
+    problem.AddResidualBlock(new BetweenCost(f.measured, f.sqrt_information), nullptr, node(f.from).params,
                              node(f.to).params);
   }
   for (NodeId id = oldest_; id <= latest(); ++id) add_node_residuals(problem, id);
   ceres::Solver::Options options;
-  // Sparse: the window couples each node only with its neighbours and its own frames, and with
+  // Sparse: the window couples each node only with its neighbours and its own sensor poses; with
   // three blocks per node the dense solver took 8 ms per update at 10 nodes (bench_fusion).
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.max_num_iterations = config_.max_iterations;

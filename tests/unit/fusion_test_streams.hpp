@@ -123,16 +123,16 @@ inline std::vector<StreamEvent> make_streams(const StreamOptions& o) {
 }
 
 // The fusion configured for these streams' error: each motion is the truth with independent
-// noise of the covariance it reports, so the odometries' trajectories are random walks with no
-// white noise of their own around them (the service's defaults describe the simulator's
-// odometries, which have a lot of it). The fusion holds a trajectory's frame fixed across its
-// window, so the pose noise stands for the walk within a window: the default noise (2 mm,
-// 0.2 mrad per interval) over about half the window's 10 intervals.
+// noise of the covariance it reports, so by default the odometries' trajectories are random
+// walks (the walk factors take the reported covariances) with no white noise of their own
+// around them; the service's defaults describe the simulator's odometries, which have a lot of
+// it. A little pose noise is kept so that the factors are not stiffer than the streams' noise
+// (and the configured drift is next to none).
 inline fu::FusionConfig stream_fusion_config() {
   fu::FusionConfig c;
   for (fu::OdometryErrorConfig* e : {&c.visual_error, &c.lidar_error}) {
-    e->pose_sigma_translation_m = 0.005;
-    e->pose_sigma_rotation_rad = 0.0005;
+    e->pose_sigma_translation_m = 0.001;
+    e->pose_sigma_rotation_rad = 0.0001;
     e->drift_translation_m_per_sqrt_s = 1e-4;
     e->drift_rotation_rad_per_sqrt_s = 1e-5;
   }
