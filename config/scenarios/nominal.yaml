@@ -44,3 +44,9 @@ sensors:
   imu:
     enabled: true
     rate_hz: 100
+
+# The parking spot at the route's start, as the deck handler would give it (CAN "set initial
+# pose"): the fused pose is published in the deck frame. The odometries' own trajectories
+# (vo.tum, lo.tum) stay in frames at their first sample.
+fusion:
+  initial_pose: {xyz_m: [-120, 0, 0], rpy_deg: [0, 0, 0]}

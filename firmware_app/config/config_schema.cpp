@@ -96,10 +96,15 @@ constexpr NumberRange kPitchDeg = NumberRange::closed(-90, 90);
 constexpr std::array<NumberRange, 3> kTranslationRanges = {kMountOffsetM, kMountOffsetM,
                                                            kMountOffsetM};
 constexpr std::array<NumberRange, 3> kRpyRanges = {kRollYawDeg, kPitchDeg, kRollYawDeg};
+// A pose on the deck (an initial pose, the parking spot): a carrier's deck is ~330 m long, and
+// the deck frame's origin may sit at either end.
+constexpr NumberRange kDeckPositionM = NumberRange::closed(-1000, 1000);
+constexpr std::array<NumberRange, 3> kDeckPositionRanges = {kDeckPositionM, kDeckPositionM, kMountOffsetM};
 
-void read_transform(FieldReader& parent, const std::string& key, TransformConfig& transform) {
+void read_transform(FieldReader& parent, const std::string& key, TransformConfig& transform,
+                    const std::array<NumberRange, 3>& translation_ranges = kTranslationRanges) {
   FieldReader reader = parent.section(key);
-  reader.read_triple("xyz_m", transform.xyz_m, kTranslationRanges);
+  reader.read_triple("xyz_m", transform.xyz_m, translation_ranges);
   reader.read_triple("rpy_deg", transform.rpy_deg, kRpyRanges);
   reader.finish();
 }
@@ -223,7 +228,7 @@ void read_capacity(FieldReader& top, CapacityConfig& capacity) {
 void read_visual_odometry(FieldReader& top, VisualOdometryTaskConfig& vo) {
   FieldReader reader = top.section("visual_odometry");
   reader.read_flag("enabled", vo.enabled);
-  read_transform(reader, "initial_pose", vo.initial_pose);
+  read_transform(reader, "initial_pose", vo.initial_pose, kDeckPositionRanges);
   FieldReader ba = reader.section("bundle_adjustment");
   ba.read_choice("mode", vo.bundle_adjustment.mode, bundle_adjustment_mode_choices());
   ba.read_whole_number("cpu", vo.bundle_adjustment.cpu, kThreadCpu);
@@ -235,7 +240,7 @@ void read_visual_odometry(FieldReader& top, VisualOdometryTaskConfig& vo) {
 void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   FieldReader reader = top.section("lidar_odometry");
   reader.read_flag("enabled", lo.enabled);
-  read_transform(reader, "initial_pose", lo.initial_pose);
+  read_transform(reader, "initial_pose", lo.initial_pose, kDeckPositionRanges);
   reader.read_flag("deskew", lo.deskew);
   reader.read_whole_number("map_every_n_scans", lo.map_every_n_scans, kLoMapEveryN);
   reader.read_number("edge_threshold", lo.edge_threshold, kLoEdgeThreshold);
@@ -312,7 +317,7 @@ void read_deck_contact(FieldReader& fusion, DeckContactTaskConfig& d) {
 void read_fusion(FieldReader& top, FusionTaskConfig& f) {
   FieldReader reader = top.section("fusion");
   reader.read_flag("enabled", f.enabled);
-  read_transform(reader, "initial_pose", f.initial_pose);
+  read_transform(reader, "initial_pose", f.initial_pose, kDeckPositionRanges);
   reader.read_whole_number("window_nodes", f.window_nodes, kFusionWindowNodes);
   reader.read_number("motion_sigma_xy_m", f.motion_sigma_xy_m, kFusionSigmaXyM);
   reader.read_number("motion_sigma_yaw_deg", f.motion_sigma_yaw_deg, kFusionSigmaYawDeg);

@@ -173,6 +173,14 @@ TEST(ConfigErrors, TransformNeedsExactlyThreeNumbersInRange) {
             "allowed [-90, 90])");
 }
 
+TEST(ConfigErrors, InitialPosesRangeOverTheWholeDeckAndNoFurther) {
+  // A parking spot may lie 120 m aft of a deck frame at the waist, beyond any mount's range.
+  const ServiceConfig cfg = load_minimal_with("fusion:\n  initial_pose: {xyz_m: [-120, 18, 0]}\n");
+  EXPECT_EQ(cfg.fusion.initial_pose.xyz_m[0], -120.0);
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  initial_pose: {xyz_m: [-1200, 0, 0]}\n"),
+                           {"fusion.initial_pose.xyz_m[0]: out of range", "[-1000, 1000]"}));
+}
+
 TEST(ConfigErrors, LidarMaxRangeMustExceedMinRange) {
   EXPECT_EQ(load_error(kMinimalConfig + "sensors:\n  lidar: {min_range_m: 5, max_range_m: 5}\n"),
             "test.yaml:10: sensors.lidar.max_range_m: must be above min_range_m and at most 1000 "
