@@ -48,15 +48,19 @@ TEST(SeqlockSlot, EmptyUntilTheFirstPublishThenReturnsTheLatest) {
 }
 
 // One writer publishing as fast as it can, one reader reading as fast as it can: every value read
-// is whole, its version matches its content, and versions never go back.
+// is whole, its version matches its content, and versions never go back. The writer starts once
+// the reader runs and goes on until the reader has seen many versions: on a loaded machine the
+// writer's first 200000 publishes once finished before the reader was scheduled at all.
 TEST(SeqlockSlot, NoTornReadsUnderAWriterHammeringIt) {
   SeqlockSlot<CalibrationHandoff> slot;
-  constexpr std::uint64_t kWrites = 200000;
-  std::atomic<bool> done{false};
-  std::uint64_t reads = 0, torn = 0, backwards = 0, mismatched = 0, distinct = 0;
+  constexpr std::uint64_t kMinWrites = 200000, kMaxWrites = 200000000, kMinDistinct = 50;
+  std::atomic<bool> reader_running{false}, done{false};
+  std::atomic<std::uint64_t> distinct{0};
+  std::uint64_t reads = 0, torn = 0, backwards = 0, mismatched = 0;
   std::thread reader([&] {
     std::uint64_t last_version = 0;
     CalibrationHandoff h;
+    reader_running.store(true, std::memory_order_release);
     while (!done.load(std::memory_order_acquire)) {
       const std::uint64_t v = slot.read(h);
       if (v == 0) continue;
@@ -64,21 +68,26 @@ TEST(SeqlockSlot, NoTornReadsUnderAWriterHammeringIt) {
       if (!consistent(h)) ++torn;
       if (v < last_version) ++backwards;
       if (static_cast<std::uint64_t>(h.stamp) != v) ++mismatched;  // publish k is version k
-      if (v != last_version) ++distinct;
+      if (v != last_version) distinct.fetch_add(1, std::memory_order_relaxed);
       last_version = v;
     }
   });
-  for (std::uint64_t k = 1; k <= kWrites; ++k) slot.publish(handoff_of(k));
+  while (!reader_running.load(std::memory_order_acquire)) std::this_thread::yield();
+  std::uint64_t writes = 0;
+  while (writes < kMaxWrites && (writes < kMinWrites || distinct.load(std::memory_order_relaxed) < kMinDistinct)) {
+    slot.publish(handoff_of(++writes));
+  }
   done.store(true, std::memory_order_release);
   reader.join();
   EXPECT_GT(reads, 0u);
-  EXPECT_GT(distinct, 1u) << "the reader saw only one value: the test exercised no overlap";
+  EXPECT_GE(distinct.load(), kMinDistinct) << "the reader saw too few values in " << writes
+                                           << " writes: the test exercised little overlap";
   EXPECT_EQ(torn, 0u);
   EXPECT_EQ(backwards, 0u);
   EXPECT_EQ(mismatched, 0u);
   CalibrationHandoff last;
-  EXPECT_EQ(slot.read(last), kWrites);
-  EXPECT_EQ(static_cast<std::uint64_t>(last.stamp), kWrites);
+  EXPECT_EQ(slot.read(last), writes);
+  EXPECT_EQ(static_cast<std::uint64_t>(last.stamp), writes);
 }
 
 }  // namespace
