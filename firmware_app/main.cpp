@@ -19,9 +19,9 @@ usage:
       groundtruth.tum (when the input has it), health.csv, timing.csv, metrics.json,
       config.yaml (the effective configuration). Without --config it runs the embedded
       default config/demo.yaml: the simulator's nominal deck scenario, first 40 s, 960x540.
-      vo.tum and lo.tum (the two odometries; the summary gives their accuracy against
-      ground truth); fused.tum, extrinsic.csv and report.html arrive with fusion and
-      calibration (not built yet).
+      vo.tum and lo.tum (the two odometries), fused.tum and predicted.tum (fusion),
+      extrinsic.csv and overlay.png (calibration), and report.html; the summary gives each
+      trajectory's accuracy against ground truth.
       Example (KITTI):  deckloc run --config config/kitti.yaml \
                           --set replay.sequence_dir=PATH/sequences/00 --out out/kitti00
   deckloc eval --gt A.tum --est B.tum [--json FILE] [--format text|json]

@@ -57,6 +57,20 @@ void FusionEstimator::set_extrinsics(const Eigen::Isometry3d& T_body_camera, con
   T_body_lidar_ = T_body_lidar;
 }
 
+void FusionEstimator::restart_at(const Eigen::Isometry3d& T_deck_body) {
+  initial_pose_ = T_deck_body;
+  ++counters_.restarts;
+  for (Trajectory& t : trajectories_) t = Trajectory{};
+  gates_ = {SensorGate(config_.readmit_intervals), SensorGate(config_.readmit_intervals)};
+  if (graph_.empty()) return;  // the first measurement starts the graph at the new pose
+  // A new graph whose one node is the latest, at the new pose; the nodes waiting for visual
+  // frames follow it as usual.
+  graph_.start(graph_.stamp_of(graph_.latest()), T_deck_body,
+               diagonal_covariance(config_.initial_sigma_translation_m, config_.initial_sigma_rotation_rad));
+  // The prediction carries on from the new pose until the next node is solved.
+  latest_.T_deck_body = T_deck_body;
+}
+
 void FusionEstimator::add(const OdometryMeasurement& m) {
   if (m.kind == MeasurementKind::kVisualFrame || m.kind == MeasurementKind::kVisualKeyframe) {
     add_visual(m);

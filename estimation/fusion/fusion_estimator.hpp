@@ -38,6 +38,7 @@ struct FusionCounters {
   std::uint64_t visual_spans_rejected = 0;   // longer than max_visual_span_s
   std::uint64_t pending_overflow = 0;        // more waiting nodes than the pending storage holds
   std::uint64_t solves_not_converged = 0;
+  std::uint64_t restarts = 0;                // restart_at() calls
 };
 
 class FusionEstimator {
@@ -50,6 +51,23 @@ class FusionEstimator {
   // The mounts that map each sensor's motions into the body frame; the calibration may update
   // the camera's at any time (it applies to measurements added afterwards).
   void set_extrinsics(const Eigen::Isometry3d& T_body_camera, const Eigen::Isometry3d& T_body_lidar);
+
+  // Starts the fused trajectory afresh at T_deck_body, the pose at the latest node (or at the
+  // first node's start, before there is one): the deck handler's parking spot (CAN
+  // DL_SetInitialPose), or the latest fused pose on a reset (DL_Reset). The window becomes that
+  // one node, with the initial covariance; the sensors' trajectories start again from it and
+  // their gates admit them. Nodes waiting for visual frames follow as usual, and poses already
+  // solved stay queued for pop_fused(). The last interval's body-frame motion remains the
+  // reference of the motion-model test.
+  void restart_at(const Eigen::Isometry3d& T_deck_body);
+  // The stamp of the latest node, when there is one (the time restart_at's pose is taken at).
+  std::optional<double> latest_node_stamp_s() const {
+    if (graph_.empty()) return std::nullopt;
+    return graph_.stamp_of(graph_.latest());
+  }
+  // The latest fused pose (the restart's pose until a node follows it), or the initial pose
+  // before the first node was solved.
+  Eigen::Isometry3d latest_pose() const { return counters_.nodes > 0 ? latest_.T_deck_body : initial_pose_; }
 
   // Takes one measurement and solves every node it completes; their poses queue for pop_fused().
   void add(const OdometryMeasurement& m);

@@ -63,6 +63,10 @@ CanOutput::CanOutput(Pipeline& pipeline, Reporter report)
       bus_(std::make_unique<drivers::SocketCanBus>(bus_config(pipeline.config.can))),
       figures_(std::make_unique<Figures>(pipeline)),
       publisher_(std::make_unique<CanPublisher>(pipeline.config.can, setup_of(pipeline.config), *bus_)) {
+  if (pipeline.config.fusion.enabled) {
+    // Commands flow against the data: the fusion task polls this queue before each message.
+    publisher_->set_command_sink([this](const DeckCommand& c) { p_.command_queue.push(c); });
+  }
   if (!bus_->open()) {
     std::fprintf(stderr, "deckloc: CAN output: %s (retrying every %.0f ms)\n", bus_->error().c_str(),
                  pipeline.config.can.reconnect_interval_ms);

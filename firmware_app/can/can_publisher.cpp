@@ -290,19 +290,36 @@ void CanPublisher::receive_all(TimeNs now) {
                                : c == CounterCheck::kSkipped ? " (counter skipped)"
                                                              : "";
     switch (static_cast<MessageId>(d.spec->id)) {
-      case MessageId::kSetInitialPose:
-        std::snprintf(text, sizeof text,
-                      "received DL_SetInitialPose x=%.2f m y=%.2f m yaw=%.2f deg spot=%d%s; applying it is not "
-                      "implemented yet (the estimators start from their configured initial_pose)",
-                      d.values[set_initial_pose::kX], d.values[set_initial_pose::kY], d.values[set_initial_pose::kYaw],
-                      static_cast<int>(d.values[set_initial_pose::kParkingSpot]), counter_note);
+      case MessageId::kSetInitialPose: {
+        DeckCommand cmd;
+        cmd.kind = DeckCommand::Kind::kSetInitialPose;
+        cmd.received = now;
+        cmd.x_m = d.values[set_initial_pose::kX];
+        cmd.y_m = d.values[set_initial_pose::kY];
+        cmd.yaw_rad = d.values[set_initial_pose::kYaw] / kRadToDeg;
+        cmd.parking_spot = static_cast<int>(d.values[set_initial_pose::kParkingSpot]);
+        if (command_sink_) command_sink_(cmd);
+        std::snprintf(text, sizeof text, "received DL_SetInitialPose x=%.2f m y=%.2f m yaw=%.2f deg spot=%d%s; %s",
+                      cmd.x_m, cmd.y_m, d.values[set_initial_pose::kYaw], cmd.parking_spot, counter_note,
+                      command_sink_ ? "handed to fusion" : "not applied: fusion is off");
         break;
-      case MessageId::kReset:
-        std::snprintf(text, sizeof text, "received DL_Reset target=%d%s; applying it is not implemented yet",
-                      static_cast<int>(d.values[reset::kTarget]), counter_note);
+      }
+      case MessageId::kReset: {
+        const auto target = static_cast<ResetTarget>(d.values[reset::kTarget]);
+        const bool fusion = target == ResetTarget::kAll || target == ResetTarget::kFusion;
+        if (fusion && command_sink_) command_sink_(DeckCommand{DeckCommand::Kind::kResetFusion, now, 0, 0, 0, 0});
+        const char* applied = !fusion            ? "not applied: resetting the odometries or the calibration is "
+                                                   "not implemented"
+                              : !command_sink_   ? "not applied: fusion is off"
+                              : target == ResetTarget::kAll ? "fusion restarts at its latest pose; resetting the "
+                                                              "odometries and the calibration is not implemented"
+                                                            : "fusion restarts at its latest pose";
+        std::snprintf(text, sizeof text, "received DL_Reset target=%d%s; %s", static_cast<int>(target), counter_note,
+                      applied);
         break;
+      }
       case MessageId::kModeRequest:
-        std::snprintf(text, sizeof text, "received DL_ModeRequest mode=%d%s; applying it is not implemented yet",
+        std::snprintf(text, sizeof text, "received DL_ModeRequest mode=%d%s; not applied: modes are not implemented",
                       static_cast<int>(d.values[mode_request::kMode]), counter_note);
         break;
       default:

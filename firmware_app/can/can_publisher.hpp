@@ -7,6 +7,8 @@
 // can.pose_rate_hz); the status messages are periodic on the loop's clock.
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <utility>
 
 #include "firmware_app/can/can_codec.hpp"
 #include "firmware_app/config/can_config.hpp"
@@ -68,6 +70,10 @@ class CanPublisher {
   // Sends the periodic messages due at `now` (the loop's clock), services the bus, and decodes
   // received frames.
   void tick(TimeNs now, const ServiceFigures& figures);
+  // Where received commands that the service applies go (DL_SetInitialPose, DL_Reset of fusion):
+  // the fusion task's command queue. Without one they are reported as not applied.
+  using CommandSink = std::function<void(const DeckCommand&)>;
+  void set_command_sink(CommandSink sink) { command_sink_ = std::move(sink); }
   // Events to report, oldest first; false when there are none.
   bool pop_event(CanEvent& event);
 
@@ -116,6 +122,7 @@ class CanPublisher {
   std::uint64_t events_lost_ = 0;
   bool bus_failing_ = false;
   PublisherStats stats_;
+  CommandSink command_sink_;
 };
 
 }  // namespace deckloc::app::can

@@ -103,6 +103,17 @@ struct TimingSample {
 
 // The online calibration's estimate of T_camera_lidar (issue 6), one per published update: what
 // the calibration task hands to fusion through its seqlock slot and to extrinsic.csv.
+// A command from another computer on the CAN bus, for the fusion task, which applies it before
+// its next message: DL_SetInitialPose (the deck handler's parking spot) or a DL_Reset that
+// includes fusion.
+struct DeckCommand {
+  enum class Kind : std::uint8_t { kSetInitialPose, kResetFusion };
+  Kind kind = Kind::kSetInitialPose;
+  TimeNs received = 0;                  // the loop's clock when the frame was decoded
+  double x_m = 0, y_m = 0, yaw_rad = 0; // kSetInitialPose: the body's place and heading on deck
+  int parking_spot = 0;                 // kSetInitialPose: the DBC's ParkingSpot (0 = unspecified)
+};
+
 enum class CalibrationStatus : std::uint8_t { kConverging, kConverged, kTrackingChange, kUnobservableAxes };
 
 // The hand-off to fusion (Pipeline::calibration_slot): the latest estimate with its full covariance.

@@ -105,6 +105,7 @@ class FusionRunner {
   }
 
   void process(const OdometryMessage& msg) {
+    take_commands(msg.to_stamp);
     take_calibration();
     fusion_.add(measurement_of(msg));
     fu::FusedPose fused;
@@ -124,6 +125,36 @@ class FusionRunner {
     calibration_version_ = p_.calibration_slot.read(h);
     if (h.status != CalibrationStatus::kConverged && h.status != CalibrationStatus::kTrackingChange) return;
     fusion_.set_extrinsics(T_body_lidar_ * sim::isometry_from_pose(h.T_camera_lidar).inverse(), T_body_lidar_);
+  }
+
+  // Commands received over CAN since the last message (the output task decodes them).
+  // DL_SetInitialPose: the deck handler's place and heading of the aircraft, with the configured
+  // initial pose's height, roll and pitch (the deck contact holds those). DL_Reset: the window
+  // starts again at the latest fused pose. Either is taken as the pose at the latest node.
+  void take_commands(TimeNs stamp) {
+    DeckCommand c;
+    while (p_.command_queue.pop(c)) {
+      char text[150];
+      if (c.kind == DeckCommand::Kind::kSetInitialPose) {
+        TransformConfig t = p_.config.fusion.initial_pose;
+        t.xyz_m[0] = c.x_m;
+        t.xyz_m[1] = c.y_m;
+        t.rpy_deg[2] = c.yaw_rad / kDegreesToRadians;
+        fusion_.restart_at(sim::isometry_from_pose(to_pose(t)));
+        std::snprintf(text, sizeof text, "restarted at the deck handler's pose x %.2f m, y %.2f m, yaw %.2f deg (CAN)",
+                      c.x_m, c.y_m, t.rpy_deg[2]);
+      } else {
+        const Eigen::Vector3d at = fusion_.latest_pose().translation();
+        fusion_.restart_at(fusion_.latest_pose());
+        std::snprintf(text, sizeof text, "restarted at its latest pose x %.2f m, y %.2f m (CAN reset)", at.x(), at.y());
+      }
+      FusionHealthSample h;
+      h.stamp = stamp;
+      h.state = last_state_;
+      h.reason.assign(text);
+      p_.send_output(h);
+      reported_ = false;  // the next node's state is reported whatever it is
+    }
   }
 
   void publish(const fu::FusedPose& f) {

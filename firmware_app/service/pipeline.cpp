@@ -62,6 +62,7 @@ Pipeline::Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig_at_s
       odometry_queue("odometry", static_cast<std::size_t>(cfg.capacity.odometry_queue)),
       output_queue("output", static_cast<std::size_t>(cfg.capacity.output_queue)),
       calibration_queue("calibration", static_cast<std::size_t>(cfg.capacity.calibration_queue)),
+      command_queue("commands", kCommandQueueCapacity),
       overlay_snapshot(static_cast<std::size_t>(cfg.sensors.camera.max_width) *
                            static_cast<std::size_t>(cfg.sensors.camera.max_height),
                        static_cast<std::size_t>(cfg.sensors.lidar.max_points),

@@ -62,6 +62,10 @@ struct Pipeline {
   // The calibration's latest estimate for fusion: written by the calibration task, read by fusion
   // before each message; the version tells a reader whether there is a new one.
   SeqlockSlot<CalibrationHandoff> calibration_slot;
+  // Commands received over CAN (the output task decodes them) for the fusion task, which takes
+  // them before each message. Events seconds apart: a few slots; drop-oldest, counted.
+  static constexpr std::size_t kCommandQueueCapacity = 8;
+  DropOldestQueue<DeckCommand> command_queue;
   OverlaySnapshot overlay_snapshot;
 
   InFlightTracker in_flight;

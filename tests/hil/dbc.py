@@ -51,6 +51,20 @@ class Message:
     def decode(self, data):
         return {s.name: s.decode(data) for s in self.signals}
 
+    def encode(self, values):
+        """Bytes 0-6 from physical values (Intel signals only; unnamed signals are 0), and the
+        checksum in byte 7."""
+        word = 0
+        for name, value in values.items():
+            s = self.signal(name)
+            if not s.little_endian:
+                raise ValueError(f'{self.name}.{name}: only Intel byte order is encoded')
+            bits = round((value - s.offset) / s.factor) & ((1 << s.length) - 1)
+            word |= bits << s.start
+        data = bytearray(word.to_bytes(self.length, 'little'))
+        data[7] = crc8_sae_j1850(bytes([self.frame_id & 0xFF, (self.frame_id >> 8) & 0xFF]) + bytes(data[:7]))
+        return bytes(data)
+
 
 def load(path):
     messages = {}

@@ -1,6 +1,8 @@
 # The service publishing on vcan (run through toolchain/vm_run.sh): a short simulator run with
 # the CAN output on, recorded by candump, then decoded with the DBC and held against the run's
-# trajectory file (can_capture_check.py).
+# trajectory file (can_capture_check.py). Once the service is on the bus (its first heartbeat),
+# the deck handler's DL_SetInitialPose is sent with cansend; the fused trajectory must move to that
+# spot (initial_pose_command.py).
 #   service_hil.sh DECKLOC SOURCE_DIR MODE DURATION_S SPEED [--set key=value]...
 # MODE: lockstep or realtime; SPEED: replay.playback_speed (real time only). Writes run/,
 # candump.log and can_summary.json in the working directory.
@@ -12,6 +14,17 @@ mkdir -p run
 candump -L "$DECKLOC_CAN_IF" > candump.log &
 dump=$!
 sleep 0.5  # candump is listening before the first frame
+# The deck handler's parking spot, far from the configured start (-120, 0, heading 0).
+spot_x=50; spot_y=-7; spot_yaw=30
+frame=$(/usr/bin/python3 "$src/tests/hil/initial_pose_command.py" frame "$src/config/deckloc.dbc" $spot_x $spot_y $spot_yaw 2)
+(
+  for _ in $(seq 1 600); do
+    grep -q " 120#" candump.log && break
+    sleep 0.1
+  done
+  cansend "$DECKLOC_CAN_IF" "$frame" && echo "service_hil: sent DL_SetInitialPose $frame"
+) &
+sender=$!
 start=$(date +%s%N)
 status=0
 "$deckloc" run --config "$src/config/scenarios/nominal.yaml" \
@@ -19,6 +32,7 @@ status=0
   --set can.enabled=true --set can.interface="$DECKLOC_CAN_IF" --set can.pose_stream=lidar "$@" \
   --out run > run/stdout.txt 2> run/stderr.txt || status=$?
 echo "service_hil: deckloc run ($mode, ${duration} s of data) took $(( ($(date +%s%N) - start) / 1000000 )) ms wall, exit $status"
+wait "$sender" || true
 sleep 0.3
 kill "$dump"
 wait "$dump" 2>/dev/null || true
@@ -27,3 +41,5 @@ tail -3 run/stderr.txt
 grep -h "CPU\|cpu" run/stdout.txt | head -20 || true
 /usr/bin/python3 "$src/tests/hil/can_capture_check.py" "$src/config/deckloc.dbc" candump.log run/lo.tum \
   run/health.csv can_summary.json --pose-rate 10 --playback-speed "$speed"
+/usr/bin/python3 "$src/tests/hil/initial_pose_command.py" check run/fused.tum run/health.csv \
+  $spot_x $spot_y $spot_yaw -120 0

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "firmware_app/can/can_publisher.hpp"
@@ -205,6 +206,52 @@ TEST(CanPublisher, ReceivedCommandsAreDecodedAndReportedBadOnesRejected) {
   EXPECT_FALSE(pub.pop_event(e));
   EXPECT_EQ(pub.stats().rx_rejected, 1u);
   EXPECT_EQ(pub.stats().rx_counter_gaps, 1u);
+}
+
+TEST(CanPublisher, InitialPoseAndFusionResetsGoToTheCommandSinkOthersAreReportedNotApplied) {
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  std::vector<DeckCommand> commands;
+  pub.set_command_sink([&commands](const DeckCommand& c) { commands.push_back(c); });
+  bus.inbox.push_back(encode(message(MessageId::kSetInitialPose), std::vector<double>{-120.5, 12.25, -45.0, 3}, 0).frame);
+  const MessageSpec& reset = message(MessageId::kReset);
+  bus.inbox.push_back(encode(reset, std::vector<double>{static_cast<double>(ResetTarget::kFusion)}, 0).frame);
+  bus.inbox.push_back(encode(reset, std::vector<double>{static_cast<double>(ResetTarget::kOdometry)}, 1).frame);
+  bus.inbox.push_back(encode(reset, std::vector<double>{static_cast<double>(ResetTarget::kAll)}, 2).frame);
+  bus.inbox.push_back(encode(message(MessageId::kModeRequest), std::vector<double>{1}, 0).frame);
+  NoFigures figures;
+  pub.tick(from_seconds(2.5), figures);
+  ASSERT_EQ(commands.size(), 3u);  // the pose, the fusion reset, and the reset of all
+  EXPECT_EQ(commands[0].kind, DeckCommand::Kind::kSetInitialPose);
+  EXPECT_NEAR(commands[0].x_m, -120.5, 1e-9);
+  EXPECT_NEAR(commands[0].y_m, 12.25, 1e-9);
+  EXPECT_NEAR(commands[0].yaw_rad, -M_PI / 4, 1e-9);
+  EXPECT_EQ(commands[0].parking_spot, 3);
+  EXPECT_EQ(commands[0].received, from_seconds(2.5));
+  EXPECT_EQ(commands[1].kind, DeckCommand::Kind::kResetFusion);
+  EXPECT_EQ(commands[2].kind, DeckCommand::Kind::kResetFusion);
+  const std::vector<std::string> expected = {"handed to fusion", "target=3; fusion restarts at its latest pose",
+                                             "target=1; not applied", "target=0; fusion restarts",
+                                             "DL_ModeRequest mode=1; not applied"};
+  for (const std::string& text : expected) {
+    CanEvent e;
+    ASSERT_TRUE(pub.pop_event(e)) << text;
+    EXPECT_FALSE(e.error);
+    EXPECT_NE(std::string(e.text.c_str()).find(text), std::string::npos) << e.text.c_str();
+  }
+}
+
+TEST(CanPublisher, WithoutACommandSinkTheInitialPoseIsReportedNotApplied) {
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  bus.inbox.push_back(encode(message(MessageId::kSetInitialPose), std::vector<double>{1, 2, 3, 0}, 0).frame);
+  NoFigures figures;
+  pub.tick(0, figures);
+  CanEvent e;
+  ASSERT_TRUE(pub.pop_event(e));
+  EXPECT_NE(std::string(e.text.c_str()).find("not applied: fusion is off"), std::string::npos) << e.text.c_str();
 }
 
 TEST(CanPublisher, ABusThatRefusesFramesIsReportedOncePerEpisode) {
