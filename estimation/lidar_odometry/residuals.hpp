@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "estimation/geometry/quaternion_rotation_jacobian.hpp"
+
 namespace deckloc::est::lo {
 
 template <typename T>
@@ -58,24 +60,6 @@ struct PointToPlaneCost {
  private:
   Eigen::Vector3d src_, point_, normal_;
 };
-
-// d(R p)/d[qx qy qz qw] of the unit-quaternion rotation R p = p + 2w (v x p) + 2 v x (v x p)
-// (q = [v; w]), the formula ceres::UnitQuaternionRotatePoint evaluates, so Jacobians built on it
-// equal the automatic ones of the functors above. Also returns R p.
-inline Eigen::Matrix<double, 3, 4> rotated_point_jacobian(const double* pose, const Eigen::Vector3d& p,
-                                                           Eigen::Vector3d& Rp) {
-  const Eigen::Vector3d v(pose[0], pose[1], pose[2]);
-  const double w = pose[3];
-  const Eigen::Vector3d vxp = v.cross(p);
-  Rp = p + 2.0 * w * vxp + 2.0 * v.cross(vxp);
-  Eigen::Matrix3d p_skew;
-  p_skew << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
-  Eigen::Matrix<double, 3, 4> D;
-  D.leftCols<3>() = -2.0 * w * p_skew +
-                    2.0 * (v * p.transpose() + v.dot(p) * Eigen::Matrix3d::Identity() - 2.0 * p * v.transpose());
-  D.col(3) = 2.0 * vxp;
-  return D;
-}
 
 // The motion prior: W [t - t_p; 2 vec(q q_p^-1)], the difference from the predicted pose in the
 // solve's own tangent (translation, then the small rotation from the prediction to the estimate,

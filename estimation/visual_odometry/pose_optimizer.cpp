@@ -7,6 +7,7 @@
 
 #include "estimation/visual_odometry/reprojection_residual.hpp"
 #include "estimation/visual_odometry/se3_manifold.hpp"
+#include "estimation/visual_odometry/stereo_reprojection_cost.hpp"
 
 namespace deckloc::est::vo {
 namespace {
@@ -50,29 +51,34 @@ PoseEstimate optimize_pose(const StereoIntrinsics& K, const std::vector<PoseObse
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
 
+  // One cost per observation and one kernel per kind, made once and shared by every round's
+  // problem (which does not own them).
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs(obs.size());
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (obs[i].u_right >= 0.0) {
+      costs[i] = std::make_unique<StereoReprojectionCost<3>>(K, obs[i]);
+    } else {
+      costs[i] = std::make_unique<StereoReprojectionCost<2>>(K, obs[i]);
+    }
+  }
+  ceres::HuberLoss stereo_kernel(std::sqrt(kChi2Stereo)), mono_kernel(std::sqrt(kChi2Mono));
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   auto build = [&](bool robust, ceres::Problem& problem) {
     problem.AddParameterBlock(params, 7, new Se3Manifold);
     int blocks = 0;
     for (std::size_t i = 0; i < obs.size(); ++i) {
       if (!out.inlier[i]) continue;
-      const PoseObservation& o = obs[i];
-      const Eigen::Vector3d xo(o.u, o.v, o.u_right);
-      if (o.u_right >= 0.0) {
-        auto* cost = new ceres::AutoDiffCostFunction<StereoFixed, 3, 7>(
-            new StereoFixed{StereoReprojectionResidual<3>(K, xo, o.sigma_px), o.point_w});
-        problem.AddResidualBlock(cost, robust ? new ceres::HuberLoss(std::sqrt(kChi2Stereo)) : nullptr, params);
-      } else {
-        auto* cost = new ceres::AutoDiffCostFunction<MonoFixed, 2, 7>(
-            new MonoFixed{StereoReprojectionResidual<2>(K, xo, o.sigma_px), o.point_w});
-        problem.AddResidualBlock(cost, robust ? new ceres::HuberLoss(std::sqrt(kChi2Mono)) : nullptr, params);
-      }
+      ceres::LossFunction* kernel = !robust ? nullptr : obs[i].u_right >= 0.0 ? &stereo_kernel : &mono_kernel;
+      problem.AddResidualBlock(costs[i].get(), kernel, params);
       ++blocks;
     }
     return blocks;
   };
 
   for (int round = 0; round < config.rounds; ++round) {
-    ceres::Problem problem;
+    ceres::Problem problem(problem_options);
     if (build(round < config.robust_rounds, problem) < 3) { out.converged = false; break; }
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
@@ -100,7 +106,7 @@ PoseEstimate optimize_pose(const StereoIntrinsics& K, const std::vector<PoseObse
   }
   out.inlier_rms_px = rows_total > 0 ? std::sqrt(sum_sq / rows_total) : 0.0;
   if (out.inliers >= 3) {
-    ceres::Problem problem;
+    ceres::Problem problem(problem_options);
     build(false, problem);
     ceres::CRSMatrix J;
     ceres::Problem::EvaluateOptions eval;

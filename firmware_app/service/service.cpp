@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <opencv2/core/utility.hpp>
+
 #include "drivers/monotonic_clock.hpp"
 #include "firmware_app/runtime/stepped_clock.hpp"
 #include "firmware_app/service/output_task.hpp"
@@ -76,6 +78,11 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
     clock = std::make_unique<drivers::MonotonicClock>();
   }
   Pipeline p(cfg, rig, *clock);
+  // The service's threads are the task table's. OpenCV's own worker pool would add threads
+  // outside it that compete with the pinned tasks on two cores; measured at 1080p
+  // (bench_visual_odometry) it cut the visual odometry's wall time per pair by 1.2-1.7 ms and
+  // cost 1.0-1.4 ms more CPU. Off: every OpenCV call runs on the task that makes it.
+  cv::setNumThreads(1);
   // The simulator knows the true extrinsic over time (mount shifts included): extrinsic.csv's
   // true_* columns. Evaluation only: no estimator sees it.
   TrueExtrinsicSource true_extrinsic;

@@ -1,7 +1,8 @@
 // Stereo visual odometry on the real deck scene: frames rendered in-process by the simulator from
 // the nominal scenario (config/scenarios/nominal.yaml) along its true camera trajectory, rendered
 // before any timing starts.
-//  - BM_VoPair1080p/1 (OpenCV on the calling thread only; /0 with OpenCV's own workers): extraction of both images + stereo matching + tracking per 1920x1080 pair,
+//  - BM_VoPair1080p/1 (OpenCV on the calling thread only, as the service runs it; /0 with OpenCV's
+//    own workers): extraction of both images + stereo matching + tracking per 1920x1080 pair,
 //    process CPU ms per pair (mean, p99, max) and wall ms; targets mean <= 25, p99 <= 40.
 //  - BM_VoStages1080p: the same split by stage (ORB both images / stereo / tracking rest).
 //  - BM_VoTrajectory540p: VO alone over the first seconds of the run at camera_scale 0.5, ATE
