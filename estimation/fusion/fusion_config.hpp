@@ -89,8 +89,8 @@ struct FusionConfig {
   OdometryErrorConfig lidar_error{0.015, 0.002, 0.035, 0.0026};
   // A sensor's trajectory starts (first use, or use again after it was left out) at the fused
   // pose this loosely: its own pose factors then place it.
-  double offset_open_sigma_translation_m = 1.0;
-  double offset_open_sigma_rotation_rad = 0.1;
+  double trajectory_open_sigma_translation_m = 1.0;
+  double trajectory_open_sigma_rotation_rad = 0.1;
   // Variance added along a degenerate direction of the lidar: leaves only that direction out.
   double degenerate_variance = 1e4;
   // When no sensor passes for an interval, a constant-velocity factor with these per-interval

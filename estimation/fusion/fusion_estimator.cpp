@@ -408,8 +408,8 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
     tr = Trajectory{};
     tr.open = true;
     graph_.open_trajectory(s, prev, graph_.pose_of(prev),
-                           diagonal_covariance(config_.offset_open_sigma_translation_m,
-                                               config_.offset_open_sigma_rotation_rad));
+                           diagonal_covariance(config_.trajectory_open_sigma_translation_m,
+                                               config_.trajectory_open_sigma_rotation_rad));
     graph_.add_pose(s, prev, tr.Z, white, white);
     tr.remember(prev);
   }

@@ -94,9 +94,6 @@ class SlidingWindowGraph {
   bool add_pose(int s, NodeId node, const Eigen::Isometry3d& Z, const Matrix6d& covariance,
                 const Matrix6d& walk_covariance);
   bool has_sensor_pose(int s, NodeId id) const { return contains(id) && node(id).sensor_poses[static_cast<std::size_t>(s)].present; }
-  Eigen::Isometry3d sensor_pose_of(int s, NodeId id) const {
-    return params_to_pose(node(id).sensor_poses[static_cast<std::size_t>(s)].params);
-  }
 
   GraphSolveSummary solve();
 

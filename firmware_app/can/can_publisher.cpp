@@ -283,6 +283,22 @@ void CanPublisher::receive_all(TimeNs now) {
       report(now, true, text);
       continue;
     }
+    // A value outside its signal's DBC range is not applied (a yaw of 200 degrees is not a
+    // heading the deck handler meant).
+    std::size_t bad = 0;
+    for (; bad < d.spec->fields.size(); ++bad) {
+      const SignalSpec& sig = d.spec->fields[bad];
+      const double half_step = 0.5 * std::abs(sig.factor);
+      if (d.values[bad] < sig.minimum - half_step || d.values[bad] > sig.maximum + half_step) break;
+    }
+    if (bad < d.spec->fields.size()) {
+      const SignalSpec& sig = d.spec->fields[bad];
+      ++stats_.rx_rejected;
+      std::snprintf(text, sizeof text, "received %s rejected: %s = %g outside its range [%g, %g]", d.spec->name, sig.name,
+                    d.values[bad], sig.minimum, sig.maximum);
+      report(now, true, text);
+      continue;
+    }
     int skipped = 0;
     const CounterCheck c = rx_monitors_[index_in_set(d.spec->id)].accept(d.counter, &skipped);
     if (c == CounterCheck::kSkipped || c == CounterCheck::kRepeated) ++stats_.rx_counter_gaps;

@@ -242,6 +242,37 @@ TEST(CanPublisher, InitialPoseAndFusionResetsGoToTheCommandSinkOthersAreReported
   }
 }
 
+TEST(CanPublisher, AReceivedValueOutsideItsDbcRangeIsRejectedNotApplied) {
+  // InitYaw's raw 16 bits reach 327 degrees; the DBC allows [-180, 180].
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  std::vector<DeckCommand> commands;
+  pub.set_command_sink([&commands](const DeckCommand& c) { commands.push_back(c); });
+  // The project's encoder saturates at the limit, so the out-of-range raw value is packed by hand.
+  const MessageSpec& init = message(MessageId::kSetInitialPose);
+  hal::CanFrame out_of_range = encode(init, std::vector<double>{10, 2, 180.0, 0}, 0).frame;
+  Payload payload{};
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = out_of_range.data[i];
+  ASSERT_FALSE(pack_raw(init.fields[set_initial_pose::kYaw], 18100, payload));  // 181.00 degrees, fits 16 bits
+  payload[7] = 0;
+  payload[7] = frame_checksum(out_of_range.id, payload);
+  for (std::size_t i = 0; i < payload.size(); ++i) out_of_range.data[i] = payload[i];
+  bus.inbox.push_back(out_of_range);
+  bus.inbox.push_back(encode(init, std::vector<double>{10, 2, 180.0, 0}, 1).frame);
+  NoFigures figures;
+  pub.tick(0, figures);
+  ASSERT_EQ(commands.size(), 1u);  // only the second
+  EXPECT_NEAR(commands[0].yaw_rad, M_PI, 1e-9);
+  CanEvent e;
+  ASSERT_TRUE(pub.pop_event(e));
+  EXPECT_TRUE(e.error);
+  EXPECT_NE(std::string(e.text.c_str()).find("DL_SetInitialPose rejected: InitYaw = 181 outside its range [-180, 180]"),
+            std::string::npos)
+      << e.text.c_str();
+  EXPECT_EQ(pub.stats().rx_rejected, 1u);
+}
+
 TEST(CanPublisher, WithoutACommandSinkTheInitialPoseIsReportedNotApplied) {
   RecordingBus bus;
   const CanConfig cfg = lidar_config();
