@@ -283,6 +283,12 @@ void CanPublisher::receive_all(TimeNs now) {
       report(now, true, text);
       continue;
     }
+    int skipped = 0;
+    const CounterCheck c = rx_monitors_[index_in_set(d.spec->id)].accept(d.counter, &skipped);
+    if (c == CounterCheck::kSkipped || c == CounterCheck::kRepeated) ++stats_.rx_counter_gaps;
+    const char* counter_note = c == CounterCheck::kRepeated ? " (counter repeated)"
+                               : c == CounterCheck::kSkipped ? " (counter skipped)"
+                                                             : "";
     // A value outside its signal's DBC range is not applied (a yaw of 200 degrees is not a
     // heading the deck handler meant).
     std::size_t bad = 0;
@@ -299,12 +305,6 @@ void CanPublisher::receive_all(TimeNs now) {
       report(now, true, text);
       continue;
     }
-    int skipped = 0;
-    const CounterCheck c = rx_monitors_[index_in_set(d.spec->id)].accept(d.counter, &skipped);
-    if (c == CounterCheck::kSkipped || c == CounterCheck::kRepeated) ++stats_.rx_counter_gaps;
-    const char* counter_note = c == CounterCheck::kRepeated ? " (counter repeated)"
-                               : c == CounterCheck::kSkipped ? " (counter skipped)"
-                                                             : "";
     switch (static_cast<MessageId>(d.spec->id)) {
       case MessageId::kSetInitialPose: {
         DeckCommand cmd;

@@ -101,8 +101,6 @@ struct TimingSample {
   bool slipped = false;
 };
 
-// The online calibration's estimate of T_camera_lidar (issue 6), one per published update: what
-// the calibration task hands to fusion through its seqlock slot and to extrinsic.csv.
 // A command from another computer on the CAN bus, for the fusion task, which applies it before
 // its next message: DL_SetInitialPose (the deck handler's parking spot) or a DL_Reset that
 // includes fusion.
@@ -114,6 +112,8 @@ struct DeckCommand {
   int parking_spot = 0;                 // kSetInitialPose: the DBC's ParkingSpot (0 = unspecified)
 };
 
+// The online calibration's estimate of T_camera_lidar (issue 6), one per published update: what
+// the calibration task hands to fusion through its seqlock slot and to extrinsic.csv.
 enum class CalibrationStatus : std::uint8_t { kConverging, kConverged, kTrackingChange, kUnobservableAxes };
 
 // The hand-off to fusion (Pipeline::calibration_slot): the latest estimate with its full covariance.
