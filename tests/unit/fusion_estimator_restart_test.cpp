@@ -1,0 +1,80 @@
+// Restarting fusion (the CAN commands DL_SetInitialPose and DL_Reset) on synthetic streams
+// (fusion_test_streams.hpp).
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/unit/fusion_test_streams.hpp"
+
+namespace deckloc::test {
+namespace {
+
+constexpr int kCamera = static_cast<int>(fu::Sensor::kCamera);
+constexpr int kLidar = static_cast<int>(fu::Sensor::kLidar);
+
+// Exact odometries (as in ExactOdometriesAreReproducedAcrossMarginalisation) into an estimator that starts `start_offset` away from
+// the truth; at `restart_s` (a lidar stamp) `restart_pose(f)` gives the pose to restart at.
+// Returns the fused poses before and after the restart.
+template <typename RestartPose>
+std::pair<std::vector<fu::FusedPose>, std::vector<fu::FusedPose>> run_with_restart(
+    const Eigen::Isometry3d& start_offset, double restart_s, RestartPose restart_pose) {
+  StreamOptions o;
+  o.duration_s = 20.0;
+  o.camera_offset_s = 0.0;
+  o.visual.sigma_translation_m = o.lidar.sigma_translation_m = 1e-7;
+  o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad = 1e-8;
+  fu::FusionConfig config;
+  config.deck_contact.enabled = false;  // the rig's truth rolls and pitches
+  fu::FusionEstimator f(config, start_offset * truth_at(0.0), true, true);
+  f.set_extrinsics(camera_mount(), lidar_mount());
+  std::pair<std::vector<fu::FusedPose>, std::vector<fu::FusedPose>> out;
+  bool restarted = false;
+  for (const StreamEvent& e : make_streams(o)) {
+    if (!restarted && e.stamp_s > restart_s + 1e-9) {
+      f.restart_at(restart_pose(f));
+      restarted = true;
+    }
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) (restarted ? out.second : out.first).push_back(p);
+  }
+  EXPECT_EQ(f.counters().restarts, 1u);
+  return out;
+}
+
+TEST(FusionEstimator, RestartAtTheDeckHandlersPoseMovesTheTrajectoryThere) {
+  // The fusion starts 6 m and 10 degrees off (the configured spot was wrong); the deck handler's
+  // pose at 8 s (CAN DL_SetInitialPose) must put every later node on the truth, with no node
+  // published twice or out of order.
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
+  offset.translation() = Eigen::Vector3d(5.0, -3.0, 0.0);
+  offset.linear() = est::rotation_from_rpy(0, 0, 10.0 * M_PI / 180.0);
+  const auto [before, after] = run_with_restart(offset, 8.0, [](const fu::FusionEstimator& f) {
+    return truth_at(f.latest_node_stamp_s().value());
+  });
+  ASSERT_GT(before.size(), 70u);
+  ASSERT_GT(after.size(), 110u);
+  EXPECT_GT(fused_max_error(before), 5.0);  // it was off before the command
+  EXPECT_LT(fused_max_error(after), 1e-4);
+  EXPECT_GT(after.front().stamp_s, before.back().stamp_s);
+  EXPECT_LT(after.front().stamp_s, before.back().stamp_s + 0.15);  // at most the pending node lost
+  for (std::size_t i = 1; i < after.size(); ++i) EXPECT_GT(after[i].stamp_s, after[i - 1].stamp_s);
+  for (const fu::FusedPose& p : after) {
+    EXPECT_EQ(p.sensors[kCamera].verdict, fu::SensorVerdict::kUsed);
+    EXPECT_EQ(p.sensors[kLidar].verdict, fu::SensorVerdict::kUsed);
+  }
+}
+
+TEST(FusionEstimator, ResetAtTheLatestPoseContinuesTheTrajectoryWithoutAJump) {
+  // A reset (CAN DL_Reset, fusion) restarts the window at the latest fused pose: started on the
+  // truth, with exact odometries, the path must stay on it through the restart.
+  const auto [before, after] = run_with_restart(Eigen::Isometry3d::Identity(), 8.0,
+                                                [](const fu::FusionEstimator& f) { return f.latest_pose(); });
+  ASSERT_GT(after.size(), 110u);
+  EXPECT_LT(fused_max_error(before), 1e-4);
+  EXPECT_LT(fused_max_error(after), 1e-4);
+}
+
+}  // namespace
+}  // namespace deckloc::test
