@@ -245,7 +245,8 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
   const ProjectionSearchConfig& sc = config_.search;
   matches_.reset(current_.size());
   search_by_projection(map_, candidates_, current_, K_, T_pred, sc.radius_px, sc, frame_index_, true, matches_);
-  if (matches_.count() < sc.min_matches_before_widening)
+  const bool widened = matches_.count() < sc.min_matches_before_widening;
+  if (widened)
     search_by_projection(map_, candidates_, current_, K_, T_pred, sc.wide_radius_px, sc, frame_index_, false,
                          matches_);
 
@@ -263,6 +264,24 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
     return static_cast<int>(obs.size());
   };
   int matched = optimise(T_pred);
+  if (est.inliers < sc.min_inliers_before_widening && !widened) {
+    // The first window held enough matches, but few agree on a pose: the prediction was off by
+    // more than the window (a turn begins or ends, and the constant-velocity model lags the step
+    // in yaw rate), so most of those matches were chance ones. Search again from scratch, wide,
+    // and keep whichever pose more matches agree on.
+    retry_matches_ = matches_;
+    const PoseEstimate first = est;
+    const int first_matched = matched;
+    matches_.reset(current_.size());
+    search_by_projection(map_, candidates_, current_, K_, T_pred, sc.wide_radius_px, sc, frame_index_, false,
+                         matches_);
+    matched = optimise(T_pred);
+    if (est.inliers < first.inliers) {
+      std::swap(matches_, retry_matches_);
+      est = first;
+      matched = first_matched;
+    }
+  }
   if (est.inliers >= hc.lost_min_inliers) {
     search_by_projection(map_, candidates_, current_, K_, est.T_w_c, sc.refine_radius_px, sc, frame_index_,
                          false, matches_);

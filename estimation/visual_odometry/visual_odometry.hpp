@@ -102,6 +102,7 @@ class VisualOdometry {
   StereoFrame current_;
   OrbFeatures right_;
   FrameMatches matches_;
+  FrameMatches retry_matches_;  // the first window's matches while a wide search is tried
   std::vector<int> candidates_;
   // Every 8th row of the last pair, for the frozen-frame test.
   std::vector<std::uint8_t> last_left_, last_right_, sample_left_, sample_right_;

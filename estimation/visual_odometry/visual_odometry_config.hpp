@@ -13,6 +13,9 @@ struct ProjectionSearchConfig {
   double radius_px = 15.0;        // first search window around the constant-velocity prediction
   double wide_radius_px = 40.0;   // retried when the first search finds too few matches
   int min_matches_before_widening = 40;
+  // Or when fewer pose inliers than this came out of the first window's matches (then searched
+  // again, wide, from scratch: the first matches were mostly chance ones).
+  int min_inliers_before_widening = 60;
   double refine_radius_px = 4.0;  // second search, around the projection of the optimised pose
   int max_hamming = 90;           // of 256 bits (ORB-SLAM2 TH_HIGH = 100)
   double ratio = 0.9;             // best < ratio * second best

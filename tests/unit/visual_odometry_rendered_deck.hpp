@@ -65,27 +65,52 @@ struct RenderedSequence {
   std::vector<Eigen::Isometry3d> T_D_c;
 };
 
-// `frames` pairs along a gentle curve at 2 m/s, starting at `start` with heading `yaw0`.
-inline RenderedSequence render(const Eigen::Vector3d& start, double yaw0, int frames,
-                        const sim::StereoCameraModel& camera = small_camera()) {
+// One stereo pair at each camera pose (frame k at time k / kRate, for the moving sea).
+inline RenderedSequence render_poses(const std::vector<Eigen::Isometry3d>& poses,
+                                     const sim::StereoCameraModel& camera = small_camera()) {
   sim::StereoRenderer renderer(camera);
   const std::size_t pixels = static_cast<std::size_t>(camera.width_px) * camera.height_px;
   hal::ImageBuffer l(pixels), r(pixels);
   RenderedSequence seq;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    sim::SeaSurface sea;
+    sea.time_s = static_cast<double>(k) / kRate;
+    renderer.render(world(), sea, poses[k], sim::SceneLighting{}, 100 + static_cast<std::uint64_t>(k), l, r);
+    seq.left.push_back(cv::Mat(camera.height_px, camera.width_px, CV_8UC1, l.data()).clone());
+    seq.right.push_back(cv::Mat(camera.height_px, camera.width_px, CV_8UC1, r.data()).clone());
+    seq.T_D_c.push_back(poses[k]);
+  }
+  return seq;
+}
+
+// `frames` pairs along a gentle curve at 2 m/s, starting at `start` with heading `yaw0`.
+inline RenderedSequence render(const Eigen::Vector3d& start, double yaw0, int frames,
+                        const sim::StereoCameraModel& camera = small_camera()) {
+  std::vector<Eigen::Isometry3d> poses;
   for (int k = 0; k < frames; ++k) {
     const double t = k / kRate;
     const double yaw = yaw0 + 0.05 * t;  // ~3 deg/s turn
     const Eigen::Vector3d p = start + 2.0 * t * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0) +
                               Eigen::Vector3d(0.0, 0.0, 0.01 * std::sin(20.0 * t));  // a little shake
-    const Eigen::Isometry3d T = camera_pose(p, yaw, 0.12 + 0.003 * std::sin(15.0 * t));
-    sim::SeaSurface sea;
-    sea.time_s = t;
-    renderer.render(world(), sea, T, sim::SceneLighting{}, 100 + static_cast<std::uint64_t>(k), l, r);
-    seq.left.push_back(cv::Mat(camera.height_px, camera.width_px, CV_8UC1, l.data()).clone());
-    seq.right.push_back(cv::Mat(camera.height_px, camera.width_px, CV_8UC1, r.data()).clone());
-    seq.T_D_c.push_back(T);
+    poses.push_back(camera_pose(p, yaw, 0.12 + 0.003 * std::sin(15.0 * t)));
   }
-  return seq;
+  return render_poses(poses, camera);
+}
+
+// At 2 m/s: `straight` frames straight ahead, then a turn whose yaw rate steps at once from zero
+// to `yaw_per_frame` (rad) for `turning` frames and back to zero for `straight` frames more.
+inline RenderedSequence render_yaw_rate_steps(const Eigen::Vector3d& start, double yaw0, int straight, int turning,
+                                              double yaw_per_frame,
+                                              const sim::StereoCameraModel& camera = small_camera()) {
+  std::vector<Eigen::Isometry3d> poses;
+  Eigen::Vector3d p = start;
+  double yaw = yaw0;
+  for (int k = 0; k < 2 * straight + turning; ++k) {
+    if (k > straight && k <= straight + turning) yaw += yaw_per_frame;
+    if (k > 0) p += (2.0 / kRate) * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+    poses.push_back(camera_pose(p, yaw, 0.12));
+  }
+  return render_poses(poses, camera);
 }
 
 inline const RenderedSequence& deck_run() {

@@ -1,6 +1,7 @@
 // Stereo visual odometry end to end on images rendered by the deck simulator (the analytic
 // FlatDeckWorld: textured non-skid deck, painted squares, crates, the moving sea beyond the deck
-// edge): a known camera motion is recovered, a frozen frame is flagged, a pose hint re-anchors.
+// edge): a known camera motion is recovered, steps in yaw rate stay tracked, a frozen frame is
+// flagged, a pose hint re-anchors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,6 +46,29 @@ TEST(VisualOdometryTracking, KnownCameraMotionRecoveredOnRenderedDeck) {
   const double distance = truth.translation().norm();
   ASSERT_GT(distance, 0.7);
   EXPECT_LT((chained.translation() - truth.translation()).norm(), 0.02 * distance)
+      << chained.translation().transpose() << " vs " << truth.translation().transpose();
+  EXPECT_LT(rotation_error_deg(chained, truth), 0.15);
+}
+
+TEST(VisualOdometryTracking, StepsInYawRateBeyondTheFirstSearchWindowStayTracked) {
+  // An aircraft's turn as the simulator drives it: the yaw rate steps from zero to 48 deg/s and
+  // back. On each step the constant-velocity prediction is off by 1.6 deg, 25 px at this camera's
+  // fx of 910 px, beyond the first 15 px window (level 0) but inside the wide one.
+  const sim::StereoCameraModel camera = small_camera();
+  const double step = 1.6 * kPi / 180.0;
+  const RenderedSequence seq = render_yaw_rate_steps({0.0, 0.0, 2.5}, 0.0, 6, 10, step, camera);
+  ASSERT_GT(step * camera.fx(), VisualOdometryConfig{}.search.radius_px);
+  VisualOdometry vo(intrinsics_of(camera));
+  Eigen::Isometry3d chained = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < static_cast<int>(seq.left.size()); ++k) {
+    const VoFrameResult r = vo.process(view(seq, k, k / kRate));
+    if (k == 0) continue;
+    ASSERT_NE(r.health, TrackingHealth::kLost) << "frame " << k << ": " << to_string(r.reason)
+                                               << " inliers " << r.inliers;
+    chained = chained * r.T_prev_curr;
+  }
+  const Eigen::Isometry3d truth = seq.T_D_c.front().inverse() * seq.T_D_c.back();  // 1.4 m, 16 deg
+  EXPECT_LT((chained.translation() - truth.translation()).norm(), 0.02 * truth.translation().norm())
       << chained.translation().transpose() << " vs " << truth.translation().transpose();
   EXPECT_LT(rotation_error_deg(chained, truth), 0.15);
 }
