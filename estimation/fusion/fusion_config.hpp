@@ -55,10 +55,14 @@ struct FusionConfig {
   double disagreement_gate_z = 3.09;
   // When the gate fires, the sensor with the lower p(S) (further from the motion model) is left
   // out if the two differ by more than this; within it, the noisier one along the disagreement.
-  // 0: the motion model decides unless the two fit it exactly alike. On the nominal deck (20 s)
-  // a margin of 0.1 left the camera out for 4.7 of 20 s in favour of a lidar that drifts, and
-  // fused ATE went from 0.025 m to 0.145 m.
-  double disagreement_probability_margin = 0.0;
+  // Where the motion really changes both leave the model, and the one further from it is the one
+  // that sees the change: at the step in yaw rate that starts rough_sea's turn (61 s) the camera
+  // had p 0.78 and the lidar odometry, lagging the step by 0.4 degrees, 0.86. With a margin of 0
+  // the camera was left out and the fused position jumped 0.3 m; whole runs (replayed fusion
+  // inputs): rough_sea 0.413 -> 0.177 m ATE, extrinsic_shift 0.369 -> 0.185 m, the other five
+  // scenarios unchanged, with 0.1 (1.0, the covariances always deciding: 0.177 / 0.182 m, but a
+  // lidar that follows a moving object with a millimetre covariance would then win).
+  double disagreement_probability_margin = 0.1;
   // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
   // intervals in which all its tests pass.
   int readmit_intervals = 5;
