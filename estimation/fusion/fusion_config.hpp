@@ -52,6 +52,12 @@ struct FusionConfig {
   // Chi-square gate on the disagreement of the two sensors' motions over one node interval,
   // given both covariances: the quantile at this many standard normal deviations (3.09: 99.9 %),
   // turned into a chi-square threshold for the number of observed directions (Wilson–Hilferty).
+  // Wider gates (3.3-4.5) improved every whole run (nominal 0.097 -> 0.066 m ATE at 4.5): the
+  // lidar odometry drifts for a second or two and then corrects itself against its map in one
+  // sweep (rough_sea at 28.8 s: +0.24 m and -0.46 degrees, then back), and this gate takes the
+  // drift but leaves out the correction. But from 3.3 up the lidar_degenerate CI run lets in a
+  // lidar 2.5 m off (5.5 s, chi2 21.7 of 20.7 here) and ends 0.055 / 0.115 m instead of 0.043 /
+  // 0.083 m; the drift-then-correct pattern wants a test on the position, not a wider gate.
   double disagreement_gate_z = 3.09;
   // When the gate fires, the sensor with the lower p(S) (further from the motion model) is left
   // out if the two differ by more than this; within it, the noisier one along the disagreement.

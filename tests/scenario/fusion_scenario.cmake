@@ -14,7 +14,7 @@ set(overrides "sim.camera_scale=0.5" "sim.duration_s=${CI_DURATION_S}")
 # Bounds: the issue's targets where this size meets them with margin, else what this size
 # measured (fused ATE / max, metres; the runs are lock-step, so they repeat exactly) plus about
 # a quarter. Measured: nominal 0.021/0.049, rough_sea 0.028/0.061, visual_degraded 0.038/0.083,
-# lidar_dropout 0.022/0.064, camera_freeze 0.037/0.099, extrinsic_shift 0.040/0.082 (the
+# lidar_dropout 0.022/0.064, camera_freeze 0.037/0.099, extrinsic_shift 0.023/0.051 (the
 # camera's mount change is not followed: live calibration does not detect it within this run),
 # lidar_degenerate 0.043/0.083 (the lidar, 0.79 m off, is biased along the deck while it says it
 # is whole: its bias per interval is below what one interval's gate can tell).
@@ -32,7 +32,6 @@ elseif(SCENARIO STREQUAL "visual_degraded")
 elseif(SCENARIO STREQUAL "extrinsic_shift")
   list(APPEND overrides
        "sim.mount_shifts=[{sensor: camera, start_s: 10, ramp_s: 0.2, xyz_m: [0.03, -0.03, 0.0283], rpy_deg: [1.2, -1.0, 1.2]}]")
-  set(max_error_m 0.105)
 elseif(SCENARIO STREQUAL "lidar_degenerate")
   set(max_ate_m 0.055)
   set(max_error_m 0.105)
