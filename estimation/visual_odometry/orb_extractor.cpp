@@ -11,6 +11,7 @@ namespace deckloc::est::vo {
 namespace {
 
 constexpr int kHalfPatch = 15;  // orientation disc radius (31 px patch)
+static_assert(kHalfPatch == DescriptorPatchSmoothing::kHalf, "the smoothed patch must hold the BRIEF pattern");
 
 // Intensity-centroid angle in degrees: atan2(m01, m10) over the disc (Rublee et al. 2011).
 float ic_angle(const cv::Mat& image, const cv::Point2f& pt, const std::vector<int>& umax) {
@@ -149,6 +150,26 @@ void OrbExtractor::extract(const cv::Mat& gray, OrbFeatures& out) {
   }
   // Rotated BRIEF on the smoothed levels (keypoints are grouped by level).
   out.descriptors.create(static_cast<int>(out.keypoints.size()), 32, CV_8UC1);
+  if (config_.patch_smoothing && DescriptorPatchSmoothing::available() &&
+      config_.edge_px >= DescriptorPatchSmoothing::kMinBorder) {
+    describe_with_patches(out);
+  } else {
+    describe_with_bands(gray, out);
+  }
+}
+
+void OrbExtractor::describe_with_patches(OrbFeatures& out) {
+  steer_pattern(DescriptorPatchSmoothing::kStep);
+  for (std::size_t i = 0; i < out.keypoints.size(); ++i) {
+    const cv::KeyPoint& k = out.keypoints[i];
+    const std::size_t l = static_cast<std::size_t>(k.octave);
+    const float scale = static_cast<float>(out.level_scale[l]);
+    patch_.smooth(out.pyramid[l], cvRound(k.pt.x / scale), cvRound(k.pt.y / scale));
+    describe(patch_.centre(), k.angle, out.descriptors.ptr<std::uint8_t>(static_cast<int>(i)));
+  }
+}
+
+void OrbExtractor::describe_with_bands(const cv::Mat& gray, OrbFeatures& out) {
   std::size_t first = 0;
   while (first < out.keypoints.size()) {
     const int level = out.keypoints[first].octave;
@@ -173,22 +194,22 @@ void OrbExtractor::extract(const cv::Mat& gray, OrbFeatures& out) {
     cv::Mat band_out = level_out(band);
     cv::GaussianBlur(image(band), band_out, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
     steer_pattern(static_cast<int>(blurred_.step1()));
-    for (std::size_t i = first; i < last; ++i)
-      describe(level_out, out.keypoints[i], scale, out.descriptors.ptr<std::uint8_t>(static_cast<int>(i)));
+    for (std::size_t i = first; i < last; ++i) {
+      const cv::KeyPoint& k = out.keypoints[i];
+      const std::uint8_t* centre = level_out.ptr<std::uint8_t>(cvRound(k.pt.y / scale)) + cvRound(k.pt.x / scale);
+      describe(centre, k.angle, out.descriptors.ptr<std::uint8_t>(static_cast<int>(i)));
+    }
     first = last;
   }
 }
 
-void OrbExtractor::describe(const cv::Mat& smoothed, const cv::KeyPoint& k, float level_scale,
-                            std::uint8_t* out) const {
-  const int cx = cvRound(k.pt.x / level_scale), cy = cvRound(k.pt.y / level_scale);
-  const std::uint8_t* center = smoothed.ptr<std::uint8_t>(cy) + cx;
-  const int bin = static_cast<int>(std::lround(k.angle / (360.0f / kAngleBins))) % kAngleBins;
+void OrbExtractor::describe(const std::uint8_t* centre, float angle_deg, std::uint8_t* out) const {
+  const int bin = static_cast<int>(std::lround(angle_deg / (360.0f / kAngleBins))) % kAngleBins;
   const int* offset = steered_[static_cast<std::size_t>(bin)].data();
   for (int byte = 0; byte < 32; ++byte) {
     std::uint8_t v = 0;
     for (int bit = 0; bit < 8; ++bit, offset += 2)
-      v = static_cast<std::uint8_t>(v | ((center[offset[0]] < center[offset[1]]) << bit));
+      v = static_cast<std::uint8_t>(v | ((centre[offset[0]] < centre[offset[1]]) << bit));
     out[byte] = v;
   }
 }

@@ -7,7 +7,8 @@
 // intensity comparisons on the Gaussian-smoothed level image (7x7, sigma 2, as cv::ORB), at point
 // pairs rotated by the keypoint's angle. The pairs are drawn once, at construction, from BRIEF's
 // isotropic Gaussian (Calonder et al. 2010, G II) with a fixed seed, inside the 15 px disc.
-// Corners (cv::FAST), pyramid (cv::resize) and smoothing (cv::GaussianBlur) are OpenCV's;
+// Corners (cv::FAST) and pyramid (cv::resize) are OpenCV's; the smoothing is cv::GaussianBlur's,
+// computed per keypoint patch where the CPU allows (descriptor_patch_smoothing.hpp says why);
 // cv::ORB::compute itself is not used on the hot path because it rebuilds, pads and smooths its
 // own pyramid, ~4.6 ms per 1080p image before the first descriptor (measured, OpenCV 4.6).
 #include <cstdint>
@@ -15,6 +16,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+
+#include "estimation/visual_odometry/descriptor_patch_smoothing.hpp"
 
 namespace deckloc::est::vo {
 
@@ -29,6 +32,9 @@ struct OrbExtractorConfig {
                                   // the same nominal-run accuracy, measured)
   int edge_px = 19;               // no keypoint closer to a level's border (15 px patch + blur)
   std::uint64_t pattern_seed = 0x0DB1EF;  // the BRIEF test pattern (fixed: descriptors must agree)
+  // Smooth per keypoint patch where the CPU allows (the same values, 5 ms less per 1080p pair);
+  // false smooths bands of rows with cv::GaussianBlur, as on CPUs without AVX2/FMA.
+  bool patch_smoothing = true;
 };
 
 // Keypoints (pt in level-0 pixels, octave = level) and their 32-byte descriptors, plus the
@@ -49,7 +55,10 @@ class OrbExtractor {
 
  private:
   void detect_level(const cv::Mat& image, int level, int budget, std::vector<cv::KeyPoint>& out);
-  void describe(const cv::Mat& smoothed, const cv::KeyPoint& k, float level_scale, std::uint8_t* out) const;
+  // The 256 comparisons around `centre` (a smoothed pixel; rows steered_step_ apart).
+  void describe(const std::uint8_t* centre, float angle_deg, std::uint8_t* out) const;
+  void describe_with_patches(OrbFeatures& out);
+  void describe_with_bands(const cv::Mat& gray, OrbFeatures& out);
   void steer_pattern(int step);
 
   OrbExtractorConfig config_;
@@ -57,7 +66,8 @@ class OrbExtractor {
   static constexpr int kAngleBins = 30;  // 12-degree steps, as cv::ORB's lookup
   std::vector<std::vector<int>> steered_;  // per angle bin: 512 offsets into the level image
   int steered_step_ = -1;                  // the row step they were computed for
-  cv::Mat blurred_;
+  cv::Mat blurred_;                        // smoothed bands (where patches are not used)
+  DescriptorPatchSmoothing patch_;
   std::vector<int> features_per_level_;
   std::vector<int> umax_;  // half-width of the orientation disc per row
   std::vector<cv::KeyPoint> cell_kps_, level_kps_;
