@@ -26,10 +26,25 @@ OnlineHandEyeCalibration::OnlineHandEyeCalibration(const Isometry3& initial_T_ca
                                                    const OnlineHandEyeConfig& config)
     : config_(config),
       window_(config.window_pairs),
-      tracker_(initial_estimate(initial_T_camera_lidar, config), config.tracker) {
+      tracker_(initial_estimate(initial_T_camera_lidar, config), config.tracker),
+      initial_tracker_(tracker_) {
   camera_.history.reserve(config_.history_capacity);
   lidar_.history.reserve(config_.history_capacity);
   window_pairs_.reserve(config_.window_pairs);
+}
+
+void OnlineHandEyeCalibration::restart() {
+  for (Chain* chain : {&camera_, &lidar_}) {
+    chain->history.clear();  // keeps its capacity
+    chain->last_ns = 0;
+    chain->started = false;
+  }
+  window_.clear();
+  tracker_ = initial_tracker_;
+  new_pairs_ = 0;
+  newest_pair_ns_ = 0;
+  recent_new_pairs_.fill(0);
+  recent_next_ = new_pairs_of_current_ = 0;
 }
 
 void OnlineHandEyeCalibration::add_camera_motion(std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T,

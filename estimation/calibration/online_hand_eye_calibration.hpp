@@ -80,6 +80,9 @@ class OnlineHandEyeCalibration {
   // Cuts the pairs the histories now allow and, when enough are new, solves over the window and
   // updates the tracker. nullopt when no solve ran.
   std::optional<OnlineHandEyeUpdate> solve();
+  // Starts again from the initial extrinsic and its prior (a commanded reset): both sensors'
+  // pose histories, the pair window and the tracked estimate are dropped; the counters go on.
+  void restart();
 
   const ExtrinsicState& state() const { return tracker_.state(); }
   const OnlineHandEyeCounters& counters() const { return counters_; }
@@ -102,6 +105,7 @@ class OnlineHandEyeCalibration {
   MotionPairWindow window_;
   std::vector<MotionPair> window_pairs_;  // scratch for the solve, reserved to the window's capacity
   ExtrinsicTracker tracker_;
+  ExtrinsicTracker initial_tracker_;     // tracker_ as constructed, for restart()
   std::size_t new_pairs_ = 0;
   std::int64_t newest_pair_ns_ = 0;
   // New pairs of the last solves (a ring), to cut the window back to them after a mount change.

@@ -140,6 +140,17 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
   return step_;
 }
 
+void LidarOdometry::restart() {
+  map_.clear();
+  // The next sweep is then the second of a run: its motion prior is off. The last velocity stays
+  // its initial guess and first deskew: from standing still instead, on the restart test's 6 m/s,
+  // the undeskewed first registration built a new map 6-20 cm off (measured).
+  sweeps_ = initialised_ ? 1 : 0;
+  velocity_covariance_ = Matrix6d::Zero();
+  published_state_ = HealthState::kOk;
+  well_constrained_sweeps_ = 0;
+}
+
 Matrix6d LidarOdometry::predicted_motion_covariance(double sweeps) const {
   // The motion over `sweeps` sweeps at the tracked velocity: its uncertainty scales with the span,
   // and the velocity may have changed by a random walk of the configured size per sweep.

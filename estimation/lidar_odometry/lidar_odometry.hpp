@@ -67,6 +67,12 @@ class LidarOdometry {
 
   // Processes one sweep; the points may be reordered or have their rings assigned.
   const OdometryStep& process(const LidarSweep& sweep);
+  // Starts again at the latest pose (a commanded reset): the local map, the motion prior and the
+  // health history are dropped. The next sweep is registered against the last one (the last
+  // velocity as its initial guess only) and starts a new map with it, as the second sweep of a
+  // run does; the map frame and the pose stay, so T_map_lidar goes on without a jump and no
+  // sweep's motion is lost.
+  void restart();
   const LocalMap& map() const { return map_; }
   const FeatureSet& last_features() const { return features_[current_]; }
   const LidarOdometryConfig& config() const { return config_; }

@@ -61,6 +61,19 @@ void LocalMap::insert(const FeatureSet& features, const Eigen::Isometry3d& T) {
   rebuild(&Keyframe::paints, paint_index_);
 }
 
+void LocalMap::clear() {
+  for (Keyframe& k : ring_) {
+    k.edges.clear();
+    k.planes.clear();
+    k.paints.clear();
+  }
+  next_ = stored_ = 0;
+  last_keyframe_ = Eigen::Isometry3d::Identity();
+  rebuild(&Keyframe::edges, edge_index_);
+  rebuild(&Keyframe::planes, plane_index_);
+  rebuild(&Keyframe::paints, paint_index_);
+}
+
 void LocalMap::rebuild(std::vector<Eigen::Vector3d> Keyframe::*member, PointIndex& index) {
   const auto identity = [](const Eigen::Vector3d& p) { return p; };
   all_scratch_.clear();

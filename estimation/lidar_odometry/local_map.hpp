@@ -24,6 +24,9 @@ class LocalMap {
   // search trees.
   void insert(const FeatureSet& features, const Eigen::Isometry3d& T_map_lidar);
 
+  // Forgets every keyframe (the buffers keep their capacity).
+  void clear();
+
   bool empty() const { return stored_ == 0; }
   std::size_t keyframes() const { return stored_; }
   std::size_t edge_points() const { return edge_index_.size(); }

@@ -134,6 +134,26 @@ TEST(OnlineHandEye, FollowsAMountShift) {
   EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), kRotationBoundRad) << e.transpose();
 }
 
+// A commanded restart (DL_Reset, target calibration) goes back to the configured extrinsic with
+// an empty window, and the calibration converges again from there.
+TEST(OnlineHandEye, RestartGoesBackToTheInitialExtrinsicAndConvergesAgain) {
+  Stream s(1);
+  const Eigen::Isometry3d start = offset(s.X, {0.05, -0.04, 0.03}, {0.03, -0.02, 0.025});
+  OnlineHandEyeCalibration c(start, test_config());
+  s.run(c, 0.0, 60.0);
+  ASSERT_LT(error_of(c, s.X).tail<3>().cwiseAbs().maxCoeff(), kRotationBoundRad);
+  const std::uint64_t solves_before = c.counters().solves;
+  c.restart();
+  EXPECT_EQ(c.window_size(), 0u);
+  EXPECT_TRUE(c.state().estimate.T_camera_lidar.isApprox(start, 1e-12));
+  EXPECT_EQ(c.counters().solves, solves_before);  // the counters go on
+  s.run(c, 60.0, 120.0);
+  const est::calib::Vector6 e = error_of(c, s.X);
+  EXPECT_LT(e.head<3>().cwiseAbs().maxCoeff(), kTranslationBoundM) << e.transpose();
+  EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), kRotationBoundRad) << e.transpose();
+  EXPECT_EQ(c.counters().chain_breaks, 0u);
+}
+
 TEST(OnlineHandEye, ALostStretchBreaksTheChainWithoutSpoilingTheEstimate) {
   Stream s(3);
   s.lost_from_s = 10.0;

@@ -1,0 +1,80 @@
+// A commanded restart of the lidar odometry (DL_Reset over CAN): the map and the tracked velocity
+// go, the pose and the motion across the restart do not.
+#include <gtest/gtest.h>
+
+#include "estimation/lidar_odometry/lidar_odometry.hpp"
+#include "tests/unit/lidar_odometry_test_scene.hpp"
+
+namespace deckloc::est::lo {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr int kSweeps = 10;
+constexpr int kRestartAfter = 4;  // restart once this many sweeps are in
+
+struct RestartRun {
+  Eigen::Isometry3d last = Eigen::Isometry3d::Identity();  // T_map_lidar after the last sweep
+  std::size_t keyframes_after_restart = 0;                   // the map right after the next sweep
+  bool map_empty_at_restart = false;
+  double restart_motion_error_m = 0;                         // the motion across the restart
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+};
+
+RestartRun run(bool restart) {
+  const test::Scene scene = test::rich_scene();
+  const test::LidarModel model;
+  const Eigen::Isometry3d T0 = test::pose_xyz_yaw(0, 0, 2.0, 0);
+  // 6 m/s and 10 degrees/s: a keyframe every 2 m, so a map of several keyframes by the restart.
+  const test::PoseAt moving = test::moving_pose(T0, 0.0, Eigen::Vector3d(6.0, 0.5, 0), 10 * kDegToRad);
+  LidarOdometryConfig config;
+  config.max_points = 40000;
+  config.max_rings = 64;
+  LidarOdometry lo(config);
+  RestartRun r;
+  Eigen::Isometry3d before = Eigen::Isometry3d::Identity();
+  for (int k = 0; k < kSweeps; ++k) {
+    if (k == kRestartAfter && restart) {
+      lo.restart();
+      r.map_empty_at_restart = lo.map().empty();
+    }
+    const OdometryStep& step = lo.process(test::cast_sweep(scene, model, k * model.sweep_s, moving));
+    if (k == kRestartAfter) {
+      r.keyframes_after_restart = lo.map().keyframes();
+      const Eigen::Isometry3d truth_motion = moving((k - 1) * model.sweep_s).inverse() * moving(k * model.sweep_s);
+      r.restart_motion_error_m = (truth_motion.inverse() * (before.inverse() * step.T_map_lidar)).translation().norm();
+    }
+    before = step.T_map_lidar;
+    r.last = step.T_map_lidar;
+  }
+  r.truth = T0.inverse() * moving((kSweeps - 1) * model.sweep_s);
+  return r;
+}
+
+TEST(LidarOdometryRestart, DropsTheMapAndKeepsThePoseAndTheMotion) {
+  const RestartRun plain = run(false), restarted = run(true);
+  ASSERT_GT(plain.keyframes_after_restart, 1u) << "the scene should give a map of several keyframes";
+  EXPECT_TRUE(restarted.map_empty_at_restart);
+  // The new map holds the sweep before the restart (and this one if it moved far enough).
+  EXPECT_LT(restarted.keyframes_after_restart, plain.keyframes_after_restart);
+  // The sweep after the restart is registered against the one before: its motion is not lost.
+  EXPECT_LT(restarted.restart_motion_error_m, 0.02);
+  const double plain_error = (plain.truth.inverse() * plain.last).translation().norm();
+  const double restarted_error = (restarted.truth.inverse() * restarted.last).translation().norm();
+  EXPECT_LT(restarted_error, 0.05) << "without the restart: " << plain_error << " m";
+}
+
+TEST(LidarOdometryRestart, BeforeTheFirstSweepChangesNothing) {
+  LidarOdometryConfig config;
+  config.max_points = 40000;
+  config.max_rings = 64;
+  LidarOdometry lo(config);
+  lo.restart();
+  const test::Scene scene = test::rich_scene();
+  const OdometryStep& first = lo.process(test::cast_sweep(scene, test::LidarModel{}, 0.0,
+                                                          test::static_pose(test::pose_xyz_yaw(0, 0, 2.0, 0))));
+  EXPECT_FALSE(first.has_motion);
+  EXPECT_TRUE(first.T_map_lidar.isApprox(Eigen::Isometry3d::Identity()));
+}
+
+}  // namespace
+}  // namespace deckloc::est::lo
