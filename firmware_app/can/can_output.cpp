@@ -63,10 +63,28 @@ CanOutput::CanOutput(Pipeline& pipeline, Reporter report)
       bus_(std::make_unique<drivers::SocketCanBus>(bus_config(pipeline.config.can))),
       figures_(std::make_unique<Figures>(pipeline)),
       publisher_(std::make_unique<CanPublisher>(pipeline.config.can, setup_of(pipeline.config), *bus_)) {
-  if (pipeline.config.fusion.enabled) {
-    // Commands flow against the data: the fusion task polls this queue before each message.
-    publisher_->set_command_sink([this](const DeckCommand& c) { p_.command_queue.push(c); });
-  }
+  // Commands flow against the data: the fusion task polls its queue before each message; the
+  // odometry and calibration tasks look at their reset counts before each input.
+  const ServiceConfig& cfg = pipeline.config;
+  const bool fusion = cfg.fusion.enabled;
+  const bool odometry = (cfg.visual_odometry.enabled && cfg.sensors.camera.enabled) ||
+                        (cfg.lidar_odometry.enabled && cfg.sensors.lidar.enabled);
+  const bool calibration = cfg.calibration.online;
+  publisher_->set_command_sink([this, fusion, odometry, calibration](const DeckCommand& c) {
+    switch (c.kind) {
+      case DeckCommand::Kind::kSetInitialPose:
+      case DeckCommand::Kind::kResetFusion:
+        if (fusion) p_.command_queue.push(c);
+        return fusion;
+      case DeckCommand::Kind::kResetOdometry:
+        if (odometry) p_.odometry_resets.request();
+        return odometry;
+      case DeckCommand::Kind::kResetCalibration:
+        if (calibration) p_.calibration_resets.request();
+        return calibration;
+    }
+    return false;
+  });
   if (!bus_->open()) {
     std::fprintf(stderr, "deckloc: CAN output: %s (retrying every %.0f ms)\n", bus_->error().c_str(),
                  pipeline.config.can.reconnect_interval_ms);

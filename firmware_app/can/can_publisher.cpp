@@ -314,24 +314,32 @@ void CanPublisher::receive_all(TimeNs now) {
         cmd.y_m = d.values[set_initial_pose::kY];
         cmd.yaw_rad = d.values[set_initial_pose::kYaw] / kRadToDeg;
         cmd.parking_spot = static_cast<int>(d.values[set_initial_pose::kParkingSpot]);
-        if (command_sink_) command_sink_(cmd);
+        const bool taken = hand_over(cmd);
         std::snprintf(text, sizeof text, "received DL_SetInitialPose x=%.2f m y=%.2f m yaw=%.2f deg spot=%d%s; %s",
                       cmd.x_m, cmd.y_m, d.values[set_initial_pose::kYaw], cmd.parking_spot, counter_note,
-                      command_sink_ ? "handed to fusion" : "not applied: fusion is off");
+                      taken ? "handed to fusion" : "not applied: fusion is off");
         break;
       }
       case MessageId::kReset: {
+        // All resets fusion, the odometries and the calibration; each part says what it did.
         const auto target = static_cast<ResetTarget>(d.values[reset::kTarget]);
-        const bool fusion = target == ResetTarget::kAll || target == ResetTarget::kFusion;
-        if (fusion && command_sink_) command_sink_(DeckCommand{DeckCommand::Kind::kResetFusion, now, 0, 0, 0, 0});
-        const char* applied = !fusion            ? "not applied: resetting the odometries or the calibration is "
-                                                   "not implemented"
-                              : !command_sink_   ? "not applied: fusion is off"
-                              : target == ResetTarget::kAll ? "fusion restarts at its latest pose; resetting the "
-                                                              "odometries and the calibration is not implemented"
-                                                            : "fusion restarts at its latest pose";
-        std::snprintf(text, sizeof text, "received DL_Reset target=%d%s; %s", static_cast<int>(target), counter_note,
-                      applied);
+        const bool all = target == ResetTarget::kAll;
+        int used = std::snprintf(text, sizeof text, "received DL_Reset target=%d%s;", static_cast<int>(target),
+                                 counter_note);
+        const char* separator = " ";
+        const auto part = [&](ResetTarget t, DeckCommand::Kind kind, const char* done, const char* name) {
+          if (!all && target != t) return;
+          const bool taken = hand_over(DeckCommand{kind, now, 0, 0, 0, 0});
+          if (used < 0 || static_cast<std::size_t>(used) >= sizeof text) return;
+          used += std::snprintf(text + used, sizeof text - static_cast<std::size_t>(used), "%s%s%s", separator,
+                                taken ? done : name, taken ? "" : " not applied: off");
+          separator = "; ";
+        };
+        part(ResetTarget::kFusion, DeckCommand::Kind::kResetFusion, "fusion restarts at its latest pose", "fusion");
+        part(ResetTarget::kOdometry, DeckCommand::Kind::kResetOdometry, "odometries restart at their latest poses",
+             "odometries");
+        part(ResetTarget::kCalibration, DeckCommand::Kind::kResetCalibration,
+             "calibration restarts from the configured mount", "calibration");
         break;
       }
       case MessageId::kModeRequest:

@@ -70,10 +70,13 @@ class CanPublisher {
   // Sends the periodic messages due at `now` (the loop's clock), services the bus, and decodes
   // received frames.
   void tick(TimeNs now, const ServiceFigures& figures);
-  // Where received commands that the service applies go (DL_SetInitialPose, DL_Reset of fusion):
-  // the fusion task's command queue. Without one they are reported as not applied.
-  using CommandSink = std::function<void(const DeckCommand&)>;
+  // Where received commands that the service applies go (DL_SetInitialPose, DL_Reset): the tasks
+  // that apply them. The sink says whether a task took the command (false: that part of the
+  // service is off); without a sink every command is reported as not applied.
+  using CommandSink = std::function<bool(const DeckCommand&)>;
   void set_command_sink(CommandSink sink) { command_sink_ = std::move(sink); }
+  // Hands `command` to the sink; whether a task took it.
+  bool hand_over(const DeckCommand& command) const { return command_sink_ && command_sink_(command); }
   // Events to report, oldest first; false when there are none.
   bool pop_event(CanEvent& event);
 

@@ -105,7 +105,9 @@ struct TimingSample {
 // its next message: DL_SetInitialPose (the deck handler's parking spot) or a DL_Reset that
 // includes fusion.
 struct DeckCommand {
-  enum class Kind : std::uint8_t { kSetInitialPose, kResetFusion };
+  // kResetOdometry: both odometries restart at their latest poses; kResetCalibration: the online
+  // calibration starts again from the configured mount (DL_Reset's targets; All is all three).
+  enum class Kind : std::uint8_t { kSetInitialPose, kResetFusion, kResetOdometry, kResetCalibration };
   Kind kind = Kind::kSetInitialPose;
   TimeNs received = 0;                  // the loop's clock when the frame was decoded
   double x_m = 0, y_m = 0, yaw_rad = 0; // kSetInitialPose: the body's place and heading on deck

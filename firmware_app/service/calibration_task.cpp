@@ -56,10 +56,14 @@ class CalibrationRunner {
       : p_(p),
         calibration_(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera)).inverse() *
                          body_lidar_of(p.config, p.rig),
-                     online_config_of(p.config.calibration)) {}
+                     online_config_of(p.config.calibration)),
+        resets_(p.calibration_resets) {}
 
-  // One period: the queued motions into the calibration, then at most one solve.
+  // One period: the queued motions into the calibration, then at most one solve. A DL_Reset of
+  // the calibration restarts it from the configured mount first (fusion keeps the extrinsic it
+  // was last handed until a new estimate converges).
   TimeNs run_once() {
+    if (resets_.take()) calibration_.restart();
     OdometryMessage m;
     TimeNs newest = 0;
     while (p_.calibration_queue.pop(m)) {
@@ -107,6 +111,7 @@ class CalibrationRunner {
 
   Pipeline& p_;
   ca::OnlineHandEyeCalibration calibration_;
+  ResetWatch resets_;
 };
 
 }  // namespace

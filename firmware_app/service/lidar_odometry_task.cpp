@@ -58,11 +58,13 @@ class LidarOdometryRunner {
       : p_(p),
         odometry_(lidar_odometry_config_of(p.config, p.rig)),
         T_body_lidar_(body_lidar_of(p.config, p.rig)),
-        T_deck_map_(sim::isometry_from_pose(to_pose(p.config.lidar_odometry.initial_pose)) * T_body_lidar_) {
+        T_deck_map_(sim::isometry_from_pose(to_pose(p.config.lidar_odometry.initial_pose)) * T_body_lidar_),
+        resets_(p.odometry_resets) {
     sweep_.points.reserve(static_cast<std::size_t>(p.config.sensors.lidar.max_points));
   }
 
   void process(const hal::LidarScan& scan) {
+    if (resets_.take()) restart(scan.stamp);
     sweep_.stamp_s = to_seconds(scan.stamp);
     sweep_.duration_s = scan.sweep_duration > 0 ? to_seconds(scan.sweep_duration) : 1.0 / p_.config.sensors.lidar.rate_hz;
     sweep_.points.clear();
@@ -93,6 +95,19 @@ class LidarOdometryRunner {
     pose.pose.pose = sim::pose_from_isometry(T_deck_map_ * step.T_map_lidar * T_body_lidar_.inverse());
     p_.send_output(pose);
     publish_health(scan.stamp, step);
+  }
+
+  // DL_Reset of the odometries: the map goes and this scan starts a new one, registered against
+  // the last scan, so lo.tum and the motions to fusion go on without a gap.
+  void restart(TimeNs stamp) {
+    odometry_.restart();
+    EstimatorHealthSample e;
+    e.stamp = stamp;
+    e.estimator = EstimatorId::kLidarOdometry;
+    e.state = last_state_;
+    e.reason.assign("restarting: a new map from this scan at the latest pose (CAN reset)");
+    p_.send_output(e);
+    reported_ = false;  // the next scan's health is reported whatever it is
   }
 
   // Hands the staged motions to fusion: called after the activation has been timed (see
@@ -200,6 +215,7 @@ class LidarOdometryRunner {
   est::lo::LidarOdometry odometry_;
   Eigen::Isometry3d T_body_lidar_;
   Eigen::Isometry3d T_deck_map_;  // the map is the first scan's lidar frame
+  ResetWatch resets_;
   est::lo::LidarSweep sweep_;
   std::array<OdometryMessage, 2> staged_{};  // at most one scan-to-scan and one scan-to-map motion
   std::size_t staged_count_ = 0;

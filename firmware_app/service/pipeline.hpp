@@ -13,6 +13,7 @@
 #include "firmware_app/runtime/drop_oldest_queue.hpp"
 #include "firmware_app/runtime/in_flight_tracker.hpp"
 #include "firmware_app/runtime/pipeline_messages.hpp"
+#include "firmware_app/runtime/reset_requests.hpp"
 #include "firmware_app/runtime/seqlock_slot.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
 #include "firmware_app/runtime/task_wakeup.hpp"
@@ -66,6 +67,9 @@ struct Pipeline {
   // them before each message. Events seconds apart: a few slots; drop-oldest, counted.
   static constexpr std::size_t kCommandQueueCapacity = 8;
   DropOldestQueue<DeckCommand> command_queue;
+  // DL_Reset of the odometries (both tasks watch the one count) and of the calibration.
+  ResetRequests odometry_resets;
+  ResetRequests calibration_resets;
   OverlaySnapshot overlay_snapshot;
 
   InFlightTracker in_flight;

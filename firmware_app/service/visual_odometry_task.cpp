@@ -56,7 +56,8 @@ class VisualOdometryRunner {
       : p_(p),
         odometry_(intrinsics_of(camera)),
         T_body_camera_(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera))),
-        T_deck_world_(sim::isometry_from_pose(to_pose(p.config.visual_odometry.initial_pose)) * T_body_camera_) {
+        T_deck_world_(sim::isometry_from_pose(to_pose(p.config.visual_odometry.initial_pose)) * T_body_camera_),
+        resets_(p.odometry_resets) {
     const BundleAdjustmentTaskConfig& ba = p.config.visual_odometry.bundle_adjustment;
     if (ba.mode == BundleAdjustmentMode::kThread) {
       ba_task_ = std::make_unique<LocalBaTask>(ba, p.lock_step, odometry_.config().local_ba, p.local_ba_stats);
@@ -71,7 +72,10 @@ class VisualOdometryRunner {
         frame.left.width(), to_seconds(frame.stamp));
     // Real time: a finished BA is applied at the first frame that finds it (never waiting).
     if (ba_task_ && !p_.lock_step) apply(ba_task_->take_ready());
+    if (resets_.take()) restart(frame.stamp);
     const est::vo::VoFrameResult r = odometry_.process(view);
+    last_T_w_c_ = r.T_w_c;
+    last_motion_ = r.health == est::vo::TrackingHealth::kLost ? Eigen::Isometry3d::Identity() : r.T_prev_curr;
     ba_wanted_ = ba_wanted_ || r.keyframe_inserted;
     if (ba_wanted_) bundle_adjust();
     staged_count_ = 0;
@@ -146,6 +150,20 @@ class VisualOdometryRunner {
     copy_covariance_translation_first(covariance, m.covariance);
   }
 
+  // DL_Reset of the odometries: this frame starts a new map at the pose the last motion predicts
+  // for it (the odometry's own constant-velocity guess), so vo.tum goes on without a jump; the
+  // motion into this frame is not measured, and fusion bridges that one interval.
+  void restart(TimeNs stamp) {
+    odometry_.reset_to(last_T_w_c_ * last_motion_);
+    EstimatorHealthSample e;
+    e.stamp = stamp;
+    e.estimator = EstimatorId::kVisualOdometry;
+    e.state = last_state_;
+    e.reason.assign("restarting: a new map from this frame at its predicted pose (CAN reset)");
+    p_.send_output(e);
+    reported_ = false;  // the next frame's health is reported whatever it is
+  }
+
   void publish_health(TimeNs stamp, const est::vo::VoFrameResult& r) {
     const EstimatorState state = state_of(r.health);
     if (reported_ && state == last_state_ && r.reason == last_reason_) return;
@@ -170,6 +188,9 @@ class VisualOdometryRunner {
   bool ba_wanted_ = false;
   Eigen::Isometry3d T_body_camera_;
   Eigen::Isometry3d T_deck_world_;  // the odometry's world is the first frame's camera
+  ResetWatch resets_;
+  Eigen::Isometry3d last_T_w_c_ = Eigen::Isometry3d::Identity();   // the latest frame's pose
+  Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();  // into it, if it was tracked
   std::array<OdometryMessage, 1> staged_{};
   std::size_t staged_count_ = 0;
   bool reported_ = false;

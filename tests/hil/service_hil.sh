@@ -2,7 +2,8 @@
 # the CAN output on, recorded by candump, then decoded with the DBC and held against the run's
 # trajectory file (can_capture_check.py). Once the service is on the bus (its first heartbeat),
 # the deck handler's DL_SetInitialPose is sent with cansend; the fused trajectory must move to that
-# spot (initial_pose_command.py).
+# spot (initial_pose_command.py). Five poses later DL_Reset (target All) is sent: every part must
+# say it restarts, and the lidar odometry's trajectory must go on without a jump (reset_command.py).
 #   service_hil.sh DECKLOC SOURCE_DIR MODE DURATION_S SPEED [--set key=value]...
 # MODE: lockstep or realtime; SPEED: replay.playback_speed (real time only). Writes run/,
 # candump.log and can_summary.json in the working directory.
@@ -17,12 +18,20 @@ sleep 0.5  # candump is listening before the first frame
 # The deck handler's parking spot, far from the configured start (-120, 0, heading 0).
 spot_x=50; spot_y=-7; spot_yaw=30
 frame=$(/usr/bin/python3 "$src/tests/hil/initial_pose_command.py" frame "$src/config/deckloc.dbc" $spot_x $spot_y $spot_yaw 2)
+# Then, five poses later, the flight computer's DL_Reset of everything (target All).
+reset=$(/usr/bin/python3 "$src/tests/hil/reset_command.py" frame "$src/config/deckloc.dbc" 0)
 (
   for _ in $(seq 1 600); do
     grep -q " 120#" candump.log && break
     sleep 0.1
   done
   cansend "$DECKLOC_CAN_IF" "$frame" && echo "service_hil: sent DL_SetInitialPose $frame"
+  poses=$(grep -c " 100#" candump.log || true)
+  for _ in $(seq 1 600); do
+    [ "$(grep -c " 100#" candump.log || true)" -ge $((poses + 5)) ] && break
+    sleep 0.1
+  done
+  cansend "$DECKLOC_CAN_IF" "$reset" && echo "service_hil: sent DL_Reset $reset"
 ) &
 sender=$!
 start=$(date +%s%N)
@@ -43,3 +52,4 @@ grep -h "CPU\|cpu" run/stdout.txt | head -20 || true
   run/health.csv can_summary.json --pose-rate 10 --playback-speed "$speed"
 /usr/bin/python3 "$src/tests/hil/initial_pose_command.py" check run/fused.tum run/health.csv \
   $spot_x $spot_y $spot_yaw -120 0
+/usr/bin/python3 "$src/tests/hil/reset_command.py" check run/health.csv run/lo.tum

@@ -208,12 +208,17 @@ TEST(CanPublisher, ReceivedCommandsAreDecodedAndReportedBadOnesRejected) {
   EXPECT_EQ(pub.stats().rx_counter_gaps, 1u);
 }
 
-TEST(CanPublisher, InitialPoseAndFusionResetsGoToTheCommandSinkOthersAreReportedNotApplied) {
+// The sink of a service whose live calibration is off: it takes all but the calibration's reset.
+TEST(CanPublisher, CommandsGoToTheSinkAndEachResetPartSaysWhetherItWasApplied) {
   RecordingBus bus;
   const CanConfig cfg = lidar_config();
   CanPublisher pub(cfg, {true, true, true, true, true}, bus);
   std::vector<DeckCommand> commands;
-  pub.set_command_sink([&commands](const DeckCommand& c) { commands.push_back(c); });
+  pub.set_command_sink([&commands](const DeckCommand& c) {
+    if (c.kind == DeckCommand::Kind::kResetCalibration) return false;
+    commands.push_back(c);
+    return true;
+  });
   bus.inbox.push_back(encode(message(MessageId::kSetInitialPose), std::vector<double>{-120.5, 12.25, -45.0, 3}, 0).frame);
   const MessageSpec& reset = message(MessageId::kReset);
   bus.inbox.push_back(encode(reset, std::vector<double>{static_cast<double>(ResetTarget::kFusion)}, 0).frame);
@@ -222,22 +227,41 @@ TEST(CanPublisher, InitialPoseAndFusionResetsGoToTheCommandSinkOthersAreReported
   bus.inbox.push_back(encode(message(MessageId::kModeRequest), std::vector<double>{1}, 0).frame);
   NoFigures figures;
   pub.tick(from_seconds(2.5), figures);
-  ASSERT_EQ(commands.size(), 3u);  // the pose, the fusion reset, and the reset of all
-  EXPECT_EQ(commands[0].kind, DeckCommand::Kind::kSetInitialPose);
+  using Kind = DeckCommand::Kind;
+  const std::vector<Kind> kinds = {Kind::kSetInitialPose, Kind::kResetFusion, Kind::kResetOdometry, Kind::kResetFusion,
+                                   Kind::kResetOdometry};
+  ASSERT_EQ(commands.size(), kinds.size());
+  for (std::size_t i = 0; i < kinds.size(); ++i) EXPECT_EQ(commands[i].kind, kinds[i]) << i;
   EXPECT_NEAR(commands[0].x_m, -120.5, 1e-9);
   EXPECT_NEAR(commands[0].y_m, 12.25, 1e-9);
   EXPECT_NEAR(commands[0].yaw_rad, -M_PI / 4, 1e-9);
   EXPECT_EQ(commands[0].parking_spot, 3);
   EXPECT_EQ(commands[0].received, from_seconds(2.5));
-  EXPECT_EQ(commands[1].kind, DeckCommand::Kind::kResetFusion);
-  EXPECT_EQ(commands[2].kind, DeckCommand::Kind::kResetFusion);
-  const std::vector<std::string> expected = {"handed to fusion", "target=3; fusion restarts at its latest pose",
-                                             "target=1; not applied", "target=0; fusion restarts",
-                                             "DL_ModeRequest mode=1; not applied"};
+  const std::vector<std::string> expected = {
+      "handed to fusion", "target=3; fusion restarts at its latest pose",
+      "target=1; odometries restart at their latest poses",
+      "target=0; fusion restarts at its latest pose; odometries restart at their latest poses; calibration not "
+      "applied: off",
+      "DL_ModeRequest mode=1; not applied"};
   for (const std::string& text : expected) {
     CanEvent e;
     ASSERT_TRUE(pub.pop_event(e)) << text;
     EXPECT_FALSE(e.error);
+    EXPECT_NE(std::string(e.text.c_str()).find(text), std::string::npos) << e.text.c_str();
+  }
+}
+
+TEST(CanPublisher, WithoutASinkNoCommandIsApplied) {
+  RecordingBus bus;
+  CanPublisher pub(lidar_config(), {true, true, true, true, true}, bus);
+  bus.inbox.push_back(encode(message(MessageId::kSetInitialPose), std::vector<double>{1, 2, 3, 0}, 0).frame);
+  bus.inbox.push_back(
+      encode(message(MessageId::kReset), std::vector<double>{static_cast<double>(ResetTarget::kCalibration)}, 0).frame);
+  NoFigures figures;
+  pub.tick(0, figures);
+  for (const char* text : {"not applied: fusion is off", "target=2; calibration not applied: off"}) {
+    CanEvent e;
+    ASSERT_TRUE(pub.pop_event(e)) << text;
     EXPECT_NE(std::string(e.text.c_str()).find(text), std::string::npos) << e.text.c_str();
   }
 }
@@ -248,7 +272,10 @@ TEST(CanPublisher, AReceivedValueOutsideItsDbcRangeIsRejectedNotApplied) {
   const CanConfig cfg = lidar_config();
   CanPublisher pub(cfg, {true, true, true, true, true}, bus);
   std::vector<DeckCommand> commands;
-  pub.set_command_sink([&commands](const DeckCommand& c) { commands.push_back(c); });
+  pub.set_command_sink([&commands](const DeckCommand& c) {
+    commands.push_back(c);
+    return true;
+  });
   // The project's encoder saturates at the limit, so the out-of-range raw value is packed by hand.
   const MessageSpec& init = message(MessageId::kSetInitialPose);
   hal::CanFrame out_of_range = encode(init, std::vector<double>{10, 2, 180.0, 0}, 0).frame;
