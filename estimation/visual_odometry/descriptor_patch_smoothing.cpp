@@ -28,16 +28,16 @@ __attribute__((target("avx2,fma"))) void smooth_avx2(const cv::Mat& image, int c
     for (int b = 0; b < kBlocks; ++b) {
       __m256 acc = _mm256_mul_ps(load8(src + 8 * b), _mm256_set1_ps(k[0]));
       for (int i = 1; i < kTaps; ++i) acc = _mm256_fmadd_ps(load8(src + 8 * b + i), _mm256_set1_ps(k[i]), acc);
-      _mm256_store_ps(rows + r * S + 8 * b, acc);
+      _mm256_storeu_ps(rows + r * S + 8 * b, acc);
     }
   }
   // Column pass of the symmetric kernel: centre first, then each pair of rows R - q and R + q.
   for (int r = 0; r < DescriptorPatchSmoothing::kRows; ++r) {
     const float* centre = rows + (r + R) * S;
     for (int b = 0; b < kBlocks; ++b) {
-      __m256 acc = _mm256_mul_ps(_mm256_load_ps(centre + 8 * b), _mm256_set1_ps(k[R]));
+      __m256 acc = _mm256_mul_ps(_mm256_loadu_ps(centre + 8 * b), _mm256_set1_ps(k[R]));
       for (int q = 1; q <= R; ++q) {
-        const __m256 pair = _mm256_add_ps(_mm256_load_ps(centre + q * S + 8 * b), _mm256_load_ps(centre - q * S + 8 * b));
+        const __m256 pair = _mm256_add_ps(_mm256_loadu_ps(centre + q * S + 8 * b), _mm256_loadu_ps(centre - q * S + 8 * b));
         acc = _mm256_fmadd_ps(pair, _mm256_set1_ps(k[R + q]), acc);
       }
       const __m256i v = _mm256_cvtps_epi32(acc);  // nearest, ties to even (the default mode)

@@ -39,8 +39,8 @@ class DescriptorPatchSmoothing {
 
  private:
   std::array<float, 2 * kKernelHalf + 1> kernel_{};
-  alignas(32) std::array<float, (kRows + 2 * kKernelHalf) * kStep> rows_{};  // row pass
-  alignas(32) std::array<std::uint8_t, kRows * kStep> out_{};
+  std::array<float, (kRows + 2 * kKernelHalf) * kStep> rows_{};  // row pass
+  std::array<std::uint8_t, kRows * kStep> out_{};
 };
 
 }  // namespace deckloc::est::vo
