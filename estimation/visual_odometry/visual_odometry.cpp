@@ -243,12 +243,14 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
     }
   }
   const ProjectionSearchConfig& sc = config_.search;
+  const auto search_wide_window = [&] {
+    search_by_projection(map_, candidates_, current_, K_, T_pred, sc.wide_radius_px, sc, frame_index_, false,
+                         matches_);
+  };
   matches_.reset(current_.size());
   search_by_projection(map_, candidates_, current_, K_, T_pred, sc.radius_px, sc, frame_index_, true, matches_);
   const bool widened = matches_.count() < sc.min_matches_before_widening;
-  if (widened)
-    search_by_projection(map_, candidates_, current_, K_, T_pred, sc.wide_radius_px, sc, frame_index_, false,
-                         matches_);
+  if (widened) search_wide_window();
 
   // Pose (eq. 10), outliers out, then more matches around the optimised pose and once more.
   PoseEstimate est;
@@ -269,12 +271,11 @@ VoFrameResult VisualOdometry::process(const StereoFrameView& frame) {
     // more than the window (a turn begins or ends, and the constant-velocity model lags the step
     // in yaw rate), so most of those matches were chance ones. Search again from scratch, wide,
     // and keep whichever pose more matches agree on.
-    retry_matches_ = matches_;
+    std::swap(matches_, retry_matches_);  // the first window's matches kept aside, not copied
     const PoseEstimate first = est;
     const int first_matched = matched;
     matches_.reset(current_.size());
-    search_by_projection(map_, candidates_, current_, K_, T_pred, sc.wide_radius_px, sc, frame_index_, false,
-                         matches_);
+    search_wide_window();
     matched = optimise(T_pred);
     if (est.inliers < first.inliers) {
       std::swap(matches_, retry_matches_);
