@@ -144,8 +144,9 @@ class FusionRunner {
         std::snprintf(text, sizeof text, "restarted at the deck handler's pose x %.2f m, y %.2f m, yaw %.2f deg (CAN)",
                       c.x_m, c.y_m, t.rpy_deg[2]);
       } else {
-        const Eigen::Vector3d at = fusion_.latest_pose().translation();
-        fusion_.restart_at(fusion_.latest_pose());
+        const Eigen::Isometry3d latest = fusion_.latest_pose();
+        const Eigen::Vector3d at = latest.translation();
+        fusion_.restart_at(latest);
         std::snprintf(text, sizeof text, "restarted at its latest pose x %.2f m, y %.2f m (CAN reset)", at.x(), at.y());
       }
       FusionHealthSample h;

@@ -128,7 +128,26 @@ void OutputTask::write(const OutputRecord& record) {
   if (const auto* e = std::get_if<ExtrinsicSample>(&record)) return write_extrinsic(*e);
 }
 
+// health.csv: the live calibration's status when it changes (extrinsic.csv has every estimate), in
+// the health vocabulary: converged is ok, converging and tracking a change are weak, axes the
+// motions leave unobserved are degenerate; the reason names the status and the uncertainty.
+void OutputTask::write_calibration_health(const ExtrinsicSample& e) {
+  if (last_calibration_status_ == e.status) return;
+  last_calibration_status_ = e.status;
+  const char* state = e.status == CalibrationStatus::kConverged          ? "ok"
+                      : e.status == CalibrationStatus::kUnobservableAxes ? "degenerate"
+                                                                         : "weak";
+  constexpr double kCm = 100.0, kDeg = 180.0 / 3.14159265358979323846;
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "%s: %u motion pairs, 1-sigma %.1f/%.1f/%.1f cm %.2f/%.2f/%.2f deg (camera x/y/z), %u changes detected",
+                to_string(e.status), e.pairs, kCm * e.std_dev[0], kCm * e.std_dev[1], kCm * e.std_dev[2],
+                kDeg * e.std_dev[3], kDeg * e.std_dev[4], kDeg * e.std_dev[5], e.changes_detected);
+  write_health_row(e.stamp, "calibration", state, text);
+}
+
 void OutputTask::write_extrinsic(const ExtrinsicSample& e) {
+  write_calibration_health(e);
   if (!extrinsic_csv_.is_open()) return;
   last_stamp_ = std::max(last_stamp_, e.stamp);
   auto& f = extrinsic_csv_;

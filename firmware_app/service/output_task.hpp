@@ -38,6 +38,7 @@ class OutputTask {
   void write_estimator_health(const EstimatorHealthSample& h);
   void write_fusion_health(const FusionHealthSample& h);
   void write_extrinsic(const ExtrinsicSample& e);
+  void write_calibration_health(const ExtrinsicSample& e);
   void write_overlay();
   void write_health_row(TimeNs stamp, const char* source, const char* state, const char* reason);
   void write_timing(const TimingSample& t);
@@ -54,6 +55,7 @@ class OutputTask {
   std::string out_dir_, health_path_, timing_path_, extrinsic_path_;
   TrueExtrinsicSource true_extrinsic_;
   TimeNs last_stamp_ = 0;  // newest data time written (stamps the overlay's health row)
+  std::optional<CalibrationStatus> last_calibration_status_;  // as last written to health.csv
   std::uint64_t records_written_ = 0;
 };
 

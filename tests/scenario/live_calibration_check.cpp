@@ -2,7 +2,8 @@
 //   1. run the first 20 s of `nominal` at 960x540 (the demo's camera size);
 //   2. extrinsic.csv: one row per published estimate with the simulator's true_* columns; the last
 //      estimate's error per axis against the truth within the regression bounds below;
-//   3. overlay.png: a colour image of the camera's size; config.yaml carries the calibration keys.
+//   3. overlay.png: a colour image of the camera's size; config.yaml carries the calibration keys;
+//   4. health.csv: a calibration row at each change of extrinsic.csv's status, naming the status.
 // Usage: live_calibration_check DECKLOC SOURCE_DIR OUT_DIR. Exit 1 on any failure.
 #include <cmath>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -35,6 +37,41 @@ constexpr std::size_t kMinRows = 10;  // one solve per second from a few seconds
 bool fail(const std::string& what) {
   std::cerr << "live_calibration_check: " << what << "\n";
   return false;
+}
+
+// The comma-separated fields of `line` (no quoting: the columns read here hold none).
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+  return out;
+}
+
+// Check 4: the statuses extrinsic.csv changes through, in order, are those of health.csv's
+// calibration rows (whose reason starts with the status).
+bool check_status_rows(const std::string& out_dir) {
+  constexpr std::size_t kStatusColumn = 8;  // stamp, 3 translation, 4 quaternion, status
+  std::vector<std::string> changes, rows;
+  std::ifstream extrinsic(out_dir + "/extrinsic.csv");
+  std::string line;
+  std::getline(extrinsic, line);  // header
+  while (std::getline(extrinsic, line)) {
+    const std::vector<std::string> f = fields_of(line);
+    if (f.size() <= kStatusColumn) return fail("extrinsic.csv: a row without a status column");
+    if (changes.empty() || changes.back() != f[kStatusColumn]) changes.push_back(f[kStatusColumn]);
+  }
+  std::ifstream health(out_dir + "/health.csv");
+  while (std::getline(health, line)) {
+    const std::vector<std::string> f = fields_of(line);
+    if (f.size() < 4 || f[1] != "calibration" || f[3].find("no overlay.png") != std::string::npos) continue;
+    const std::string reason = f[3].substr(f[3].front() == '"' ? 1 : 0);
+    rows.push_back(reason.substr(0, reason.find(':')));
+  }
+  std::cout << "calibration status changes: " << changes.size() << " in extrinsic.csv, " << rows.size()
+            << " rows in health.csv\n";
+  if (changes.empty()) return fail("extrinsic.csv has no status");
+  if (rows != changes) return fail("health.csv's calibration rows do not follow extrinsic.csv's status changes");
+  return true;
 }
 
 bool check(const std::string& deckloc, const std::string& source_dir, const std::string& out_dir) {
@@ -77,7 +114,7 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
   if (text.find("apply_to_fusion") == std::string::npos || text.find("calibration_queue") == std::string::npos) {
     ok = fail("config.yaml lacks the live calibration keys");
   }
-  return ok;
+  return check_status_rows(out_dir) && ok;
 }
 
 }  // namespace
