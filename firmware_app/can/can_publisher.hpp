@@ -75,8 +75,6 @@ class CanPublisher {
   // service is off); without a sink every command is reported as not applied.
   using CommandSink = std::function<bool(const DeckCommand&)>;
   void set_command_sink(CommandSink sink) { command_sink_ = std::move(sink); }
-  // Hands `command` to the sink; whether a task took it.
-  bool hand_over(const DeckCommand& command) const { return command_sink_ && command_sink_(command); }
   // Events to report, oldest first; false when there are none.
   bool pop_event(CanEvent& event);
 
@@ -125,6 +123,8 @@ class CanPublisher {
   std::uint64_t events_lost_ = 0;
   bool bus_failing_ = false;
   PublisherStats stats_;
+  // Hands `command` to the sink; whether a task took it.
+  bool hand_over(const DeckCommand& command) const { return command_sink_ && command_sink_(command); }
   CommandSink command_sink_;
 };
 

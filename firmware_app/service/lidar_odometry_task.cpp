@@ -101,12 +101,8 @@ class LidarOdometryRunner {
   // the last scan, so lo.tum and the motions to fusion go on without a gap.
   void restart(TimeNs stamp) {
     odometry_.restart();
-    EstimatorHealthSample e;
-    e.stamp = stamp;
-    e.estimator = EstimatorId::kLidarOdometry;
-    e.state = last_state_;
-    e.reason.assign("restarting: a new map from this scan at the latest pose (CAN reset)");
-    p_.send_output(e);
+    send_estimator_health(p_, stamp, EstimatorId::kLidarOdometry, last_state_,
+                          "restarting: a new map from this scan at the latest pose (CAN reset)");
     reported_ = false;  // the next scan's health is reported whatever it is
   }
 
@@ -180,10 +176,6 @@ class LidarOdometryRunner {
     last_state_ = state;
     last_axis_ = axis;
     const est::lo::RegistrationResult& r = h.from_map ? step.map_result : step.scan_result;
-    EstimatorHealthSample e;
-    e.stamp = stamp;
-    e.estimator = EstimatorId::kLidarOdometry;
-    e.state = state;
     char text[150];  // shorter than the reason field, which always ends in a terminator
     switch (state) {
       case EstimatorState::kOk:
@@ -207,8 +199,7 @@ class LidarOdometryRunner {
                       est::lo::to_string(h.cause), r.lines, r.planes, step.edges, step.planes);
         break;
     }
-    e.reason.assign(text);
-    p_.send_output(e);
+    send_estimator_health(p_, stamp, EstimatorId::kLidarOdometry, state, text);
   }
 
   Pipeline& p_;

@@ -21,6 +21,17 @@ namespace deckloc::app {
 // configured camera mount when the backend gives one, otherwise the configured lidar mount.
 Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescription& rig);
 
+// An odometry's health row for health.csv (through the output queue).
+inline void send_estimator_health(Pipeline& p, TimeNs stamp, EstimatorId estimator, EstimatorState state,
+                                  const char* reason) {
+  EstimatorHealthSample e;
+  e.stamp = stamp;
+  e.estimator = estimator;
+  e.state = state;
+  e.reason.assign(reason);
+  p.send_output(e);
+}
+
 void run_visual_odometry_task(Pipeline& p);
 void run_lidar_odometry_task(Pipeline& p);
 void run_fusion_task(Pipeline& p);

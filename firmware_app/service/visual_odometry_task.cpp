@@ -155,12 +155,8 @@ class VisualOdometryRunner {
   // motion into this frame is not measured, and fusion bridges that one interval.
   void restart(TimeNs stamp) {
     odometry_.reset_to(last_T_w_c_ * last_motion_);
-    EstimatorHealthSample e;
-    e.stamp = stamp;
-    e.estimator = EstimatorId::kVisualOdometry;
-    e.state = last_state_;
-    e.reason.assign("restarting: a new map from this frame at its predicted pose (CAN reset)");
-    p_.send_output(e);
+    send_estimator_health(p_, stamp, EstimatorId::kVisualOdometry, last_state_,
+                          "restarting: a new map from this frame at its predicted pose (CAN reset)");
     reported_ = false;  // the next frame's health is reported whatever it is
   }
 
@@ -170,16 +166,11 @@ class VisualOdometryRunner {
     reported_ = true;
     last_state_ = state;
     last_reason_ = r.reason;
-    EstimatorHealthSample e;
-    e.stamp = stamp;
-    e.estimator = EstimatorId::kVisualOdometry;
-    e.state = state;
     char text[150];  // shorter than the reason field, which always ends in a terminator
     const std::string reason(est::vo::to_string(r.reason));
     std::snprintf(text, sizeof text, "%s (%d features, %d stereo points, %d inliers)", reason.c_str(),
                   r.features, r.stereo_points, r.inliers);
-    e.reason.assign(text);
-    p_.send_output(e);
+    send_estimator_health(p_, stamp, EstimatorId::kVisualOdometry, state, text);
   }
 
   Pipeline& p_;
