@@ -71,6 +71,14 @@ void FusionEstimator::restart_at(const Eigen::Isometry3d& T_deck_body) {
   latest_.T_deck_body = T_deck_body;
 }
 
+void FusionEstimator::restart_after_pause(const Eigen::Isometry3d& T_deck_body) {
+  restart_at(T_deck_body);
+  graph_.clear();
+  pending_head_ = pending_count_ = 0;
+  visual_.discard_until(visual_latest_s_);
+  have_motion_model_ = false;
+}
+
 void FusionEstimator::add(const OdometryMeasurement& m) {
   if (m.kind == MeasurementKind::kVisualFrame || m.kind == MeasurementKind::kVisualKeyframe) {
     add_visual(m);

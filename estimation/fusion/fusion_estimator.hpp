@@ -60,6 +60,12 @@ class FusionEstimator {
   // solved stay queued for pop_fused(). The last interval's body-frame motion remains the
   // reference of the motion-model test.
   void restart_at(const Eigen::Isometry3d& T_deck_body);
+  // Starts afresh after a pause of the service (CAN DL_ModeRequest standby), during which no
+  // measurement came: the window and the nodes waiting for visual frames are stale and the motion
+  // across the pause is unknown, so they go, with the motion model's reference; the first lidar
+  // motion after the pause starts the graph at T_deck_body at its start, as a run's first does at
+  // the initial pose. Nothing is interpolated or coasted across the pause.
+  void restart_after_pause(const Eigen::Isometry3d& T_deck_body);
   // The stamp of the latest node, when there is one (the time restart_at's pose is taken at).
   std::optional<double> latest_node_stamp_s() const {
     if (graph_.empty()) return std::nullopt;

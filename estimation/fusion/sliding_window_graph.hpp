@@ -72,6 +72,12 @@ class SlidingWindowGraph {
 
   // The first node, with the prior that fixes the gauge. Ends every trajectory.
   NodeId start(double stamp_s, const Eigen::Isometry3d& pose, const Matrix6d& covariance);
+  // No node until the next start().
+  void clear() {
+    count_ = 0;
+    oldest_ = 0;
+    factors_.clear();
+  }
   // A new latest node (later than the latest), initialised at `guess`; marginalises the oldest
   // node first when the window is full.
   NodeId add_node(double stamp_s, const Eigen::Isometry3d& guess);

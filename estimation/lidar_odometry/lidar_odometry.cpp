@@ -140,15 +140,22 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
   return step_;
 }
 
-void LidarOdometry::restart() {
+void LidarOdometry::restart(RestartFrom from) {
   map_.clear();
+  velocity_covariance_ = Matrix6d::Zero();
+  published_state_ = HealthState::kOk;
+  well_constrained_sweeps_ = 0;
+  if (from == RestartFrom::kNextSweep) {
+    // The first-sweep path keeps T_map_lidar_: the new map starts where the old one ended.
+    initialised_ = false;
+    sweeps_ = 0;
+    velocity_ = Eigen::Isometry3d::Identity();
+    return;
+  }
   // The next sweep is then the second of a run: its motion prior is off. The last velocity stays
   // its initial guess and first deskew: from standing still instead, on the restart test's 6 m/s,
   // the undeskewed first registration built a new map 6-20 cm off (measured).
   sweeps_ = initialised_ ? 1 : 0;
-  velocity_covariance_ = Matrix6d::Zero();
-  published_state_ = HealthState::kOk;
-  well_constrained_sweeps_ = 0;
 }
 
 Matrix6d LidarOdometry::predicted_motion_covariance(double sweeps) const {

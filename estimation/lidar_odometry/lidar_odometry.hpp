@@ -12,6 +12,7 @@
 // directions keep their prediction (solution remapping) and the health says which axis.
 // No threads, files or clocks: the caller supplies the sweeps and their times.
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -61,6 +62,13 @@ struct OdometryStep {
   std::size_t edges = 0, planes = 0;  // |E_k|, |H_k|
 };
 
+// What the first sweep after a restart is registered against.
+enum class RestartFrom : std::uint8_t {
+  kLastSweep,  // the sweep before the restart: the restart happens between two consecutive sweeps
+  kNextSweep,  // nothing: the sweeps before were not kept up with (a pause), so the last one is
+               // stale and the motion since is unknown; the next sweep starts as a run's first
+};
+
 class LidarOdometry {
  public:
   explicit LidarOdometry(const LidarOdometryConfig& config);
@@ -71,8 +79,9 @@ class LidarOdometry {
   // health history are dropped. The next sweep is registered against the last one (the last
   // velocity as its initial guess only) and starts a new map with it, as the second sweep of a
   // run does; the map frame and the pose stay, so T_map_lidar goes on without a jump and no
-  // sweep's motion is lost.
-  void restart();
+  // sweep's motion is lost. With RestartFrom::kNextSweep (after a pause) the next sweep is not
+  // registered: it starts the new map at the latest pose, with no motion, as a run's first does.
+  void restart(RestartFrom from = RestartFrom::kLastSweep);
   const LocalMap& map() const { return map_; }
   const FeatureSet& last_features() const { return features_[current_]; }
   const LidarOdometryConfig& config() const { return config_; }

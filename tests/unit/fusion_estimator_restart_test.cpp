@@ -76,5 +76,57 @@ TEST(FusionEstimator, ResetAtTheLatestPoseContinuesTheTrajectoryWithoutAJump) {
   EXPECT_LT(fused_max_error(after), 1e-4);
 }
 
+// A pause (CAN DL_ModeRequest standby) from 8 s to 12 s: no measurement comes, the aircraft moves
+// on. After the pause the first lidar motion starts the window at the pose given for its start
+// (here the truth, as the deck handler would give it); nothing is coasted across the pause.
+std::vector<fu::FusedPose> run_with_pause(bool fresh_start) {
+  StreamOptions o;
+  o.duration_s = 20.0;
+  o.camera_offset_s = 0.0;
+  o.visual.sigma_translation_m = o.lidar.sigma_translation_m = 1e-7;
+  o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad = 1e-8;
+  fu::FusionConfig config;
+  config.deck_contact.enabled = false;  // the rig's truth rolls and pitches
+  fu::FusionEstimator f(config, truth_at(0.0), true, true);
+  f.set_extrinsics(camera_mount(), lidar_mount());
+  constexpr double kPauseFrom = 8.0, kPauseTo = 12.0;
+  std::vector<fu::FusedPose> out;
+  bool resumed = false;
+  for (const StreamEvent& e : make_streams(o)) {
+    // The odometries restart after the pause too: no motion reaches back into it.
+    if (e.m.from_s < kPauseTo - 1e-9 && e.stamp_s > kPauseFrom + 1e-9) continue;
+    if (!resumed && e.stamp_s > kPauseTo) {
+      resumed = true;
+      if (fresh_start) {
+        f.restart_after_pause(truth_at(kPauseTo));
+      } else {
+        f.restart_at(truth_at(kPauseTo));
+      }
+    }
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) out.push_back(p);
+  }
+  return out;
+}
+
+TEST(FusionEstimator, AfterAPauseTheWindowStartsAgainAtTheFirstMotion) {
+  const std::vector<fu::FusedPose> all = run_with_pause(true);
+  std::vector<fu::FusedPose> after;
+  std::size_t in_pause = 0;
+  for (const fu::FusedPose& p : all) {
+    if (p.stamp_s > 8.05 && p.stamp_s < 12.05) ++in_pause;
+    if (p.stamp_s > 12.05) after.push_back(p);
+  }
+  EXPECT_EQ(in_pause, 0u) << "no node across the pause";
+  ASSERT_GT(after.size(), 70u);
+  EXPECT_LT(fused_max_error(after), 1e-4);
+  for (const fu::FusedPose& p : after) EXPECT_FALSE(p.coasted);
+  // Restarting at the latest node instead (a reset's restart) coasts across the pause.
+  std::size_t coasted = 0;
+  for (const fu::FusedPose& p : run_with_pause(false)) coasted += p.coasted ? 1 : 0;
+  EXPECT_GT(coasted, 0u) << "the test should show what the fresh start avoids";
+}
+
 }  // namespace
 }  // namespace deckloc::test

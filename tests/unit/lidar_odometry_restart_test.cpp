@@ -63,6 +63,44 @@ TEST(LidarOdometryRestart, DropsTheMapAndKeepsThePoseAndTheMotion) {
   EXPECT_LT(restarted_error, 0.05) << "without the restart: " << plain_error << " m";
 }
 
+// A pause (standby over CAN): the sweeps while it lasts are not processed, the aircraft moves on,
+// and the odometry restarts from the next sweep. That sweep starts a new map at the pose before the
+// pause, with no motion (none was measured), and the motion after it is tracked again.
+TEST(LidarOdometryRestart, AfterAPauseTheNextSweepStartsAgainAtTheLatestPose) {
+  const test::Scene scene = test::rich_scene();
+  const test::LidarModel model;
+  const Eigen::Isometry3d T0 = test::pose_xyz_yaw(0, 0, 2.0, 0);
+  const test::PoseAt moving = test::moving_pose(T0, 0.0, Eigen::Vector3d(6.0, 0.5, 0), 10 * kDegToRad);
+  LidarOdometryConfig config;
+  config.max_points = 40000;
+  config.max_rings = 64;
+  constexpr int kPauseFrom = 4, kResumeAt = 8;  // sweeps 4-7 pass unprocessed (2.4 m travelled)
+  LidarOdometry lo(config);
+  Eigen::Isometry3d before_pause = Eigen::Isometry3d::Identity(), at_resume = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
+  bool motion_at_resume = true;
+  std::size_t keyframes_at_resume = 0;
+  constexpr int kLastSweep = kSweeps + 3;
+  for (int k = 0; k <= kLastSweep; ++k) {
+    if (k >= kPauseFrom && k < kResumeAt) continue;
+    if (k == kResumeAt) lo.restart(RestartFrom::kNextSweep);
+    const OdometryStep& step = lo.process(test::cast_sweep(scene, model, k * model.sweep_s, moving));
+    if (k == kPauseFrom - 1) before_pause = step.T_map_lidar;
+    if (k == kResumeAt) {
+      at_resume = step.T_map_lidar;
+      motion_at_resume = step.has_motion;
+      keyframes_at_resume = lo.map().keyframes();
+    }
+    last = step.T_map_lidar;
+  }
+  EXPECT_FALSE(motion_at_resume);
+  EXPECT_EQ(keyframes_at_resume, 0u) << "the first sweep enters the map with the second's motion";
+  EXPECT_TRUE(at_resume.isApprox(before_pause, 1e-12)) << "the new map starts at the pose before the pause";
+  const Eigen::Isometry3d truth_since_resume =
+      moving(kResumeAt * model.sweep_s).inverse() * moving(kLastSweep * model.sweep_s);
+  EXPECT_LT((truth_since_resume.inverse() * (at_resume.inverse() * last)).translation().norm(), 0.05);
+}
+
 TEST(LidarOdometryRestart, BeforeTheFirstSweepChangesNothing) {
   LidarOdometryConfig config;
   config.max_points = 40000;
