@@ -41,8 +41,9 @@ constexpr std::array kTaskTiming = {u("TaskId", 0, 4, 1, 0, 15), u("CpuMean", 4,
                                     u("DeadlineSlips", 40, 12, 1, 0, 4095)};
 constexpr std::array kQueueDrops = {u("QueueId", 0, 4, 1, 0, 15), u("Dropped", 4, 24, 1, 0, 16777215),
                                     u("HighWater", 28, 16, 1, 0, 65535)};
-constexpr std::array kHeartbeat = {u("ServiceState", 0, 3, 1, 0, 7), u("Uptime", 8, 24, 0.1, 0, 1677721.5),
-                                   u("CanTxDropped", 32, 12, 1, 0, 4095), u("SaturatedSignals", 44, 8, 1, 0, 255)};
+constexpr std::array kHeartbeat = {u("ServiceState", 0, 3, 1, 0, 7), u("Mode", 3, 3, 1, 0, 7),
+                                   u("Uptime", 8, 24, 0.1, 0, 1677721.5), u("CanTxDropped", 32, 12, 1, 0, 4095),
+                                   u("SaturatedSignals", 44, 8, 1, 0, 255)};
 constexpr std::array kSetInitialPose = {s("InitX", 0, 16, 0.01, -327.68, 327.67), s("InitY", 16, 16, 0.01, -327.68, 327.67),
                                         s("InitYaw", 32, 16, 0.01, -180, 180), u("ParkingSpot", 48, 4, 1, 0, 15)};
 constexpr std::array kReset = {u("ResetTarget", 0, 2, 1, 0, 3)};

@@ -51,7 +51,7 @@ enum : std::size_t {
 namespace calibration_status { enum : std::size_t { kCalibState, kExtrinsicAge }; }
 namespace task_timing { enum : std::size_t { kTaskId, kCpuMean, kWallP99, kWallMax, kDeadlineSlips }; }
 namespace queue_drops { enum : std::size_t { kQueueId, kDropped, kHighWater }; }
-namespace heartbeat { enum : std::size_t { kServiceState, kUptime, kCanTxDropped, kSaturatedSignals }; }
+namespace heartbeat { enum : std::size_t { kServiceState, kMode, kUptime, kCanTxDropped, kSaturatedSignals }; }
 namespace set_initial_pose { enum : std::size_t { kX, kY, kYaw, kParkingSpot }; }
 namespace reset { enum : std::size_t { kTarget }; }
 namespace mode_request { enum : std::size_t { kMode }; }
@@ -61,9 +61,13 @@ enum class PoseSource : std::uint8_t { kFused = 0, kLidar = 1, kVisual = 2 };
 enum class FusionState : std::uint8_t { kNotAvailable = 0, kFused = 1, kDegraded = 2, kSingleSensor = 3, kLost = 4 };
 enum class SensorStateCode : std::uint8_t { kUnknown = 0, kOk = 1, kError = 2, kEnded = 3 };
 enum class SensorReasonCode : std::uint8_t { kNone = 0, kReadError = 1, kEndOfStream = 2, kDisabled = 3 };
-enum class EstimatorStateCode : std::uint8_t { kUnknown = 0, kOk = 1, kWeak = 2, kDegenerate = 3, kLost = 4, kDisabled = 5 };
+enum class EstimatorStateCode : std::uint8_t {
+  kUnknown = 0, kOk = 1, kWeak = 2, kDegenerate = 3, kLost = 4, kDisabled = 5, kPaused = 6
+};
 enum class DegenerateAxis : std::uint8_t { kNone = 0, kX, kY, kZ, kRoll, kPitch, kYaw };
-enum class CalibState : std::uint8_t { kNotRunning = 0, kRunning = 1, kConverged = 2, kFailed = 3 };
+enum class CalibState : std::uint8_t {
+  kNotRunning = 0, kConverging = 1, kConverged = 2, kTrackingChange = 3, kUnobservableAxes = 4
+};
 enum class ServiceState : std::uint8_t { kStarting = 0, kRunning = 1, kDegraded = 2, kStopping = 3, kFault = 4 };
 enum class ResetTarget : std::uint8_t { kAll = 0, kOdometry = 1, kCalibration = 2, kFusion = 3 };
 enum class ModeRequest : std::uint8_t { kStandby = 0, kLocalize = 1, kCalibrateOnly = 2, kMaintenance = 3 };

@@ -52,6 +52,7 @@ PublisherSetup setup_of(const ServiceConfig& cfg) {
   s.imu = cfg.sensors.imu.enabled;
   s.visual_odometry = s.camera && cfg.visual_odometry.enabled;
   s.lidar_odometry = s.lidar && cfg.lidar_odometry.enabled;
+  s.calibration = cfg.calibration.online;
   return s;
 }
 
@@ -82,6 +83,9 @@ CanOutput::CanOutput(Pipeline& pipeline, Reporter report)
       case DeckCommand::Kind::kResetCalibration:
         if (calibration) p_.calibration_resets.request();
         return calibration;
+      case DeckCommand::Kind::kSetMode:
+        p_.mode.set(c.mode);
+        return true;
     }
     return false;
   });
@@ -98,6 +102,7 @@ void CanOutput::on_record(const OutputRecord& record) {
   if (const auto* t = std::get_if<TrajectorySample>(&record)) return publisher_->on_pose(*t);
   if (const auto* h = std::get_if<HealthSample>(&record)) return publisher_->on_sensor_health(*h);
   if (const auto* e = std::get_if<EstimatorHealthSample>(&record)) return publisher_->on_estimator_health(*e);
+  if (const auto* e = std::get_if<ExtrinsicSample>(&record)) return publisher_->on_calibration(*e);
 }
 
 void CanOutput::tick() {

@@ -49,6 +49,7 @@ EstimatorStateCode code_of(EstimatorState s) {
     case EstimatorState::kWeak: return EstimatorStateCode::kWeak;
     case EstimatorState::kDegenerate: return EstimatorStateCode::kDegenerate;
     case EstimatorState::kLost: return EstimatorStateCode::kLost;
+    case EstimatorState::kPaused: return EstimatorStateCode::kPaused;
   }
   return EstimatorStateCode::kUnknown;
 }
@@ -70,6 +71,16 @@ DegenerateAxis axis_of(const char* reason) {
 
 template <typename Enum>
 double code(Enum c) { return static_cast<double>(static_cast<int>(c)); }
+
+// What runs in a mode (service_mode.hpp), for the report of an applied DL_ModeRequest.
+const char* mode_effect(ServiceMode m) {
+  switch (m) {
+    case ServiceMode::kStandby: return "the odometries and fusion pause, no pose on CAN";
+    case ServiceMode::kLocalize: return "everything runs, the pose goes out; a paused part starts at its latest pose";
+    case ServiceMode::kCalibrateOnly: return "everything runs, no pose on CAN";
+  }
+  return "";
+}
 
 }  // namespace
 
@@ -122,8 +133,10 @@ void CanPublisher::send(MessageId id, const double* values, std::size_t count) {
 
 void CanPublisher::on_pose(const TrajectorySample& sample) {
   if (sample.stream != stream_) return;
-  if (have_sent_pose_ && sample.pose.stamp - last_sent_stamp_ <
-                             pose_period_ - static_cast<TimeNs>(kPosePeriodTolerance * static_cast<double>(pose_period_))) {
+  const TimeNs min_gap = pose_period_ - static_cast<TimeNs>(kPosePeriodTolerance * static_cast<double>(pose_period_));
+  if (!pose_goes_out_in(mode_)) {
+    ++stats_.poses_withheld;
+  } else if (have_sent_pose_ && sample.pose.stamp - last_sent_stamp_ < min_gap) {
     ++stats_.poses_rate_limited;
   } else {
     send_pose_group(sample);
@@ -205,11 +218,32 @@ void CanPublisher::send_sensor_health() {
                              code(lo_state_), code(lo_axis_)});
 }
 
-void CanPublisher::send_calibration_status() {
-  // The online calibration task does not exist yet: it is reported as not running.
-  send(MessageId::kCalibrationStatus,
-       std::array<double, 2>{code(CalibState::kNotRunning),
-                             message(MessageId::kCalibrationStatus).fields[calibration_status::kExtrinsicAge].maximum});
+void CanPublisher::on_calibration(const ExtrinsicSample& e) {
+  switch (e.status) {
+    case CalibrationStatus::kConverging: calibration_state_ = CalibState::kConverging; break;
+    case CalibrationStatus::kConverged: calibration_state_ = CalibState::kConverged; break;
+    case CalibrationStatus::kTrackingChange: calibration_state_ = CalibState::kTrackingChange; break;
+    case CalibrationStatus::kUnobservableAxes: calibration_state_ = CalibState::kUnobservableAxes; break;
+  }
+  have_calibration_ = true;
+  calibration_stamp_ = e.stamp;
+}
+
+// The live calibration's latest status, and how old its latest estimate is (data time of its
+// newest motion pair to now). Before the first estimate it is converging (collecting motion
+// pairs); without the task, not running.
+void CanPublisher::send_calibration_status(TimeNs now) {
+  const CalibState state = !setup_.calibration ? CalibState::kNotRunning
+                           : have_calibration_ ? calibration_state_
+                                               : CalibState::kConverging;
+  // Without an estimate the age is "not available" (the top value); an age past the signal's
+  // range stays one below it.
+  const double not_available = message(MessageId::kCalibrationStatus).fields[calibration_status::kExtrinsicAge].maximum;
+  double age_s = not_available;
+  if (setup_.calibration && have_calibration_) {
+    age_s = std::min(std::floor(std::max(0.0, to_seconds(now - calibration_stamp_))), not_available - 1.0);
+  }
+  send(MessageId::kCalibrationStatus, std::array<double, 2>{code(state), age_s});
 }
 
 void CanPublisher::send_task_timing(const ServiceFigures& figures) {
@@ -240,7 +274,7 @@ void CanPublisher::send_heartbeat(TimeNs now) {
   for (SensorStateCode s : sensor_state_) degraded = degraded || s == SensorStateCode::kError;
   const ServiceState state = degraded ? ServiceState::kDegraded : ServiceState::kRunning;
   send(MessageId::kHeartbeat,
-       std::array<double, 4>{code(state), to_seconds(now - start_), static_cast<double>(bus_.tx_dropped()),
+       std::array<double, 5>{code(state), code(mode_), to_seconds(now - start_), static_cast<double>(bus_.tx_dropped()),
                              static_cast<double>(std::min<std::uint64_t>(stats_.saturated_signals, 255))});
 }
 
@@ -256,7 +290,7 @@ void CanPublisher::tick(TimeNs now, const ServiceFigures& figures) {
   if (health_.due(now)) send_sensor_health();
   if (timing_.due(now)) send_task_timing(figures);
   if (queues_.due(now)) send_queue_drops(figures);
-  if (calibration_.due(now)) send_calibration_status();
+  if (calibration_.due(now)) send_calibration_status(now);
   if (stats_.frames_refused > refused_before) report_bus_error(now);
   receive_all(now);
 }
@@ -342,10 +376,28 @@ void CanPublisher::receive_all(TimeNs now) {
              "calibration restarts from the configured mount", "calibration");
         break;
       }
-      case MessageId::kModeRequest:
-        std::snprintf(text, sizeof text, "received DL_ModeRequest mode=%d%s; not applied: modes are not implemented",
-                      static_cast<int>(d.values[mode_request::kMode]), counter_note);
+      case MessageId::kModeRequest: {
+        const int mode = static_cast<int>(d.values[mode_request::kMode]);
+        const int used = std::snprintf(text, sizeof text, "received DL_ModeRequest mode=%d%s; ", mode, counter_note);
+        char* rest = text + std::clamp(used, 0, static_cast<int>(sizeof text) - 1);
+        const std::size_t room = sizeof text - static_cast<std::size_t>(rest - text);
+        if (mode == static_cast<int>(ModeRequest::kMaintenance)) {
+          std::snprintf(rest, room, "not applied: Maintenance is not a mode of this build");
+        } else if (mode > static_cast<int>(ModeRequest::kMaintenance)) {
+          std::snprintf(rest, room, "not applied: %d is not in the DBC's Mode table (0-3)", mode);
+        } else {
+          const auto m = static_cast<ServiceMode>(mode);  // ModeRequest's values 0-2 are ServiceMode's
+          DeckCommand command{DeckCommand::Kind::kSetMode, now, 0, 0, 0, 0};
+          command.mode = m;
+          if (hand_over(command)) {
+            mode_ = m;
+            std::snprintf(rest, room, "now %s (%s)", to_string(m), mode_effect(m));
+          } else {
+            std::snprintf(rest, room, "not applied: no task takes it");
+          }
+        }
         break;
+      }
       default:
         continue;
     }

@@ -4,7 +4,8 @@
 // task calls it), because that is where every pose, health and timing record already ends up:
 // no second consumer of the records, no extra queue or thread, and CAN stays off the estimation
 // threads. The pose group goes out as soon as a new pose of the configured stream arrives (at most
-// can.pose_rate_hz); the status messages are periodic on the loop's clock.
+// can.pose_rate_hz, and only in the Localize mode); the status messages are periodic on the loop's
+// clock.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -41,6 +42,7 @@ class ServiceFigures {
 struct PublisherSetup {
   bool camera = false, lidar = false, imu = false;
   bool visual_odometry = false, lidar_odometry = false;
+  bool calibration = false;  // the live calibration task runs
 };
 
 struct PublisherStats {
@@ -49,6 +51,7 @@ struct PublisherStats {
   std::uint64_t frames_refused = 0;   // the bus dropped them (see its error)
   std::uint64_t poses_published = 0;
   std::uint64_t poses_rate_limited = 0;  // newer than 1 / pose_rate_hz after the last one sent
+  std::uint64_t poses_withheld = 0;      // not sent: the mode sends none (DL_ModeRequest)
   std::uint64_t saturated_signals = 0;
   std::uint64_t rx_frames = 0, rx_rejected = 0, rx_counter_gaps = 0;
 };
@@ -67,12 +70,15 @@ class CanPublisher {
   void on_pose(const TrajectorySample& sample);
   void on_sensor_health(const HealthSample& h);
   void on_estimator_health(const EstimatorHealthSample& h);
+  // Each estimate the live calibration publishes: its status and data time for DL_CalibrationStatus.
+  void on_calibration(const ExtrinsicSample& e);
   // Sends the periodic messages due at `now` (the loop's clock), services the bus, and decodes
   // received frames.
   void tick(TimeNs now, const ServiceFigures& figures);
-  // Where received commands that the service applies go (DL_SetInitialPose, DL_Reset): the tasks
-  // that apply them. The sink says whether a task took the command (false: that part of the
-  // service is off); without a sink every command is reported as not applied.
+  // Where received commands that the service applies go (DL_SetInitialPose, DL_Reset,
+  // DL_ModeRequest): the tasks that apply them. The sink says whether a task took the command
+  // (false: that part of the service is off); without a sink every command is reported as not
+  // applied.
   using CommandSink = std::function<bool(const DeckCommand&)>;
   void set_command_sink(CommandSink sink) { command_sink_ = std::move(sink); }
   // Events to report, oldest first; false when there are none.
@@ -91,7 +97,7 @@ class CanPublisher {
   void send(MessageId id, const std::array<double, N>& values) { send(id, values.data(), N); }
   void send_pose_group(const TrajectorySample& s);
   void send_sensor_health();
-  void send_calibration_status();
+  void send_calibration_status(TimeNs now);
   void send_task_timing(const ServiceFigures& figures);
   void send_queue_drops(const ServiceFigures& figures);
   void send_heartbeat(TimeNs now);
@@ -118,6 +124,10 @@ class CanPublisher {
   std::array<SensorReasonCode, 3> sensor_reason_{};
   EstimatorStateCode vo_state_ = EstimatorStateCode::kUnknown, lo_state_ = EstimatorStateCode::kUnknown;
   DegenerateAxis lo_axis_ = DegenerateAxis::kNone;
+  ServiceMode mode_ = ServiceMode::kLocalize;  // the last mode applied (DL_Heartbeat.Mode)
+  bool have_calibration_ = false;             // an estimate has arrived
+  CalibState calibration_state_ = CalibState::kConverging;
+  TimeNs calibration_stamp_ = 0;
   std::array<CanEvent, 32> events_{};  // ring; the oldest is overwritten and counted
   std::size_t event_head_ = 0, event_count_ = 0;
   std::uint64_t events_lost_ = 0;

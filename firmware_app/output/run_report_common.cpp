@@ -26,15 +26,17 @@ std::vector<HealthInterval> health_intervals(const std::vector<HealthRow>& rows,
 }
 
 std::string state_colour(const std::string& state) {
-  // Green to red by severity; ended is neutral (the input finished, nothing failed).
+  // Green to red by severity; ended and paused are neutral (the input finished or the mode paused
+  // the part, nothing failed).
   static const std::map<std::string, std::string> colours{
       {"ok", "#2ca02c"},   {"weak", "#e6b800"},  {"degenerate", "#ff7f0e"},
-      {"lost", "#d62728"}, {"error", "#9467bd"}, {"ended", "#8c8c8c"}};
+      {"lost", "#d62728"}, {"error", "#9467bd"}, {"ended", "#8c8c8c"}, {"paused", "#bdbdbd"}};
   const auto it = colours.find(state);
   return it == colours.end() ? "#17becf" : it->second;
 }
 
-bool is_failure_state(const std::string& state) { return state != "ok" && state != "ended"; }
+// A pause is the mode asked for (DL_ModeRequest), not a failure.
+bool is_failure_state(const std::string& state) { return state != "ok" && state != "ended" && state != "paused"; }
 
 std::vector<EstimateEvaluation> evaluate_for_report(const RunReportInputs& inputs) {
   std::vector<EstimateEvaluation> result;

@@ -35,6 +35,7 @@ const char* to_string(EstimatorState s) {
     case EstimatorState::kWeak: return "weak";
     case EstimatorState::kDegenerate: return "degenerate";
     case EstimatorState::kLost: return "lost";
+    case EstimatorState::kPaused: return "paused";
   }
   return "?";
 }
@@ -44,6 +45,7 @@ const char* to_string(FusionState s) {
     case FusionState::kOk: return "ok";
     case FusionState::kSensorExcluded: return "sensor_excluded";
     case FusionState::kCoasting: return "coasting";
+    case FusionState::kPaused: return "paused";
   }
   return "?";
 }

@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "firmware_app/runtime/fixed_pool.hpp"
+#include "firmware_app/runtime/service_mode.hpp"
 #include "hal/messages.hpp"
 
 namespace deckloc::app {
@@ -23,7 +24,8 @@ struct LidarMessage {
 };
 
 enum class EstimatorId : std::uint8_t { kVisualOdometry, kLidarOdometry };
-enum class EstimatorState : std::uint8_t { kOk, kWeak, kDegenerate, kLost };
+// kPaused: the service mode stops the estimator (service_mode.hpp); it publishes nothing then.
+enum class EstimatorState : std::uint8_t { kOk, kWeak, kDegenerate, kLost, kPaused };
 
 // A relative motion estimated by one odometry between two of its sample times, in its own sensor
 // frame, with a 6x6 covariance (translation, rotation) — the input of fusion — and the health the
@@ -85,7 +87,7 @@ struct EstimatorHealthSample {
 // Fusion's health, published when it changes: ok (every sensor's factors used), a sensor
 // excluded (which, and why: its own health, the motion-model test, the disagreement gate, no data,
 // or waiting out the re-admission hysteresis), or coasting on the motion model (none used).
-enum class FusionState : std::uint8_t { kOk, kSensorExcluded, kCoasting };
+enum class FusionState : std::uint8_t { kOk, kSensorExcluded, kCoasting, kPaused };
 
 struct FusionHealthSample {
   TimeNs stamp = 0;
@@ -101,17 +103,20 @@ struct TimingSample {
   bool slipped = false;
 };
 
-// A command from another computer on the CAN bus, for the fusion task, which applies it before
-// its next message: DL_SetInitialPose (the deck handler's parking spot) or a DL_Reset that
-// includes fusion.
+// A command from another computer on the CAN bus, decoded by the output task: DL_SetInitialPose
+// (the deck handler's parking spot) and a DL_Reset that includes fusion go to the fusion task,
+// which applies them before its next message; the other resets and DL_ModeRequest are counts and
+// a mode the tasks read (Pipeline).
 struct DeckCommand {
   // kResetOdometry: both odometries restart at their latest poses; kResetCalibration: the online
-  // calibration starts again from the configured mount (DL_Reset's targets; All is all three).
-  enum class Kind : std::uint8_t { kSetInitialPose, kResetFusion, kResetOdometry, kResetCalibration };
+  // calibration starts again from the configured mount (DL_Reset's targets; All is all three);
+  // kSetMode: the service goes to `mode` (service_mode.hpp).
+  enum class Kind : std::uint8_t { kSetInitialPose, kResetFusion, kResetOdometry, kResetCalibration, kSetMode };
   Kind kind = Kind::kSetInitialPose;
   TimeNs received = 0;                  // the loop's clock when the frame was decoded
   double x_m = 0, y_m = 0, yaw_rad = 0; // kSetInitialPose: the body's place and heading on deck
   int parking_spot = 0;                 // kSetInitialPose: the DBC's ParkingSpot (0 = unspecified)
+  ServiceMode mode = ServiceMode::kLocalize;  // kSetMode
 };
 
 // The online calibration's estimate of T_camera_lidar (issue 6), one per published update: what

@@ -70,7 +70,9 @@ fu::OdometryHealth health_of(EstimatorState s) {
     case EstimatorState::kOk: return fu::OdometryHealth::kOk;
     case EstimatorState::kWeak: return fu::OdometryHealth::kWeak;
     case EstimatorState::kDegenerate: return fu::OdometryHealth::kDegenerate;
-    case EstimatorState::kLost: return fu::OdometryHealth::kLost;
+    case EstimatorState::kLost:
+    case EstimatorState::kPaused:  // a paused odometry sends nothing
+      return fu::OdometryHealth::kLost;
   }
   return fu::OdometryHealth::kLost;
 }
@@ -105,6 +107,7 @@ class FusionRunner {
   }
 
   void process(const OdometryMessage& msg) {
+    if (!follow_mode(msg.to_stamp)) return;
     take_commands(msg.to_stamp);
     take_calibration();
     fusion_.add(measurement_of(msg));
@@ -125,6 +128,41 @@ class FusionRunner {
     calibration_version_ = p_.calibration_slot.read(h);
     if (h.status != CalibrationStatus::kConverged && h.status != CalibrationStatus::kTrackingChange) return;
     fusion_.set_extrinsics(T_body_lidar_ * sim::isometry_from_pose(h.T_camera_lidar).inverse(), T_body_lidar_);
+  }
+
+  // DL_ModeRequest: whether this message is used. Paused, fusion says so once and drops the
+  // messages still in flight from the odometries (which are paused too, so that few come). The
+  // first message after a pause, even one that began and ended between two messages, empties the
+  // window: the first lidar motion after the pause starts it at the latest fused pose, where the
+  // odometries start their new maps as well. A DL_SetInitialPose from the pause is taken after
+  // that, so the deck handler's pose wins.
+  bool follow_mode(TimeNs stamp) {
+    char text[150];
+    FusionHealthSample h;
+    h.stamp = stamp;
+    h.state = FusionState::kPaused;
+    switch (pause_.next()) {
+      case PauseWatch::Step::kRun:
+        return true;
+      case PauseWatch::Step::kResume: {
+        const Eigen::Isometry3d latest = fusion_.latest_pose();
+        fusion_.restart_after_pause(latest);
+        std::snprintf(text, sizeof text, "resuming (mode %s): a new window at its latest pose x %.2f m, y %.2f m",
+                      to_string(pause_.mode()), latest.translation().x(), latest.translation().y());
+        h.reason.assign(text);
+        p_.send_output(h);
+        reported_ = false;  // the next node's state is reported whatever it is
+        return true;
+      }
+      case PauseWatch::Step::kPause:
+        std::snprintf(text, sizeof text, "paused (mode %s): no fused pose", to_string(pause_.mode()));
+        h.reason.assign(text);
+        p_.send_output(h);
+        return false;
+      case PauseWatch::Step::kPaused:
+        return false;
+    }
+    return true;
   }
 
   // Commands received over CAN since the last message (the output task decodes them).
@@ -209,6 +247,7 @@ class FusionRunner {
 
   Pipeline& p_;
   const Eigen::Isometry3d T_body_lidar_;
+  PauseWatch pause_{p_.mode};
   std::uint64_t calibration_version_ = 0;  // of the last estimate taken from the slot
   fu::FusionEstimator fusion_;
   const TimeNs prediction_period_ = from_seconds(1.0 / p_.config.output.pose_rate_hz);

@@ -59,11 +59,22 @@ class LidarOdometryRunner {
         odometry_(lidar_odometry_config_of(p.config, p.rig)),
         T_body_lidar_(body_lidar_of(p.config, p.rig)),
         T_deck_map_(sim::isometry_from_pose(to_pose(p.config.lidar_odometry.initial_pose)) * T_body_lidar_),
-        resets_(p.odometry_resets) {
+        resets_(p.odometry_resets),
+        pause_(p.mode) {
     sweep_.points.reserve(static_cast<std::size_t>(p.config.sensors.lidar.max_points));
   }
 
   void process(const hal::LidarScan& scan) {
+    // After a pause the first scan starts a new map at the latest pose, registered against
+    // nothing (the last scan before the pause is stale): lo.tum has no row across the pause and
+    // fusion no motion.
+    const auto resume = [this] {
+      odometry_.restart(est::lo::RestartFrom::kNextSweep);
+      reported_ = false;
+    };
+    if (!follow_mode_for_odometry(p_, pause_, resets_, EstimatorId::kLidarOdometry, scan.stamp, "scan", resume)) {
+      return;
+    }
     if (resets_.take()) restart(scan.stamp);
     sweep_.stamp_s = to_seconds(scan.stamp);
     sweep_.duration_s = scan.sweep_duration > 0 ? to_seconds(scan.sweep_duration) : 1.0 / p_.config.sensors.lidar.rate_hz;
@@ -194,6 +205,7 @@ class LidarOdometryRunner {
                       h.weakest_eigenvalue, p_.config.lidar_odometry.degenerate_eigenvalue,
                       h.from_map ? "scan-to-map" : "scan-to-scan", r.lines, r.planes);
         break;
+      case EstimatorState::kPaused:  // not the odometry's own state: follow_mode_for_odometry reports it
       case EstimatorState::kLost:
         std::snprintf(text, sizeof text, "lost: %s (%zu lines, %zu planes, %zu edges, %zu planar features)",
                       est::lo::to_string(h.cause), r.lines, r.planes, step.edges, step.planes);
@@ -207,6 +219,7 @@ class LidarOdometryRunner {
   Eigen::Isometry3d T_body_lidar_;
   Eigen::Isometry3d T_deck_map_;  // the map is the first scan's lidar frame
   ResetWatch resets_;
+  PauseWatch pause_;
   est::lo::LidarSweep sweep_;
   std::array<OdometryMessage, 2> staged_{};  // at most one scan-to-scan and one scan-to-map motion
   std::size_t staged_count_ = 0;

@@ -15,6 +15,7 @@
 #include "firmware_app/runtime/pipeline_messages.hpp"
 #include "firmware_app/runtime/reset_requests.hpp"
 #include "firmware_app/runtime/seqlock_slot.hpp"
+#include "firmware_app/runtime/service_mode.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
 #include "firmware_app/runtime/task_wakeup.hpp"
 #include "firmware_app/service/overlay_snapshot.hpp"
@@ -70,6 +71,8 @@ struct Pipeline {
   // DL_Reset of the odometries (both tasks watch the one count) and of the calibration.
   ResetRequests odometry_resets;
   ResetRequests calibration_resets;
+  // DL_ModeRequest: the mode the estimation tasks read before each input (service_mode.hpp).
+  ServiceModeSwitch mode;
   OverlaySnapshot overlay_snapshot;
 
   InFlightTracker in_flight;

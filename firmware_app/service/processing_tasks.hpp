@@ -11,6 +11,8 @@
 // two odometries' motions from its own queue, solves hand-eye over a sliding window once per
 // period and publishes T_camera_lidar with covariance and status to fusion (Pipeline's seqlock
 // slot, taken when calibration.apply_to_fusion) and extrinsic.csv.
+#include <cstdio>
+
 #include <Eigen/Geometry>
 
 #include "firmware_app/service/pipeline.hpp"
@@ -30,6 +32,34 @@ inline void send_estimator_health(Pipeline& p, TimeNs stamp, EstimatorId estimat
   e.state = state;
   e.reason.assign(reason);
   p.send_output(e);
+}
+
+// DL_ModeRequest for an odometry task, before each input (`what`: "scan", "frame"): whether the
+// input is processed. A paused odometry says so once and skips its inputs; at the first input
+// after the pause `restart()` starts a new map at the latest pose (a reset asked for during the
+// pause is that restart) and the resumption is reported.
+template <typename Restart>
+bool follow_mode_for_odometry(Pipeline& p, PauseWatch& pause, ResetWatch& resets, EstimatorId estimator,
+                              TimeNs stamp, const char* what, Restart&& restart) {
+  char text[150];
+  switch (pause.next()) {
+    case PauseWatch::Step::kRun:
+      return true;
+    case PauseWatch::Step::kResume:
+      restart();
+      resets.take();
+      std::snprintf(text, sizeof text, "resuming (mode %s): a new map from this %s at the latest pose",
+                    to_string(pause.mode()), what);
+      send_estimator_health(p, stamp, estimator, EstimatorState::kPaused, text);
+      return true;
+    case PauseWatch::Step::kPause:
+      std::snprintf(text, sizeof text, "paused (mode %s): %ss are not processed", to_string(pause.mode()), what);
+      send_estimator_health(p, stamp, estimator, EstimatorState::kPaused, text);
+      return false;
+    case PauseWatch::Step::kPaused:
+      return false;
+  }
+  return true;
 }
 
 void run_visual_odometry_task(Pipeline& p);

@@ -57,7 +57,8 @@ class VisualOdometryRunner {
         odometry_(intrinsics_of(camera)),
         T_body_camera_(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera))),
         T_deck_world_(sim::isometry_from_pose(to_pose(p.config.visual_odometry.initial_pose)) * T_body_camera_),
-        resets_(p.odometry_resets) {
+        resets_(p.odometry_resets),
+        pause_(p.mode) {
     const BundleAdjustmentTaskConfig& ba = p.config.visual_odometry.bundle_adjustment;
     if (ba.mode == BundleAdjustmentMode::kThread) {
       ba_task_ = std::make_unique<LocalBaTask>(ba, p.lock_step, odometry_.config().local_ba, p.local_ba_stats);
@@ -72,6 +73,17 @@ class VisualOdometryRunner {
         frame.left.width(), to_seconds(frame.stamp));
     // Real time: a finished BA is applied at the first frame that finds it (never waiting).
     if (ba_task_ && !p_.lock_step) apply(ba_task_->take_ready());
+    // After a pause the first frame starts a new map at the pose before it (how far the aircraft
+    // moved meanwhile was not followed; fusion starts a new window then too).
+    const auto resume = [this] {
+      odometry_.reset_to(last_T_w_c_);
+      last_motion_ = Eigen::Isometry3d::Identity();
+      reported_ = false;
+    };
+    if (!follow_mode_for_odometry(p_, pause_, resets_, EstimatorId::kVisualOdometry, frame.stamp, "frame",
+                                  resume)) {
+      return;
+    }
     if (resets_.take()) restart(frame.stamp);
     const est::vo::VoFrameResult r = odometry_.process(view);
     last_T_w_c_ = r.T_w_c;
@@ -180,6 +192,7 @@ class VisualOdometryRunner {
   Eigen::Isometry3d T_body_camera_;
   Eigen::Isometry3d T_deck_world_;  // the odometry's world is the first frame's camera
   ResetWatch resets_;
+  PauseWatch pause_;
   Eigen::Isometry3d last_T_w_c_ = Eigen::Isometry3d::Identity();   // the latest frame's pose
   Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();  // into it, if it was tracked
   std::array<OdometryMessage, 1> staged_{};

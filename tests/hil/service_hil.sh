@@ -4,6 +4,9 @@
 # the deck handler's DL_SetInitialPose is sent with cansend; the fused trajectory must move to that
 # spot (initial_pose_command.py). Five poses later DL_Reset (target All) is sent: every part must
 # say it restarts, and the lidar odometry's trajectory must go on without a jump (reset_command.py).
+# Three poses after that DL_ModeRequest Standby, and five heartbeats later Localize: the heartbeat
+# must carry the mode, no pose go out in standby, and the odometry and fusion start again after it
+# (mode_command.py).
 #   service_hil.sh DECKLOC SOURCE_DIR MODE DURATION_S SPEED [--set key=value]...
 # MODE: lockstep or realtime; SPEED: replay.playback_speed (real time only). Writes run/,
 # candump.log and can_summary.json in the working directory.
@@ -20,18 +23,29 @@ spot_x=50; spot_y=-7; spot_yaw=30
 frame=$(/usr/bin/python3 "$src/tests/hil/initial_pose_command.py" frame "$src/config/deckloc.dbc" $spot_x $spot_y $spot_yaw 2)
 # Then, five poses later, the flight computer's DL_Reset of everything (target All).
 reset=$(/usr/bin/python3 "$src/tests/hil/reset_command.py" frame "$src/config/deckloc.dbc" 0)
+standby=$(/usr/bin/python3 "$src/tests/hil/mode_command.py" frame "$src/config/deckloc.dbc" 0 0)
+localize=$(/usr/bin/python3 "$src/tests/hil/mode_command.py" frame "$src/config/deckloc.dbc" 1 1)
+# Waits until candump.log holds N more frames with id ID than it did when asked.
+wait_for_more() {
+  local before
+  before=$(grep -c " $1#" candump.log || true)
+  for _ in $(seq 1 600); do
+    [ "$(grep -c " $1#" candump.log || true)" -ge $((before + $2)) ] && return 0
+    sleep 0.1
+  done
+}
 (
   for _ in $(seq 1 600); do
     grep -q " 120#" candump.log && break
     sleep 0.1
   done
   cansend "$DECKLOC_CAN_IF" "$frame" && echo "service_hil: sent DL_SetInitialPose $frame"
-  poses=$(grep -c " 100#" candump.log || true)
-  for _ in $(seq 1 600); do
-    [ "$(grep -c " 100#" candump.log || true)" -ge $((poses + 5)) ] && break
-    sleep 0.1
-  done
+  wait_for_more 100 5
   cansend "$DECKLOC_CAN_IF" "$reset" && echo "service_hil: sent DL_Reset $reset"
+  wait_for_more 100 3
+  cansend "$DECKLOC_CAN_IF" "$standby" && echo "service_hil: sent DL_ModeRequest (Standby) $standby"
+  wait_for_more 120 5
+  cansend "$DECKLOC_CAN_IF" "$localize" && echo "service_hil: sent DL_ModeRequest (Localize) $localize"
 ) &
 sender=$!
 start=$(date +%s%N)
@@ -53,3 +67,4 @@ grep -h "CPU\|cpu" run/stdout.txt | head -20 || true
 /usr/bin/python3 "$src/tests/hil/initial_pose_command.py" check run/fused.tum run/health.csv \
   $spot_x $spot_y $spot_yaw -120 0
 /usr/bin/python3 "$src/tests/hil/reset_command.py" check run/health.csv run/lo.tum
+/usr/bin/python3 "$src/tests/hil/mode_command.py" check "$src/config/deckloc.dbc" candump.log run/health.csv run/lo.tum

@@ -154,6 +154,50 @@ TEST(CanPublisher, PeriodicMessagesFollowTheirRatesAndGoRoundTasksAndQueues) {
   for (std::size_t i = 1; i < hb.size(); ++i) EXPECT_EQ(hb[i].counter, (hb[i - 1].counter + 1) % 16);
 }
 
+TEST(CanPublisher, CalibrationStatusFollowsTheLiveCalibrationsEstimates) {
+  RecordingBus bus;
+  CanConfig cfg = lidar_config();
+  cfg.calibration_rate_hz = 1;
+  PublisherSetup setup{true, true, true, true, true};
+  setup.calibration = true;
+  CanPublisher pub(cfg, setup, bus);
+  NoFigures figures;
+  const auto latest = [&bus] { return decoded_with_id(bus, MessageId::kCalibrationStatus).back().values; };
+  const auto code = [](CalibState c) { return static_cast<double>(c); };
+  pub.tick(from_seconds(10.0), figures);
+  EXPECT_EQ(latest()[calibration_status::kCalibState], code(CalibState::kConverging));  // no estimate yet
+  EXPECT_EQ(latest()[calibration_status::kExtrinsicAge], 65535.0);                      // not available
+  ExtrinsicSample e;
+  e.stamp = from_seconds(10.6);
+  e.status = CalibrationStatus::kUnobservableAxes;
+  pub.on_calibration(e);
+  pub.tick(from_seconds(11.0), figures);
+  EXPECT_EQ(latest()[calibration_status::kCalibState], code(CalibState::kUnobservableAxes));
+  EXPECT_EQ(latest()[calibration_status::kExtrinsicAge], 0.0);
+  e.stamp = from_seconds(11.2);
+  e.status = CalibrationStatus::kConverged;
+  pub.on_calibration(e);
+  pub.tick(from_seconds(14.0), figures);
+  EXPECT_EQ(latest()[calibration_status::kCalibState], code(CalibState::kConverged));
+  EXPECT_EQ(latest()[calibration_status::kExtrinsicAge], 2.0);  // 2.8 s, whole seconds
+  e.stamp = from_seconds(14.5);
+  e.status = CalibrationStatus::kTrackingChange;
+  pub.on_calibration(e);
+  pub.tick(from_seconds(100000.0), figures);  // an age past the signal stays below "not available"
+  EXPECT_EQ(latest()[calibration_status::kCalibState], code(CalibState::kTrackingChange));
+  EXPECT_EQ(latest()[calibration_status::kExtrinsicAge], 65534.0);
+
+  // Without the live calibration it is not running, whatever arrives.
+  RecordingBus off_bus;
+  CanPublisher off(cfg, {true, true, true, true, true}, off_bus);
+  off.on_calibration(e);
+  off.tick(from_seconds(15.0), figures);
+  const auto off_status = decoded_with_id(off_bus, MessageId::kCalibrationStatus);
+  ASSERT_EQ(off_status.size(), 1u);
+  EXPECT_EQ(off_status[0].values[calibration_status::kCalibState], code(CalibState::kNotRunning));
+  EXPECT_EQ(off_status[0].values[calibration_status::kExtrinsicAge], 65535.0);
+}
+
 TEST(CanPublisher, HealthReportsStatesAndTheDegenerateAxis) {
   RecordingBus bus;
   const CanConfig cfg = lidar_config();
@@ -208,6 +252,64 @@ TEST(CanPublisher, ReceivedCommandsAreDecodedAndReportedBadOnesRejected) {
   EXPECT_EQ(pub.stats().rx_counter_gaps, 1u);
 }
 
+TEST(CanPublisher, ModeRequestsSetTheModeThatTheHeartbeatCarriesAndOnlyLocalizeSendsPoses) {
+  RecordingBus bus;
+  CanConfig cfg = lidar_config();
+  cfg.heartbeat_rate_hz = 10;
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  std::vector<ServiceMode> modes;
+  pub.set_command_sink([&modes](const DeckCommand& c) {
+    if (c.kind == DeckCommand::Kind::kSetMode) modes.push_back(c.mode);
+    return true;
+  });
+  NoFigures figures;
+  const MessageSpec& request = message(MessageId::kModeRequest);
+  const auto heartbeat_mode = [&bus] {
+    return decoded_with_id(bus, MessageId::kHeartbeat).back().values[heartbeat::kMode];
+  };
+  const auto latest_event = [&pub] {
+    CanEvent e, last;
+    while (pub.pop_event(e)) last = e;
+    return std::string(last.text.c_str());
+  };
+  pub.tick(from_seconds(1.0), figures);
+  EXPECT_EQ(heartbeat_mode(), 1.0);  // Localize from start-up
+  pub.on_pose(pose_at(1.0, 1, 0, 0));
+  EXPECT_EQ(pub.stats().poses_published, 1u);
+
+  std::uint8_t counter = 0;
+  // Received at t (after that tick's heartbeat); the heartbeat 0.1 s later carries the mode.
+  const auto send_mode = [&](double mode, double t) {
+    bus.inbox.push_back(encode(request, std::vector<double>{mode}, counter++).frame);
+    pub.tick(from_seconds(t), figures);
+    pub.tick(from_seconds(t + 0.1), figures);
+  };
+  send_mode(0, 1.1);  // Standby
+  EXPECT_NE(latest_event().find("DL_ModeRequest mode=0; now standby"), std::string::npos);
+  EXPECT_EQ(heartbeat_mode(), 0.0);
+  pub.on_pose(pose_at(1.2, 2, 0, 0));
+  send_mode(2, 1.3);  // CalibrateOnly
+  EXPECT_EQ(heartbeat_mode(), 2.0);
+  pub.on_pose(pose_at(1.4, 3, 0, 0));
+  EXPECT_EQ(pub.stats().poses_published, 1u);
+  EXPECT_EQ(pub.stats().poses_withheld, 2u);
+  send_mode(3, 1.5);  // Maintenance: not a mode of this build
+  EXPECT_NE(latest_event().find("mode=3; not applied: Maintenance is not a mode of this build"), std::string::npos);
+  send_mode(6, 1.6);  // outside the table
+  EXPECT_NE(latest_event().find("mode=6; not applied: 6 is not in the DBC's Mode table"), std::string::npos);
+  EXPECT_EQ(heartbeat_mode(), 2.0);  // still CalibrateOnly
+  send_mode(1, 1.7);
+  EXPECT_EQ(heartbeat_mode(), 1.0);
+  pub.on_pose(pose_at(1.8, 4, 0, 0));
+  EXPECT_EQ(pub.stats().poses_published, 2u);
+  const auto position = decoded_with_id(bus, MessageId::kPosePosition);
+  ASSERT_EQ(position.size(), 2u);
+  EXPECT_NEAR(position[1].values[pose_position::kX], 4.0, 0.001);
+  const std::vector<ServiceMode> expected = {ServiceMode::kStandby, ServiceMode::kCalibrateOnly,
+                                             ServiceMode::kLocalize};
+  EXPECT_EQ(modes, expected);
+}
+
 // The sink of a service whose live calibration is off: it takes all but the calibration's reset.
 TEST(CanPublisher, CommandsGoToTheSinkAndEachResetPartSaysWhetherItWasApplied) {
   RecordingBus bus;
@@ -229,7 +331,7 @@ TEST(CanPublisher, CommandsGoToTheSinkAndEachResetPartSaysWhetherItWasApplied) {
   pub.tick(from_seconds(2.5), figures);
   using Kind = DeckCommand::Kind;
   const std::vector<Kind> kinds = {Kind::kSetInitialPose, Kind::kResetFusion, Kind::kResetOdometry, Kind::kResetFusion,
-                                   Kind::kResetOdometry};
+                                   Kind::kResetOdometry, Kind::kSetMode};
   ASSERT_EQ(commands.size(), kinds.size());
   for (std::size_t i = 0; i < kinds.size(); ++i) EXPECT_EQ(commands[i].kind, kinds[i]) << i;
   EXPECT_NEAR(commands[0].x_m, -120.5, 1e-9);
@@ -242,7 +344,7 @@ TEST(CanPublisher, CommandsGoToTheSinkAndEachResetPartSaysWhetherItWasApplied) {
       "target=1; odometries restart at their latest poses",
       "target=0; fusion restarts at its latest pose; odometries restart at their latest poses; calibration not "
       "applied: off",
-      "DL_ModeRequest mode=1; not applied"};
+      "DL_ModeRequest mode=1; now localize"};
   for (const std::string& text : expected) {
     CanEvent e;
     ASSERT_TRUE(pub.pop_event(e)) << text;
