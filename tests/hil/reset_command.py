@@ -1,7 +1,8 @@
 """The flight computer's DL_Reset (target All) in a HIL run: the frame to send, and the check that
 the service applied it: the CAN row says which parts restart, the lidar odometry reports its
 restart, fusion restarted at its latest pose, and lo.tum goes on through the restart without a
-jump (the odometry keeps its pose and registers the next scan against the last).
+jump (the odometry keeps its pose and registers the next scan against the last), up to a later
+pause of the odometry if there is one.
 
 usage: reset_command.py frame DBC TARGET
          prints the frame for cansend (ID#HEX), encoded with dbc.py (independent of the service)
@@ -55,6 +56,11 @@ def check(health_path, lo_path):
             if line.strip() and not line.startswith('#'):
                 v = [float(x) for x in line.split()]
                 poses.append((v[0], v[1], v[2]))
+    # The steps from the start to a pause of the odometry (a later mode request) if there is one:
+    # after a pause the odometry starts again from nothing, which mode_command.py checks.
+    pause = first_row(health_path, 'lidar_odometry', 'paused (mode')
+    end_s = float(pause['stamp_s']) if pause is not None else math.inf
+    poses = [p for p in poses if p[0] < end_s]
     steps = [(b[0], math.hypot(b[1] - a[1], b[2] - a[2])) for a, b in zip(poses, poses[1:])]
     if restart is not None and steps:
         restart_s = float(restart['stamp_s'])
@@ -66,7 +72,7 @@ def check(health_path, lo_path):
             if s > limit:
                 failures.append(f'lo.tum jumps {s:.3f} m into {t:.3f} s (median step {median:.3f} m)')
         print(f'reset_command: lidar odometry restarted at {restart_s:.3f} s; largest lo.tum step '
-              f'{max(s for _, s in steps):.3f} m, median {median:.3f} m')
+              f'{max(s for _, s in steps):.3f} m, median {median:.3f} m (before {end_s:.3f} s)')
     for f in failures:
         print(f'reset_command: FAIL: {f}')
     return 1 if failures else 0
