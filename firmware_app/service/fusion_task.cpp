@@ -137,32 +137,25 @@ class FusionRunner {
   // odometries start their new maps as well. A DL_SetInitialPose from the pause is taken after
   // that, so the deck handler's pose wins.
   bool follow_mode(TimeNs stamp) {
+    const PauseWatch::Step step = pause_.next();
+    if (step == PauseWatch::Step::kRun) return true;
+    if (step == PauseWatch::Step::kPaused) return false;
     char text[150];
+    if (step == PauseWatch::Step::kResume) {
+      const Eigen::Isometry3d latest = fusion_.latest_pose();
+      fusion_.restart_after_pause(latest);
+      std::snprintf(text, sizeof text, "resuming (mode %s): a new window at its latest pose x %.2f m, y %.2f m",
+                    to_string(pause_.mode()), latest.translation().x(), latest.translation().y());
+      reported_ = false;  // the next node's state is reported whatever it is
+    } else {
+      std::snprintf(text, sizeof text, "paused (mode %s): no fused pose", to_string(pause_.mode()));
+    }
     FusionHealthSample h;
     h.stamp = stamp;
     h.state = FusionState::kPaused;
-    switch (pause_.next()) {
-      case PauseWatch::Step::kRun:
-        return true;
-      case PauseWatch::Step::kResume: {
-        const Eigen::Isometry3d latest = fusion_.latest_pose();
-        fusion_.restart_after_pause(latest);
-        std::snprintf(text, sizeof text, "resuming (mode %s): a new window at its latest pose x %.2f m, y %.2f m",
-                      to_string(pause_.mode()), latest.translation().x(), latest.translation().y());
-        h.reason.assign(text);
-        p_.send_output(h);
-        reported_ = false;  // the next node's state is reported whatever it is
-        return true;
-      }
-      case PauseWatch::Step::kPause:
-        std::snprintf(text, sizeof text, "paused (mode %s): no fused pose", to_string(pause_.mode()));
-        h.reason.assign(text);
-        p_.send_output(h);
-        return false;
-      case PauseWatch::Step::kPaused:
-        return false;
-    }
-    return true;
+    h.reason.assign(text);
+    p_.send_output(h);
+    return step == PauseWatch::Step::kResume;
   }
 
   // Commands received over CAN since the last message (the output task decodes them).

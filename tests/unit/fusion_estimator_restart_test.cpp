@@ -13,24 +13,33 @@ namespace {
 constexpr int kCamera = static_cast<int>(fu::Sensor::kCamera);
 constexpr int kLidar = static_cast<int>(fu::Sensor::kLidar);
 
-// Exact odometries (as in ExactOdometriesAreReproducedAcrossMarginalisation) into an estimator that starts `start_offset` away from
-// the truth; at `restart_s` (a lidar stamp) `restart_pose(f)` gives the pose to restart at.
-// Returns the fused poses before and after the restart.
-template <typename RestartPose>
-std::pair<std::vector<fu::FusedPose>, std::vector<fu::FusedPose>> run_with_restart(
-    const Eigen::Isometry3d& start_offset, double restart_s, RestartPose restart_pose) {
+// 20 s of exact odometries (as in ExactOdometriesAreReproducedAcrossMarginalisation), the camera's
+// frames on the lidar's stamps.
+std::vector<StreamEvent> exact_streams() {
   StreamOptions o;
   o.duration_s = 20.0;
   o.camera_offset_s = 0.0;
   o.visual.sigma_translation_m = o.lidar.sigma_translation_m = 1e-7;
   o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad = 1e-8;
+  return make_streams(o);
+}
+
+// The configuration for exact streams on the rig, whose truth rolls and pitches.
+fu::FusionConfig no_deck_contact() {
   fu::FusionConfig config;
-  config.deck_contact.enabled = false;  // the rig's truth rolls and pitches
-  fu::FusionEstimator f(config, start_offset * truth_at(0.0), true, true);
-  f.set_extrinsics(camera_mount(), lidar_mount());
+  config.deck_contact.enabled = false;
+  return config;
+}
+
+// Exact odometries into an estimator that starts `start_offset` away from the truth; at `restart_s` (a lidar stamp) `restart_pose(f)` gives the pose to restart at.
+// Returns the fused poses before and after the restart.
+template <typename RestartPose>
+std::pair<std::vector<fu::FusedPose>, std::vector<fu::FusedPose>> run_with_restart(
+    const Eigen::Isometry3d& start_offset, double restart_s, RestartPose restart_pose) {
+  fu::FusionEstimator f = make_estimator(no_deck_contact(), start_offset * truth_at(0.0));
   std::pair<std::vector<fu::FusedPose>, std::vector<fu::FusedPose>> out;
   bool restarted = false;
-  for (const StreamEvent& e : make_streams(o)) {
+  for (const StreamEvent& e : exact_streams()) {
     if (!restarted && e.stamp_s > restart_s + 1e-9) {
       f.restart_at(restart_pose(f));
       restarted = true;
@@ -80,19 +89,11 @@ TEST(FusionEstimator, ResetAtTheLatestPoseContinuesTheTrajectoryWithoutAJump) {
 // on. After the pause the first lidar motion starts the window at the pose given for its start
 // (here the truth, as the deck handler would give it); nothing is coasted across the pause.
 std::vector<fu::FusedPose> run_with_pause(bool fresh_start) {
-  StreamOptions o;
-  o.duration_s = 20.0;
-  o.camera_offset_s = 0.0;
-  o.visual.sigma_translation_m = o.lidar.sigma_translation_m = 1e-7;
-  o.visual.sigma_rotation_rad = o.lidar.sigma_rotation_rad = 1e-8;
-  fu::FusionConfig config;
-  config.deck_contact.enabled = false;  // the rig's truth rolls and pitches
-  fu::FusionEstimator f(config, truth_at(0.0), true, true);
-  f.set_extrinsics(camera_mount(), lidar_mount());
+  fu::FusionEstimator f = make_estimator(no_deck_contact());
   constexpr double kPauseFrom = 8.0, kPauseTo = 12.0;
   std::vector<fu::FusedPose> out;
   bool resumed = false;
-  for (const StreamEvent& e : make_streams(o)) {
+  for (const StreamEvent& e : exact_streams()) {
     // The odometries restart after the pause too: no motion reaches back into it.
     if (e.m.from_s < kPauseTo - 1e-9 && e.stamp_s > kPauseFrom + 1e-9) continue;
     if (!resumed && e.stamp_s > kPauseTo) {

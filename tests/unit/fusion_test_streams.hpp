@@ -139,9 +139,10 @@ inline fu::FusionConfig stream_fusion_config() {
   return c;
 }
 
-// A fusion estimator on the test rig, starting at the truth.
-inline fu::FusionEstimator make_estimator(const fu::FusionConfig& config = stream_fusion_config()) {
-  fu::FusionEstimator f(config, truth_at(0.0), true, true);
+// A fusion estimator on the test rig, starting at `start` (the truth by default).
+inline fu::FusionEstimator make_estimator(const fu::FusionConfig& config = stream_fusion_config(),
+                                          const Eigen::Isometry3d& start = truth_at(0.0)) {
+  fu::FusionEstimator f(config, start, true, true);
   f.set_extrinsics(camera_mount(), lidar_mount());
   return f;
 }

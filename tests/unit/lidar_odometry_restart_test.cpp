@@ -12,6 +12,21 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr int kSweeps = 10;
 constexpr int kRestartAfter = 4;  // restart once this many sweeps are in
 
+const Eigen::Isometry3d kStart = test::pose_xyz_yaw(0, 0, 2.0, 0);
+
+// 6 m/s and 10 degrees/s from kStart: a keyframe every 2 m, so a map of several keyframes by the
+// restart.
+test::PoseAt moving_rig() {
+  return test::moving_pose(kStart, 0.0, Eigen::Vector3d(6.0, 0.5, 0), 10 * kDegToRad);
+}
+
+LidarOdometryConfig restart_test_config() {
+  LidarOdometryConfig config;
+  config.max_points = 40000;
+  config.max_rings = 64;
+  return config;
+}
+
 struct RestartRun {
   Eigen::Isometry3d last = Eigen::Isometry3d::Identity();  // T_map_lidar after the last sweep
   std::size_t keyframes_after_restart = 0;                   // the map right after the next sweep
@@ -23,12 +38,8 @@ struct RestartRun {
 RestartRun run(bool restart) {
   const test::Scene scene = test::rich_scene();
   const test::LidarModel model;
-  const Eigen::Isometry3d T0 = test::pose_xyz_yaw(0, 0, 2.0, 0);
-  // 6 m/s and 10 degrees/s: a keyframe every 2 m, so a map of several keyframes by the restart.
-  const test::PoseAt moving = test::moving_pose(T0, 0.0, Eigen::Vector3d(6.0, 0.5, 0), 10 * kDegToRad);
-  LidarOdometryConfig config;
-  config.max_points = 40000;
-  config.max_rings = 64;
+  const test::PoseAt moving = moving_rig();
+  const LidarOdometryConfig config = restart_test_config();
   LidarOdometry lo(config);
   RestartRun r;
   Eigen::Isometry3d before = Eigen::Isometry3d::Identity();
@@ -46,7 +57,7 @@ RestartRun run(bool restart) {
     before = step.T_map_lidar;
     r.last = step.T_map_lidar;
   }
-  r.truth = T0.inverse() * moving((kSweeps - 1) * model.sweep_s);
+  r.truth = kStart.inverse() * moving((kSweeps - 1) * model.sweep_s);
   return r;
 }
 
@@ -69,11 +80,8 @@ TEST(LidarOdometryRestart, DropsTheMapAndKeepsThePoseAndTheMotion) {
 TEST(LidarOdometryRestart, AfterAPauseTheNextSweepStartsAgainAtTheLatestPose) {
   const test::Scene scene = test::rich_scene();
   const test::LidarModel model;
-  const Eigen::Isometry3d T0 = test::pose_xyz_yaw(0, 0, 2.0, 0);
-  const test::PoseAt moving = test::moving_pose(T0, 0.0, Eigen::Vector3d(6.0, 0.5, 0), 10 * kDegToRad);
-  LidarOdometryConfig config;
-  config.max_points = 40000;
-  config.max_rings = 64;
+  const test::PoseAt moving = moving_rig();
+  const LidarOdometryConfig config = restart_test_config();
   constexpr int kPauseFrom = 4, kResumeAt = 8;  // sweeps 4-7 pass unprocessed (2.4 m travelled)
   LidarOdometry lo(config);
   Eigen::Isometry3d before_pause = Eigen::Isometry3d::Identity(), at_resume = Eigen::Isometry3d::Identity();
@@ -102,14 +110,12 @@ TEST(LidarOdometryRestart, AfterAPauseTheNextSweepStartsAgainAtTheLatestPose) {
 }
 
 TEST(LidarOdometryRestart, BeforeTheFirstSweepChangesNothing) {
-  LidarOdometryConfig config;
-  config.max_points = 40000;
-  config.max_rings = 64;
+  const LidarOdometryConfig config = restart_test_config();
   LidarOdometry lo(config);
   lo.restart();
   const test::Scene scene = test::rich_scene();
   const OdometryStep& first = lo.process(test::cast_sweep(scene, test::LidarModel{}, 0.0,
-                                                          test::static_pose(test::pose_xyz_yaw(0, 0, 2.0, 0))));
+                                                          test::static_pose(kStart)));
   EXPECT_FALSE(first.has_motion);
   EXPECT_TRUE(first.T_map_lidar.isApprox(Eigen::Isometry3d::Identity()));
 }
