@@ -1,5 +1,7 @@
 #include "estimation/fusion/pose_factors.hpp"
 
+#include <ceres/autodiff_cost_function.h>
+
 namespace deckloc::est::fusion {
 
 void pose_to_params(const Eigen::Isometry3d& T, double* params) {
@@ -40,6 +42,15 @@ bool PoseManifold::MinusJacobian(const double* x, double* jacobian) const {
   J.block<3, 3>(3, 3) = 2.0 * (q.w() * Eigen::Matrix3d::Identity() - skew(v));
   J.block<3, 1>(3, 6) = -2.0 * v;
   return true;
+}
+
+ceres::CostFunction* BetweenFactor::create(const Eigen::Isometry3d& measured, const Matrix6d& sqrt_information) {
+  return new ceres::AutoDiffCostFunction<BetweenFactor, 6, kPoseParams, kPoseParams>(
+      new BetweenFactor(measured, sqrt_information));
+}
+
+ceres::CostFunction* PriorFactor::create(const Eigen::Isometry3d& prior, const Matrix6d& sqrt_information) {
+  return new ceres::AutoDiffCostFunction<PriorFactor, 6, kPoseParams>(new PriorFactor(prior, sqrt_information));
 }
 
 }  // namespace deckloc::est::fusion

@@ -2,7 +2,7 @@
 // The Ceres pieces of the fusion graph. A node is T_deck_body stored as [tx ty tz qx qy qz qw]
 // and perturbed on the right with δ = [δt; δθ] (se3_tangent.hpp), so a node's covariance from the
 // solver is in the body frame, as the odometries' covariances are.
-#include <ceres/autodiff_cost_function.h>
+#include <ceres/cost_function.h>
 #include <ceres/manifold.h>
 #include <ceres/rotation.h>
 
@@ -88,10 +88,9 @@ struct BetweenFactor {
     return true;
   }
 
-  static ceres::CostFunction* create(const Eigen::Isometry3d& measured, const Matrix6d& sqrt_information) {
-    return new ceres::AutoDiffCostFunction<BetweenFactor, 6, kPoseParams, kPoseParams>(
-        new BetweenFactor(measured, sqrt_information));
-  }
+  // Its automatic differentiation (pose_factors.cpp: instantiated there once, not in every file
+  // that includes this header, where it cost ~5 s of compile time each).
+  static ceres::CostFunction* create(const Eigen::Isometry3d& measured, const Matrix6d& sqrt_information);
 
   Eigen::Vector3d t_m;
   Eigen::Quaterniond q_m;
@@ -111,9 +110,7 @@ struct PriorFactor {
     for (int i = 0; i < kPoseParams; ++i) p[i] = T(prior_params[i]);
     return between(p, x, residual);
   }
-  static ceres::CostFunction* create(const Eigen::Isometry3d& prior, const Matrix6d& sqrt_information) {
-    return new ceres::AutoDiffCostFunction<PriorFactor, 6, kPoseParams>(new PriorFactor(prior, sqrt_information));
-  }
+  static ceres::CostFunction* create(const Eigen::Isometry3d& prior, const Matrix6d& sqrt_information);
   BetweenFactor between;
   double prior_params[kPoseParams];
 };
