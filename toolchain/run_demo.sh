@@ -4,5 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./toolchain/bootstrap.sh
-./toolchain/build.sh
+./toolchain/build.sh deckloc  # the service only; ./toolchain/build.sh alone builds the tests too
 ./build/bin/deckloc run --out out/demo

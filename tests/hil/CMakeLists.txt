@@ -22,7 +22,7 @@ target_link_libraries(socketcan_hil_test PRIVATE deckloc_drivers GTest::gtest GT
 add_test(NAME hil_socketcan
   COMMAND ${DECKLOC_ROOT}/toolchain/vm_run.sh ${CMAKE_BINARY_DIR}/test_output/hil_socketcan
           ${CMAKE_CURRENT_SOURCE_DIR}/socketcan_hil.sh $<TARGET_FILE:socketcan_hil_test>)
-set_tests_properties(hil_socketcan PROPERTIES LABELS hil TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK deckloc_vcan)
+set_tests_properties(hil_socketcan PROPERTIES LABELS hil TIMEOUT 900 COST 33 SKIP_RETURN_CODE 77 RESOURCE_LOCK deckloc_vcan)
 
 # The service on vcan: 3 s of the nominal scenario (lidar only, lock-step, so the VM's slowness
 # changes nothing but the wall time), captured with candump, decoded with the DBC and compared
@@ -31,5 +31,5 @@ add_test(NAME hil_service_can
   COMMAND ${DECKLOC_ROOT}/toolchain/vm_run.sh ${CMAKE_BINARY_DIR}/test_output/hil_service_can
           ${CMAKE_CURRENT_SOURCE_DIR}/service_hil.sh $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} lockstep 3 1
           --set loop.lock_memory=false)
-set_tests_properties(hil_service_can PROPERTIES LABELS hil TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK deckloc_vcan
+set_tests_properties(hil_service_can PROPERTIES LABELS hil TIMEOUT 900 COST 70 SKIP_RETURN_CODE 77 RESOURCE_LOCK deckloc_vcan
                      ENVIRONMENT "DECKLOC_VM_CPUS=2")

@@ -22,6 +22,7 @@
 # travel, which a blind stretch cannot meet.
 # Run: ctest --test-dir BUILD -L scenario -R scenario_visual_odometry
 # Inputs: -DDECKLOC=deckloc -DCHECK=visual_health_check -DSOURCE_DIR=repo -DOUT_DIR=scratch dir
+#         -DSCENARIO=visual_degraded or camera_freeze (one ctest test each, run in parallel)
 set(kFaultStartS 8)
 set(kFaultDurationS 10)
 set(kRunS 24)
@@ -32,7 +33,7 @@ set(kMaxGapErrorM 0.5)
 
 math(EXPR fault_end "${kFaultStartS} + ${kFaultDurationS}")
 set(failures "")
-foreach(scenario visual_degraded camera_freeze)
+foreach(scenario ${SCENARIO})
   set(out ${OUT_DIR}/${scenario})
   file(REMOVE_RECURSE ${out})
   file(MAKE_DIRECTORY ${out})
