@@ -49,10 +49,12 @@ add_test(NAME scenario_lidar_odometry
   COMMAND ${CMAKE_COMMAND} -DDECKLOC=$<TARGET_FILE:deckloc> -DSOURCE_DIR=${DECKLOC_ROOT}
           -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_lidar_odometry
           -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/lidar_odometry_scenario.cmake)
-set_tests_properties(scenario_lidar_odometry PROPERTIES LABELS scenario TIMEOUT 300)
+set_tests_properties(scenario_lidar_odometry PROPERTIES LABELS scenario TIMEOUT 600)
 
 # COST: the seconds each whole-run check took in CI on two cores, so that ctest starts the long
 # ones first and the short ones fill in after (a fresh clone has no timings of its own).
+# TIMEOUT: about four times that, as run_tests.sh runs two checks per core (a lock-step run
+# keeps one core only half busy: its tasks hand each sample on in turn).
 #
 # Fusion on every scenario of config/scenarios/ at CI size, one test each so that ctest runs them
 # in parallel (tests/scenario/fusion_scenario.cmake, which holds each one's CI size and bounds;
@@ -64,7 +66,7 @@ foreach(file IN LISTS DECKLOC_SCENARIO_FILES)
     COMMAND ${CMAKE_COMMAND} -DDECKLOC=$<TARGET_FILE:deckloc> -DSOURCE_DIR=${DECKLOC_ROOT}
             -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_fusion -DSCENARIO=${name}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/fusion_scenario.cmake)
-  set_tests_properties(scenario_fusion_${name} PROPERTIES LABELS "scenario;fusion" TIMEOUT 900 COST 280)
+  set_tests_properties(scenario_fusion_${name} PROPERTIES LABELS "scenario;fusion" TIMEOUT 1800 COST 280)
 endforeach()
 
 if(DECKLOC_BUILD_BENCHMARKS)
@@ -80,7 +82,7 @@ foreach(scenario visual_degraded camera_freeze)
     COMMAND ${CMAKE_COMMAND} -DDECKLOC=$<TARGET_FILE:deckloc> -DCHECK=$<TARGET_FILE:visual_health_check>
             -DSOURCE_DIR=${DECKLOC_ROOT} -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/scenario_visual_odometry
             -DSCENARIO=${scenario} -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/visual_odometry_scenario.cmake)
-  set_tests_properties(scenario_visual_odometry_${scenario} PROPERTIES LABELS scenario TIMEOUT 600 COST 200)
+  set_tests_properties(scenario_visual_odometry_${scenario} PROPERTIES LABELS scenario TIMEOUT 1200 COST 200)
 endforeach()
 
 # deckloc calibrate on a simulated recording with Tr 10 cm / 3 degrees off (~10 s on two cores;
@@ -89,7 +91,7 @@ add_executable(calibrate_check ${CMAKE_CURRENT_SOURCE_DIR}/scenario/calibrate_ch
 target_link_libraries(calibrate_check PRIVATE deckloc_app deckloc_warnings)
 add_test(NAME scenario_calibrate
   COMMAND calibrate_check $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} ${CMAKE_BINARY_DIR}/test_output/scenario_calibrate)
-set_tests_properties(scenario_calibrate PROPERTIES LABELS scenario TIMEOUT 600)
+set_tests_properties(scenario_calibrate PROPERTIES LABELS scenario TIMEOUT 1200)
 
 # The live calibration task in a 20 s `nominal` run: extrinsic.csv against the simulator's truth,
 # overlay.png, the keys in config.yaml (~1.5 min on two cores; tests/scenario/live_calibration_check.cpp).
@@ -98,7 +100,7 @@ target_link_libraries(live_calibration_check PRIVATE deckloc_app deckloc_warning
 add_test(NAME scenario_live_calibration
   COMMAND live_calibration_check $<TARGET_FILE:deckloc> ${DECKLOC_ROOT}
           ${CMAKE_BINARY_DIR}/test_output/scenario_live_calibration)
-set_tests_properties(scenario_live_calibration PROPERTIES LABELS scenario TIMEOUT 600 COST 240)
+set_tests_properties(scenario_live_calibration PROPERTIES LABELS scenario TIMEOUT 1200 COST 240)
 
 add_subdirectory(hil)
 
@@ -112,4 +114,4 @@ add_test(NAME report_render
           -DCHROMIUM=${DECKLOC_CHROMIUM} -DSOURCE_DIR=${DECKLOC_ROOT}
           -DOUT_DIR=${CMAKE_BINARY_DIR}/test_output/report_render
           -P ${CMAKE_CURRENT_SOURCE_DIR}/scenario/report_render.cmake)
-set_tests_properties(report_render PROPERTIES LABELS "report;scenario" TIMEOUT 600 COST 50)
+set_tests_properties(report_render PROPERTIES LABELS "report;scenario" TIMEOUT 1200 COST 50)

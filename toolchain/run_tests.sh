@@ -11,7 +11,9 @@ cd "$(dirname "$0")/.."
 ./toolchain/bootstrap.sh
 cmake --preset checks >/dev/null
 cmake --build --preset checks -j"$(nproc)"
-ctest --preset checks -j"$(nproc)" --timeout 900
+# Two checks per core: a lock-step run of the service keeps a core only about half busy (its
+# tasks hand each sample on in turn; vmstat showed 41% idle with one check per core).
+ctest --preset checks -j"$((2 * $(nproc)))" --timeout 900
 
 echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer =="
 cmake --preset asan >/dev/null
