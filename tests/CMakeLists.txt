@@ -97,9 +97,10 @@ set_tests_properties(scenario_calibrate PROPERTIES LABELS scenario TIMEOUT 1200)
 # overlay.png, the keys in config.yaml (~1.5 min on two cores; tests/scenario/live_calibration_check.cpp).
 add_executable(live_calibration_check ${CMAKE_CURRENT_SOURCE_DIR}/scenario/live_calibration_check.cpp)
 target_link_libraries(live_calibration_check PRIVATE deckloc_app deckloc_warnings)
+include(${CMAKE_CURRENT_SOURCE_DIR}/scenario/unpinned_threads.cmake)
 add_test(NAME scenario_live_calibration
   COMMAND live_calibration_check $<TARGET_FILE:deckloc> ${DECKLOC_ROOT}
-          ${CMAKE_BINARY_DIR}/test_output/scenario_live_calibration)
+          ${CMAKE_BINARY_DIR}/test_output/scenario_live_calibration ${DECKLOC_UNPINNED_THREADS})
 set_tests_properties(scenario_live_calibration PROPERTIES LABELS scenario TIMEOUT 1200 COST 240)
 
 add_subdirectory(hil)

@@ -4,6 +4,8 @@
 
 # Runs `deckloc run --config SOURCE_DIR/config/scenarios/<scenario>.yaml` with the given --set
 # overrides (a list) into `out`; fails the script on a non-zero exit.
+include(${CMAKE_CURRENT_LIST_DIR}/unpinned_threads.cmake)
+
 function(fusion_scenario_run out scenario overrides)
   file(REMOVE_RECURSE ${out})
   file(MAKE_DIRECTORY ${out})
@@ -12,7 +14,8 @@ function(fusion_scenario_run out scenario overrides)
     list(APPEND args --set "${o}")
   endforeach()
   execute_process(
-    COMMAND ${DECKLOC} run --config ${SOURCE_DIR}/config/scenarios/${scenario}.yaml ${args} --out ${out}
+    COMMAND ${DECKLOC} run --config ${SOURCE_DIR}/config/scenarios/${scenario}.yaml ${args} ${DECKLOC_UNPINNED_THREADS}
+            --out ${out}
     RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE log)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "deckloc run ${scenario} failed (${rc}):\n${log}")

@@ -7,6 +7,8 @@
 #      lost within the first second (the cleared deck leaves the along-deck motion unconstrained).
 # Run: ctest --test-dir BUILD -L scenario
 # Inputs: -DDECKLOC=path/to/deckloc -DSOURCE_DIR=repo -DOUT_DIR=scratch directory
+include(${CMAKE_CURRENT_LIST_DIR}/unpinned_threads.cmake)
+
 set(kMaxAteRmseM 0.10)
 set(kMaxDriftPercent 2.0)
 set(kMaxFlagDelayS 1.0)
@@ -16,7 +18,7 @@ function(run_deckloc out scenario duration_s)
   file(MAKE_DIRECTORY ${out})
   execute_process(
     COMMAND ${DECKLOC} run --config ${SOURCE_DIR}/config/scenarios/${scenario}.yaml
-            --set sensors.camera.enabled=false --set sim.duration_s=${duration_s} --out ${out}
+            --set sensors.camera.enabled=false --set sim.duration_s=${duration_s} ${DECKLOC_UNPINNED_THREADS} --out ${out}
     RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE log)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "deckloc run ${scenario} failed (${rc}):\n${log}")

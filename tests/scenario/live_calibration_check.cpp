@@ -74,12 +74,14 @@ bool check_status_rows(const std::string& out_dir) {
   return true;
 }
 
-bool check(const std::string& deckloc, const std::string& source_dir, const std::string& out_dir) {
+bool check(const std::string& deckloc, const std::string& source_dir, const std::string& out_dir,
+           const std::string& extra_run_args) {
   std::filesystem::remove_all(out_dir);
   std::filesystem::create_directories(out_dir);
   std::ostringstream cmd;
   cmd << deckloc << " run --config " << source_dir << "/config/scenarios/nominal.yaml --set sim.duration_s="
-      << kRunSeconds << " --set sim.camera_scale=0.5 --out " << out_dir << " > " << out_dir << "/run.log 2>&1";
+      << kRunSeconds << " --set sim.camera_scale=0.5" << extra_run_args << " --out " << out_dir << " > " << out_dir
+      << "/run.log 2>&1";
   if (std::system(cmd.str().c_str()) != 0) return fail("deckloc run failed: see " + out_dir + "/run.log");
 
   const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
@@ -120,9 +122,11 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::cerr << "usage: live_calibration_check DECKLOC SOURCE_DIR OUT_DIR\n";
+  if (argc < 4) {
+    std::cerr << "usage: live_calibration_check DECKLOC SOURCE_DIR OUT_DIR [deckloc run arguments...]\n";
     return 2;
   }
-  return check(argv[1], argv[2], argv[3]) ? 0 : 1;
+  std::string extra_run_args;
+  for (int i = 4; i < argc; ++i) extra_run_args += std::string(" '") + argv[i] + "'";  // the shell must not glob "[0]"
+  return check(argv[1], argv[2], argv[3], extra_run_args) ? 0 : 1;
 }

@@ -10,11 +10,13 @@ if(NOT CHROMIUM OR NOT EXISTS "${CHROMIUM}")
 endif()
 file(REMOVE_RECURSE "${OUT_DIR}")
 file(MAKE_DIRECTORY "${OUT_DIR}")
+include(${CMAKE_CURRENT_LIST_DIR}/unpinned_threads.cmake)
+
 set(RUN_DIR "${OUT_DIR}/run")
 
 execute_process(
   COMMAND "${DECKLOC}" run --config "${SOURCE_DIR}/config/demo.yaml"
-          --set sim.duration_s=${DURATION_S} --out "${RUN_DIR}"
+          --set sim.duration_s=${DURATION_S} ${DECKLOC_UNPINNED_THREADS} --out "${RUN_DIR}"
   RESULT_VARIABLE run_rc OUTPUT_VARIABLE run_out ERROR_VARIABLE run_err)
 message("${run_out}${run_err}")
 if(NOT run_rc EQUAL 0)

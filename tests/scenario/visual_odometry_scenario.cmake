@@ -23,6 +23,8 @@
 # Run: ctest --test-dir BUILD -L scenario -R scenario_visual_odometry
 # Inputs: -DDECKLOC=deckloc -DCHECK=visual_health_check -DSOURCE_DIR=repo -DOUT_DIR=scratch dir
 #         -DSCENARIO=visual_degraded or camera_freeze (one ctest test each, run in parallel)
+include(${CMAKE_CURRENT_LIST_DIR}/unpinned_threads.cmake)
+
 set(kFaultStartS 8)
 set(kFaultDurationS 10)
 set(kRunS 24)
@@ -40,7 +42,7 @@ foreach(scenario ${SCENARIO})
   execute_process(
     COMMAND ${DECKLOC} run --config ${SOURCE_DIR}/config/scenarios/${scenario}.yaml
             --set sim.duration_s=${kRunS} --set sim.camera_scale=0.5
-            --set sensors.lidar.enabled=false
+            --set sensors.lidar.enabled=false ${DECKLOC_UNPINNED_THREADS}
             --set sim.faults[0].start_s=${kFaultStartS} --set sim.faults[0].duration_s=${kFaultDurationS}
             --out ${out}
     RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE log)
