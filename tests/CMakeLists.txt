@@ -53,8 +53,7 @@ set_tests_properties(scenario_lidar_odometry PROPERTIES LABELS scenario TIMEOUT 
 
 # COST: the seconds each whole-run check took in CI on two cores, so that ctest starts the long
 # ones first and the short ones fill in after (a fresh clone has no timings of its own).
-# TIMEOUT: about four times that, as run_tests.sh runs two checks per core (a lock-step run
-# keeps one core only half busy: its tasks hand each sample on in turn).
+# TIMEOUT: about four times that, as run_tests.sh runs two checks per core.
 #
 # Fusion on every scenario of config/scenarios/ at CI size, one test each so that ctest runs them
 # in parallel (tests/scenario/fusion_scenario.cmake, which holds each one's CI size and bounds;

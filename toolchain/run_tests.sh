@@ -11,8 +11,9 @@ cd "$(dirname "$0")/.."
 ./toolchain/bootstrap.sh
 cmake --preset checks >/dev/null
 cmake --build --preset checks -j"$(nproc)"
-# Two checks per core: a lock-step run of the service keeps a core only about half busy (its
-# tasks hand each sample on in turn; vmstat showed 41% idle with one check per core).
+# Two checks per core; their runs leave their threads unpinned (tests/scenario/
+# unpinned_threads.cmake). Measured on two cores: 16 checks in 925 s, where one per core with the
+# configured pinning took 1551 s with the unit tests among them.
 ctest --preset checks -j"$((2 * $(nproc)))" --timeout 900
 
 echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer =="
