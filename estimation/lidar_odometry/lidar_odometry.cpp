@@ -62,7 +62,7 @@ LidarOdometry::LidarOdometry(const LidarOdometryConfig& config)
   }
 }
 
-const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
+const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const InertialSamples* imu) {
   const double duration = sweep.duration_s;
   points_.assign(sweep.points.begin(),
                  sweep.points.begin() + static_cast<long>(std::min(sweep.points.size(), config_.max_points)));
@@ -87,19 +87,22 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
     deskew(cur, Eigen::Isometry3d::Identity(), duration);
     scan_matcher_.set_target(cur);
     initialised_ = true;
-    last_stamp_s_ = last_map_stamp_s_ = sweep.stamp_s;
+    last_stamp_s_ = last_map_stamp_s_ = stamp_before_s_ = sweep.stamp_s;
+    T_map_before_ = T_map_lidar_;
     step_.T_map_lidar = T_map_lidar_;
     return step_;
   }
 
-  // 3-4: deskew with the constant-velocity motion and register against the previous sweep.
+  // 3-4: deskew with the predicted motion and register against the previous sweep.
   const double dt = sweep.stamp_s - last_stamp_s_;
   const double sweeps = duration > 0 ? dt / duration : 1.0;  // > 1 when scans were dropped
-  const Eigen::Isometry3d guess = scale_motion(velocity_, dt, duration);
-  if (config_.deskew) deskew(cur, velocity_, duration);
   // The motion prior needs a velocity: none on the second sweep, whose guess is "standing still".
   const bool velocity_known = sweeps_ > 2;
-  const Matrix6d guess_covariance = predicted_motion_covariance(sweeps);
+  Eigen::Isometry3d guess = scale_motion(velocity_, dt, duration);
+  step_.inertial_prediction = velocity_known && imu != nullptr && config_.inertial.enabled &&
+                              inertial_guess(*imu, sweep.stamp_s, duration, guess);
+  if (config_.deskew) deskew(cur, step_.inertial_prediction ? scale_motion(guess, duration, dt) : velocity_, duration);
+  const Matrix6d guess_covariance = predicted_motion_covariance(sweeps, duration, step_.inertial_prediction);
   const MotionPrior scan_prior{guess, inverse_of(guess_covariance)};
   step_.scan_result = registration_.solve(scan_matcher_, cur, guess, velocity_known ? &scan_prior : nullptr);
   const Eigen::Isometry3d motion = step_.scan_result.ok() ? step_.scan_result.T : guess;
@@ -135,6 +138,8 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep) {
   step_.T_map_lidar = T_map_lidar_;
   if (map_.wants_keyframe(T_map_lidar_)) map_.insert(cur, T_map_lidar_);
   scan_matcher_.set_target(cur);
+  stamp_before_s_ = last_stamp_s_;
+  T_map_before_ = T_previous;
   last_stamp_s_ = sweep.stamp_s;
   update_health();
   return step_;
@@ -158,12 +163,43 @@ void LidarOdometry::restart(RestartFrom from) {
   sweeps_ = initialised_ ? 1 : 0;
 }
 
-Matrix6d LidarOdometry::predicted_motion_covariance(double sweeps) const {
+bool LidarOdometry::inertial_guess(const InertialSamples& imu, double stamp_s, double duration_s,
+                                   Eigen::Isometry3d& guess) const {
+  const InertialConfig& c = config_.inertial;
+  const double t_before = stamp_before_s_, t_previous = last_stamp_s_;
+  if (!(t_previous > t_before) || !(stamp_s > t_previous) || !(duration_s > 0)) return false;
+  const Eigen::Matrix3d R_body_lidar = c.T_body_lidar.linear();
+  const Eigen::Matrix3d R_map_body = T_map_lidar_.linear() * R_body_lidar.transpose();  // at t_previous
+  // velocity_ is the last interval's motion per sweep in the lidar frame at t_before: its mean
+  // velocity, which the lidar had at the interval's middle. The new interval's mean velocity is
+  // the one at its own middle, the accelerometer's change between the two added.
+  const Eigen::Vector3d v_before = T_map_before_.linear() * velocity_.translation() / duration_s;
+  const double middle_before = 0.5 * (t_before + t_previous), middle = 0.5 * (t_previous + stamp_s);
+  Eigen::Vector3d dv;
+  Eigen::Matrix3d R_body;
+  if (!velocity_change(imu, middle_before, middle, t_previous, R_map_body, c.T_body_lidar.translation(),
+                       c.gravity_map_mps2, c.max_sample_gap_s, dv) ||
+      !body_rotation(imu, t_previous, stamp_s, c.max_sample_gap_s, R_body)) {
+    return false;
+  }
+  guess.linear() = R_body_lidar.transpose() * R_body * R_body_lidar;
+  guess.translation() = T_map_lidar_.linear().transpose() * (v_before + dv) * (stamp_s - t_previous);
+  return true;
+}
+
+Matrix6d LidarOdometry::predicted_motion_covariance(double sweeps, double duration_s, bool inertial) const {
   // The motion over `sweeps` sweeps at the tracked velocity: its uncertainty scales with the span,
-  // and the velocity may have changed by a random walk of the configured size per sweep.
+  // and the velocity may have changed by a random walk of the configured size per sweep. With the
+  // IMU the change is measured and only its error walks: the acceleration's over one sweep as a
+  // displacement, the rotation rate's as an angle.
   Vector6d change;
-  change << Eigen::Vector3d::Constant(config_.match.motion_change_translation_m),
-      Eigen::Vector3d::Constant(config_.match.motion_change_rotation_rad);
+  if (inertial) {
+    change << Eigen::Vector3d::Constant(config_.inertial.accel_error_mps2 * duration_s * duration_s),
+        Eigen::Vector3d::Constant(config_.inertial.gyro_error_radps * duration_s);
+  } else {
+    change << Eigen::Vector3d::Constant(config_.match.motion_change_translation_m),
+        Eigen::Vector3d::Constant(config_.match.motion_change_rotation_rad);
+  }
   const double n = std::max(1.0, sweeps);
   return sweeps * sweeps * velocity_covariance_ + Matrix6d(n * sweeps * sweeps * change.cwiseAbs2().asDiagonal());
 }

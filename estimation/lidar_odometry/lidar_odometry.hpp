@@ -2,9 +2,9 @@
 // LOAM lidar odometry (paper §3.2) as one object fed sweep by sweep:
 //   1. rings recovered from elevation when the sweep has none;
 //   2. edge and planar features per ring by smoothness (eq. 13);
-//   3. deskew with the constant-velocity motion;
-//   4. scan-to-scan registration (eqs. 14-16) against the previous sweep, from the
-//      constant-velocity guess;
+//   3. deskew with the predicted motion: constant velocity, or the IMU's rotation and velocity
+//      change when samples come with the sweep (inertial_prediction.hpp);
+//   4. scan-to-scan registration (eqs. 14-16) against the previous sweep, from that guess;
 //   5. re-deskew with the solved motion;
 //   6. scan-to-map registration against the bounded local map, from the scan-to-scan result;
 //   7. the map takes the sweep as a keyframe when the lidar has moved enough.
@@ -46,6 +46,7 @@ struct Health {
 struct OdometryStep {
   double stamp_s = 0, previous_stamp_s = 0;
   bool has_motion = false;  // false on the first sweep
+  bool inertial_prediction = false;  // the guess and its prior came from the IMU (else constant velocity)
   // Scan-to-scan: T_{L(k-1) L(k)} (sweep-start frames) and its covariance in [dt; dtheta] of the
   // L(k-1) frame.
   Eigen::Isometry3d scan_motion = Eigen::Isometry3d::Identity();
@@ -73,8 +74,10 @@ class LidarOdometry {
  public:
   explicit LidarOdometry(const LidarOdometryConfig& config);
 
-  // Processes one sweep; the points may be reordered or have their rings assigned.
-  const OdometryStep& process(const LidarSweep& sweep);
+  // Processes one sweep; the points may be reordered or have their rings assigned. With
+  // config.inertial enabled, `imu` holds the samples from at least half a sweep before the
+  // previous sweep's start up to this sweep's start (older and later ones are ignored).
+  const OdometryStep& process(const LidarSweep& sweep, const InertialSamples* imu = nullptr);
   // Starts again at the latest pose (a commanded reset): the local map, the motion prior and the
   // health history are dropped. The next sweep is registered against the last one (the last
   // velocity as its initial guess only) and starts a new map with it, as the second sweep of a
@@ -89,7 +92,8 @@ class LidarOdometry {
  private:
   void run_scan_to_map(const Eigen::Isometry3d& T_previous, const Eigen::Isometry3d& guess,
                        const Matrix6d* guess_covariance);
-  Matrix6d predicted_motion_covariance(double sweeps) const;
+  bool inertial_guess(const InertialSamples& imu, double stamp_s, double duration_s, Eigen::Isometry3d& guess) const;
+  Matrix6d predicted_motion_covariance(double sweeps, double duration_s, bool inertial) const;
   void update_velocity_covariance(const Matrix6d& motion_information, double sweeps);
   void update_health();
 
@@ -108,6 +112,8 @@ class LidarOdometry {
   bool initialised_ = false;
   long sweeps_ = 0;
   double last_stamp_s_ = 0, last_map_stamp_s_ = 0;
+  double stamp_before_s_ = 0;  // the sweep before the last one: velocity_ runs from it
+  Eigen::Isometry3d T_map_before_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // motion over one sweep
   // Covariance of velocity_ in its tangent [dt; dtheta] (lidar frame at the sweep start).
   Matrix6d velocity_covariance_ = Matrix6d::Zero();

@@ -3,6 +3,8 @@
 // `lidar_odometry:` config section maps onto these one to one (config/base.yaml documents them).
 #include <cstddef>
 
+#include "estimation/lidar_odometry/inertial_prediction.hpp"
+
 namespace deckloc::est::lo {
 
 // Ring recovery from elevation angles (scans without a ring field, e.g. KITTI .bin).
@@ -136,6 +138,9 @@ struct LidarOdometryConfig {
   MatchConfig match;
   DegeneracyConfig degeneracy;
   LocalMapConfig map;
+  // IMU-aided prediction (inertial_prediction.hpp): off by default, and off whenever the sweep
+  // comes without samples covering it (constant velocity then, as eq. 16).
+  InertialConfig inertial;
   bool deskew = true;             // undistort with the constant-velocity motion, then re-undistort
   int map_every_n_scans = 1;      // scan-to-map refinement rate (1 = every scan)
   // Scan-to-map matches every edge and planar candidate of the sweep, not only E_k and H_k (on a

@@ -1,0 +1,166 @@
+// The IMU-aided prediction of the lidar odometry: rotation and velocity change integrated from
+// samples, and the odometry following an accelerating rig along a corridor, whose scene leaves the
+// motion along it unconstrained.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estimation/lidar_odometry/inertial_prediction.hpp"
+#include "estimation/lidar_odometry/lidar_odometry.hpp"
+#include "tests/unit/lidar_odometry_test_scene.hpp"
+
+namespace deckloc::est::lo {
+namespace {
+
+constexpr double kImuPeriodS = 0.01;
+constexpr double kMaxGapS = 0.05;
+const Eigen::Vector3d kGravity(0, 0, -kStandardGravityMps2);
+
+Eigen::Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+// A body turning at a constant rate `w` (body frame) from R0 at t = 0, its origin accelerating at
+// `a_map`: what a perfect IMU reads every period over [from_s, to_s].
+InertialSamples turning_body(const Eigen::Vector3d& w, const Eigen::Vector3d& a_map, double from_s, double to_s) {
+  InertialSamples s;
+  for (double t = from_s; t <= to_s + 1e-9; t += kImuPeriodS) {
+    const double angle = w.norm() * t;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix();
+    InertialSample x;
+    x.t_s = t;
+    x.angular_rate_radps = w;
+    x.specific_force_mps2 = R.transpose() * (a_map - kGravity);
+    s.push_back(x);
+  }
+  return s;
+}
+
+TEST(InertialPrediction, RotationAtAConstantRateIsExact) {
+  const Eigen::Vector3d w(0.1, -0.2, 0.3);
+  const InertialSamples s = turning_body(w, Eigen::Vector3d::Zero(), 0.0, 1.0);
+  Eigen::Matrix3d R;
+  // The interval starts and ends between samples.
+  ASSERT_TRUE(body_rotation(s, 0.013, 0.117, kMaxGapS, R));
+  const Eigen::Matrix3d expected = Eigen::AngleAxisd(w.norm() * 0.104, w.normalized()).toRotationMatrix();
+  EXPECT_LT((R - expected).norm(), 1e-12);
+}
+
+TEST(InertialPrediction, VelocityChangeInATurnIsTheAccelerationOverTheInterval) {
+  // 15 degrees/s of yaw while speeding up at 0.8 m/s^2 along the map's x.
+  const Eigen::Vector3d w(0, 0, 15.0 * 3.14159265358979323846 / 180.0);
+  const Eigen::Vector3d a(0.8, 0.0, 0.0);
+  const InertialSamples s = turning_body(w, a, 0.0, 2.0);
+  const double t0 = 0.505, t1 = 0.655, t_ref = 0.6;
+  Eigen::Vector3d dv;
+  ASSERT_TRUE(velocity_change(s, t0, t1, t_ref, yaw_rotation(w.z() * t_ref), Eigen::Vector3d::Zero(), kGravity,
+                              kMaxGapS, dv));
+  EXPECT_LT((dv - a * (t1 - t0)).norm(), 1e-9) << dv.transpose();
+}
+
+TEST(InertialPrediction, VelocityChangeOfALeverArmInATurn) {
+  // The body's origin stands still and turns; a point 2 m ahead and 3 m up moves on a circle.
+  const Eigen::Vector3d w(0, 0, 0.5);
+  const Eigen::Vector3d lever(2.0, 0.0, 3.0);
+  const InertialSamples s = turning_body(w, Eigen::Vector3d::Zero(), 0.0, 2.0);
+  const double t0 = 0.2, t1 = 0.9;
+  Eigen::Vector3d dv;
+  ASSERT_TRUE(velocity_change(s, t0, t1, t0, yaw_rotation(w.z() * t0), lever, kGravity, kMaxGapS, dv));
+  const auto velocity = [&](double t) { return Eigen::Vector3d(yaw_rotation(w.z() * t) * w.cross(lever)); };
+  EXPECT_LT((dv - (velocity(t1) - velocity(t0))).norm(), 1e-9) << dv.transpose();
+}
+
+TEST(InertialPrediction, AnIntervalTheSamplesDoNotCoverIsRefused) {
+  InertialSamples s = turning_body(Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d::Zero(), 0.0, 1.0);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d dv;
+  EXPECT_FALSE(body_rotation(InertialSamples{}, 0.1, 0.2, kMaxGapS, R));
+  EXPECT_FALSE(body_rotation(s, 0.9, 1.2, kMaxGapS, R));    // past the last sample
+  EXPECT_FALSE(body_rotation(s, -0.2, 0.1, kMaxGapS, R));   // before the first
+  EXPECT_FALSE(body_rotation(s, 0.3, 0.2, kMaxGapS, R));    // backwards
+  EXPECT_FALSE(velocity_change(s, 0.2, 0.3, 0.4, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), kGravity,
+                               kMaxGapS, dv));               // reference time outside the interval
+  s.erase(s.begin() + 40, s.begin() + 50);                   // 0.4-0.5 s missing: a 0.11 s gap
+  EXPECT_FALSE(body_rotation(s, 0.35, 0.55, kMaxGapS, R));
+  EXPECT_TRUE(body_rotation(s, 0.55, 0.75, kMaxGapS, R));
+}
+
+// A rig 2 m up in a corridor (floor and walls along x), at rest over the first sweep and then
+// speeding up at 1 m/s^2 along it: nothing in the scene constrains the motion along x. (The
+// second sweep's guess is "standing still", which is then right.)
+constexpr double kAccelerationMps2 = 1.0;
+constexpr double kStartsMovingS = 0.1;
+constexpr double kHeightM = 2.0;
+constexpr int kSweeps = 30;
+
+struct CorridorRun {
+  double along_error_m = 0;     // final position along the corridor against the truth
+  int inertial_sweeps = 0;      // sweeps whose guess came from the IMU
+  bool degenerate_at_end = false;
+};
+
+CorridorRun run_corridor(bool with_imu) {
+  test::Scene corridor;
+  corridor.walls_y = {-4.0, 4.0};
+  const test::LidarModel model;
+  const test::PoseAt rig = [](double t) {
+    const double s = t > kStartsMovingS ? t - kStartsMovingS : 0.0;
+    return test::pose_xyz_yaw(0.5 * kAccelerationMps2 * s * s, 0, kHeightM, 0);
+  };
+  InertialSamples imu;
+  for (double t = -0.2; t <= kSweeps * model.sweep_s + 1e-9; t += kImuPeriodS) {
+    InertialSample x;
+    x.t_s = t;
+    x.specific_force_mps2 = Eigen::Vector3d(t >= kStartsMovingS - 1e-9 ? kAccelerationMps2 : 0.0, 0, kStandardGravityMps2);
+    imu.push_back(x);
+  }
+  LidarOdometryConfig config;
+  config.max_points = 40000;
+  config.max_rings = 64;
+  config.inertial.enabled = with_imu;  // lidar frame = body frame = map frame at the start: level
+  LidarOdometry lo(config);
+  CorridorRun r;
+  for (int k = 0; k < kSweeps; ++k) {
+    const OdometryStep& step = lo.process(test::cast_sweep(corridor, model, k * model.sweep_s, rig), &imu);
+    r.inertial_sweeps += step.inertial_prediction ? 1 : 0;
+    r.degenerate_at_end = step.health.state == HealthState::kDegenerate;
+    r.along_error_m = step.T_map_lidar.translation().x() - rig(k * model.sweep_s).translation().x();
+  }
+  return r;
+}
+
+TEST(LidarOdometryInertial, FollowsAnAccelerationTheSceneCannotSee) {
+  const CorridorRun with_imu = run_corridor(true);
+  const CorridorRun without = run_corridor(false);
+  // Both are degenerate along the corridor. Without the IMU the along-corridor motion stays at
+  // the prediction of the second sweep, standing still: the truth has moved 0.5 * 1 * 2.8^2 m.
+  EXPECT_TRUE(with_imu.degenerate_at_end);
+  EXPECT_TRUE(without.degenerate_at_end);
+  EXPECT_EQ(without.inertial_sweeps, 0);
+  EXPECT_GT(std::abs(without.along_error_m), 3.0);
+  // With it every sweep from the third on is predicted from the samples, and the position follows.
+  EXPECT_EQ(with_imu.inertial_sweeps, kSweeps - 2);
+  EXPECT_LT(std::abs(with_imu.along_error_m), 0.05);
+}
+
+TEST(LidarOdometryInertial, WithoutSamplesItPredictsAtConstantVelocity) {
+  LidarOdometryConfig config;
+  config.max_points = 40000;
+  config.max_rings = 64;
+  config.inertial.enabled = true;
+  LidarOdometryConfig plain_config = config;
+  plain_config.inertial.enabled = false;
+  LidarOdometry with_empty(config), plain(plain_config);
+  const test::Scene scene = test::rich_scene();
+  const test::LidarModel model;
+  const test::PoseAt rig = test::moving_pose(test::pose_xyz_yaw(0, 0, kHeightM, 0), 0.0, Eigen::Vector3d(3, 0, 0), 0.1);
+  const InertialSamples none;
+  for (int k = 0; k < 5; ++k) {
+    const est::lo::LidarSweep sweep = test::cast_sweep(scene, model, k * model.sweep_s, rig);
+    const OdometryStep a = with_empty.process(sweep, &none);
+    const OdometryStep b = plain.process(sweep);
+    EXPECT_FALSE(a.inertial_prediction);
+    EXPECT_TRUE(a.T_map_lidar.isApprox(b.T_map_lidar, 1e-12)) << "sweep " << k;
+  }
+}
+
+}  // namespace
+}  // namespace deckloc::est::lo
