@@ -79,6 +79,12 @@ lidar_odometry:
   map_voxel_m: 0.4           # keyframe features downsampled on this grid
   keyframe_distance_m: 2.0   # a new keyframe after this much travel...
   keyframe_angle_deg: 5.0    # ...or this much rotation
+  # Prediction between sweeps from the IMU (gyro rotation, accelerometer velocity change) when
+  # sensors.imu is enabled, else constant velocity; 1 sigma of what it gets wrong against the deck
+  # (the ship's tilt leaks ~0.1 m/s^2 of gravity, the ship's rotation adds to the gyro's rate).
+  imu_aided: true
+  imu_accel_error_mps2: 0.2
+  imu_gyro_error_radps: 0.01
 
 # Camera-lidar calibration (paper section 2; estimation/calibration/). The MI keys are used by
 # `deckloc calibrate`; the rest by the live calibration task of `deckloc run`, which solves hand-eye

@@ -60,6 +60,8 @@ constexpr NumberRange kLoPointsPerKeyframe = NumberRange::closed(100, 200000);
 constexpr NumberRange kLoVoxelM = NumberRange::above(0, 10);
 constexpr NumberRange kLoKeyframeDistanceM = NumberRange::above(0, 100);
 constexpr NumberRange kLoKeyframeAngleDeg = NumberRange::above(0, 180);
+constexpr NumberRange kLoImuAccelErrorMps2 = NumberRange::above(0, 10);
+constexpr NumberRange kLoImuGyroErrorRadps = NumberRange::above(0, 1);
 // calibration: (config_types.hpp, CalibrationConfig)
 constexpr NumberRange kCalibMaxFrames = NumberRange::closed(1, 50);
 constexpr NumberRange kCalibMaxTranslationM = NumberRange::above(0, 2);
@@ -261,6 +263,9 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   reader.read_number("map_voxel_m", lo.map_voxel_m, kLoVoxelM);
   reader.read_number("keyframe_distance_m", lo.keyframe_distance_m, kLoKeyframeDistanceM);
   reader.read_number("keyframe_angle_deg", lo.keyframe_angle_deg, kLoKeyframeAngleDeg);
+  reader.read_flag("imu_aided", lo.imu_aided);
+  reader.read_number("imu_accel_error_mps2", lo.imu_accel_error_mps2, kLoImuAccelErrorMps2);
+  reader.read_number("imu_gyro_error_radps", lo.imu_gyro_error_radps, kLoImuGyroErrorRadps);
   reader.finish();
   if (!NumberRange::above(0, lo.edge_threshold).contains(lo.planar_threshold) ||
       lo.planar_threshold >= lo.edge_threshold) {

@@ -176,6 +176,14 @@ struct LidarOdometryTaskConfig {
   double map_voxel_m = 0.4;               // (0, 10]
   double keyframe_distance_m = 2.0;       // (0, 100]
   double keyframe_angle_deg = 5.0;        // (0, 180]
+  // IMU-aided prediction (estimation/lidar_odometry/inertial_prediction.hpp): between sweeps the
+  // gyro's rotation and the accelerometer's velocity change, when sensors.imu is enabled (its axes
+  // are the body's, at the body origin); otherwise, and for any sweep the samples do not cover,
+  // constant velocity. The errors are 1 sigma of what the IMU leaves unexplained against the deck
+  // (the ship's tilt leaks 0.1 m/s^2 of gravity per 0.6 degrees; the ship's rotation rates).
+  bool imu_aided = true;
+  double imu_accel_error_mps2 = 0.2;      // (0, 10]
+  double imu_gyro_error_radps = 0.01;     // (0, 1]
 };
 
 // Visual odometry (issue 5, paper section 3.1). The algorithm's parameters are the defaults of

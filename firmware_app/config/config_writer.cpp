@@ -207,6 +207,9 @@ void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
   put_number(out, "map_voxel_m", lo.map_voxel_m);
   put_number(out, "keyframe_distance_m", lo.keyframe_distance_m);
   put_number(out, "keyframe_angle_deg", lo.keyframe_angle_deg);
+  put_flag(out, "imu_aided", lo.imu_aided);
+  put_number(out, "imu_accel_error_mps2", lo.imu_accel_error_mps2);
+  put_number(out, "imu_gyro_error_radps", lo.imu_gyro_error_radps);
   out << YAML::EndMap;
 }
 

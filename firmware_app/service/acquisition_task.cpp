@@ -167,7 +167,7 @@ void AcquisitionTask::read_imu(TimeNs stamp) {
   if (st == hal::ReadStatus::kError) return report_error(SensorId::kImu, stamp, imu.error());
   if (st != hal::ReadStatus::kOk) return;
   note_sample(SensorId::kImu, stamp);
-  p_.send(p_.imu_queue, sample, TaskId::kFusion);
+  p_.send(p_.imu_queue, sample, TaskId::kLidarOdometry);  // its prediction between scans
 }
 
 void AcquisitionTask::read_ground_truth(TimeNs stamp) {

@@ -264,8 +264,6 @@ void run_fusion_task(Pipeline& p) {
       if (runner) runner->process(odo);
       return odo.to_stamp;
     }
-    hal::ImuSample imu;
-    if (p.imu_queue.pop(imu)) return imu.stamp;  // not used by fusion yet
     return std::nullopt;
   });
 }

@@ -15,34 +15,13 @@
 namespace deckloc::app {
 namespace {
 
-// The library's configuration from the service's: the lidar_odometry section, the lidar's own
-// limits, and the beam count the backend reports (0: rings recovered from elevation).
-est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, const hal::RigDescription& rig) {
-  const LidarOdometryTaskConfig& t = cfg.lidar_odometry;
-  est::lo::LidarOdometryConfig c;
-  c.rings.beams = rig.lidar ? rig.lidar->beams : cfg.sensors.lidar.beams;
-  c.max_points = static_cast<std::size_t>(cfg.sensors.lidar.max_points);
-  c.deskew = t.deskew;
-  c.map_every_n_scans = t.map_every_n_scans;
-  c.features.edge_threshold = t.edge_threshold;
-  c.features.planar_threshold = t.planar_threshold;
-  c.features.edges_per_sector = t.edges_per_sector;
-  c.features.planes_per_sector = t.planes_per_sector;
-  c.features.min_range_m = std::max(t.min_range_m, cfg.sensors.lidar.min_range_m);
-  c.features.max_range_m = std::min(t.max_range_m, cfg.sensors.lidar.max_range_m);
-  c.match.huber_loss_m = t.huber_loss_m;
-  c.match.edge_weight = t.edge_weight;
-  c.features.paint_contrast = t.paint_contrast;
-  c.match.paint_weight = t.paint_weight;
-  c.match.max_iterations = t.max_iterations;
-  c.degeneracy.min_eigenvalue = t.degenerate_eigenvalue;
-  c.map.keyframes = static_cast<std::size_t>(t.map_keyframes);
-  c.map.max_points_per_keyframe = static_cast<std::size_t>(t.map_points_per_keyframe);
-  c.map.voxel_size_m = t.map_voxel_m;
-  c.map.keyframe_distance_m = t.keyframe_distance_m;
-  c.map.keyframe_angle_deg = t.keyframe_angle_deg;
-  return c;
-}
+// The IMU samples may miss this many periods in a row (a late or dropped sample) before the
+// prediction of a scan falls back to constant velocity.
+constexpr double kImuMaxMissedSamples = 5.0;
+// The IMU samples kept for the next scan: those of this many sweeps (the prediction reaches back
+// half a sweep before the previous scan).
+constexpr double kImuWindowSweeps = 4.0;
+
 
 void copy_covariance(const est::lo::Matrix6d& cov, std::array<double, 36>& out) {
   for (int r = 0; r < 6; ++r) {
@@ -60,8 +39,22 @@ class LidarOdometryRunner {
         T_body_lidar_(body_lidar_of(p.config, p.rig)),
         T_deck_map_(sim::isometry_from_pose(to_pose(p.config.lidar_odometry.initial_pose)) * T_body_lidar_),
         resets_(p.odometry_resets),
-        pause_(p.mode) {
+        pause_(p.mode),
+        imu_capacity_(static_cast<std::size_t>(
+            std::ceil(kImuWindowSweeps * p.config.sensors.imu.rate_hz / p.config.sensors.lidar.rate_hz))) {
     sweep_.points.reserve(static_cast<std::size_t>(p.config.sensors.lidar.max_points));
+    imu_.reserve(imu_capacity_);
+  }
+
+  // An IMU sample for the prediction of the next scans: the window keeps the latest ones.
+  void take_imu(const hal::ImuSample& s) {
+    if (!odometry_.config().inertial.enabled) return;
+    if (imu_.size() >= imu_capacity_) imu_.erase(imu_.begin());
+    est::lo::InertialSample x;
+    x.t_s = to_seconds(s.stamp);
+    x.specific_force_mps2 = Eigen::Vector3d(s.specific_force[0], s.specific_force[1], s.specific_force[2]);
+    x.angular_rate_radps = Eigen::Vector3d(s.angular_rate[0], s.angular_rate[1], s.angular_rate[2]);
+    imu_.push_back(x);
   }
 
   void process(const hal::LidarScan& scan) {
@@ -89,7 +82,7 @@ class LidarOdometryRunner {
       q.ring = hp.ring == hal::kRingUnknown ? est::lo::kUnknownRing : hp.ring;
       sweep_.points.push_back(q);
     }
-    const est::lo::OdometryStep& step = odometry_.process(sweep_);
+    const est::lo::OdometryStep& step = odometry_.process(sweep_, &imu_);
     // Fusion gets only motions a registration produced; a failed one (lost) is not a measurement.
     // The scan-to-map motion first: fusion may solve the sweep's node as soon as one arrives, and
     // the refined motion is the one it prefers.
@@ -221,6 +214,8 @@ class LidarOdometryRunner {
   ResetWatch resets_;
   PauseWatch pause_;
   est::lo::LidarSweep sweep_;
+  std::size_t imu_capacity_;
+  est::lo::InertialSamples imu_;  // the latest samples, in time order, at most imu_capacity_
   std::array<OdometryMessage, 2> staged_{};  // at most one scan-to-scan and one scan-to-map motion
   std::size_t staged_count_ = 0;
   bool reported_ = false;
@@ -238,17 +233,58 @@ Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescript
   return sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
 }
 
+est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, const hal::RigDescription& rig) {
+  const LidarOdometryTaskConfig& t = cfg.lidar_odometry;
+  est::lo::LidarOdometryConfig c;
+  c.rings.beams = rig.lidar ? rig.lidar->beams : cfg.sensors.lidar.beams;
+  c.max_points = static_cast<std::size_t>(cfg.sensors.lidar.max_points);
+  c.deskew = t.deskew;
+  c.map_every_n_scans = t.map_every_n_scans;
+  c.features.edge_threshold = t.edge_threshold;
+  c.features.planar_threshold = t.planar_threshold;
+  c.features.edges_per_sector = t.edges_per_sector;
+  c.features.planes_per_sector = t.planes_per_sector;
+  c.features.min_range_m = std::max(t.min_range_m, cfg.sensors.lidar.min_range_m);
+  c.features.max_range_m = std::min(t.max_range_m, cfg.sensors.lidar.max_range_m);
+  c.match.huber_loss_m = t.huber_loss_m;
+  c.match.edge_weight = t.edge_weight;
+  c.features.paint_contrast = t.paint_contrast;
+  c.match.paint_weight = t.paint_weight;
+  c.match.max_iterations = t.max_iterations;
+  c.degeneracy.min_eigenvalue = t.degenerate_eigenvalue;
+  c.map.keyframes = static_cast<std::size_t>(t.map_keyframes);
+  c.map.max_points_per_keyframe = static_cast<std::size_t>(t.map_points_per_keyframe);
+  c.map.voxel_size_m = t.map_voxel_m;
+  c.map.keyframe_distance_m = t.keyframe_distance_m;
+  c.map.keyframe_angle_deg = t.keyframe_angle_deg;
+  c.inertial.enabled = t.imu_aided && cfg.sensors.imu.enabled;
+  c.inertial.accel_error_mps2 = t.imu_accel_error_mps2;
+  c.inertial.gyro_error_radps = t.imu_gyro_error_radps;
+  c.inertial.max_sample_gap_s = kImuMaxMissedSamples / cfg.sensors.imu.rate_hz;
+  c.inertial.T_body_lidar = body_lidar_of(cfg, rig);
+  // The map is the first scan's lidar frame; the deck's down in it, as the start pose puts it.
+  const Eigen::Isometry3d T_deck_map = sim::isometry_from_pose(to_pose(t.initial_pose)) * c.inertial.T_body_lidar;
+  c.inertial.gravity_map_mps2 = T_deck_map.linear().transpose() * Eigen::Vector3d(0, 0, -est::lo::kStandardGravityMps2);
+  return c;
+}
+
 void run_lidar_odometry_task(Pipeline& p) {
   // Allocated once, before the first scan: the odometry's buffers and its bounded local map.
   std::unique_ptr<LidarOdometryRunner> runner;
   if (p.config.lidar_odometry.enabled) runner = std::make_unique<LidarOdometryRunner>(p);
   run_queue_task(
       p, TaskId::kLidarOdometry,
-      [&p, &runner]() -> std::optional<TimeNs> {
+      [&p, &runner]() -> std::optional<Handled> {
+        // IMU samples first: every one sent before a scan is then taken before that scan.
+        hal::ImuSample imu;
+        if (p.imu_queue.pop(imu)) {
+          if (runner) runner->take_imu(imu);
+          return Handled{imu.stamp, false};
+        }
         LidarMessage msg;
         if (!p.lidar_queue.pop(msg)) return std::nullopt;
         if (runner) runner->process(*msg.scan);
-        return msg.scan->stamp;  // the slot returns to the pool when msg goes out of scope
+        return Handled{msg.scan->stamp, true};  // the slot returns to the pool when msg goes out of scope
       },
       [&runner] {
         if (runner) runner->publish_staged();

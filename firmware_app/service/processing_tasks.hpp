@@ -3,8 +3,9 @@
 // input, records its run time, and reports that the input has left the pipeline.
 //
 // The estimators plug in here as their issues land. Lidar odometry (#4, lidar_odometry_task.cpp)
-// publishes relative motions (scan-to-scan, scan-to-map) with covariance to fusion, T_deck_body
-// to lo.tum and its health (ok / degenerate along a deck axis / lost) to health.csv; visual
+// keeps the IMU samples for its prediction between scans and publishes relative motions
+// (scan-to-scan, scan-to-map) with covariance to fusion, T_deck_body to lo.tum and its health
+// (ok / degenerate along a deck axis / lost) to health.csv; visual
 // odometry (#5, visual_odometry_task.cpp) frame-to-frame motions, vo.tum and its health (ok /
 // weak / lost). Fusion (#7, fusion_task.cpp) turns both into the fused T_deck_body at lidar rate
 // (fused.tum, the kFused stream) and its health. Calibration (#6, calibration_task.cpp) pairs the
@@ -15,6 +16,7 @@
 
 #include <Eigen/Geometry>
 
+#include "estimation/lidar_odometry/lidar_odometry_config.hpp"
 #include "firmware_app/service/pipeline.hpp"
 
 namespace deckloc::app {
@@ -22,6 +24,11 @@ namespace deckloc::app {
 // The lidar mount T_body_lidar: the dataset's camera-lidar extrinsic (KITTI Tr) with the
 // configured camera mount when the backend gives one, otherwise the configured lidar mount.
 Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescription& rig);
+
+// The lidar odometry's configuration from the service's: the lidar_odometry section, the lidar's
+// own limits, the beam count the backend reports (0: rings recovered from elevation), and the
+// IMU-aided prediction's mount and gravity (the benchmark runs the library with it too).
+est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, const hal::RigDescription& rig);
 
 // An odometry's health row for health.csv (through the output queue).
 inline void send_estimator_health(Pipeline& p, TimeNs stamp, EstimatorId estimator, EstimatorState state,

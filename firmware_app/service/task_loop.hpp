@@ -24,9 +24,19 @@ inline void record_activation(Pipeline& p, TaskId id, TimeNs data_stamp, TimeNs 
   p.send_output(t);
 }
 
+// What one wake-up of a queue task handled: its data time, and whether it was an activation to
+// time. A side input only buffered for the next one (the IMU samples the lidar odometry keeps
+// for its next scan) is not: 100 Hz of microsecond records would bury the per-scan figures.
+struct Handled {
+  TimeNs stamp = 0;
+  bool timed = true;
+};
+inline Handled as_handled(TimeNs stamp) { return Handled{stamp, true}; }
+inline Handled as_handled(const Handled& h) { return h; }
+
 // A queue-triggered task: one wake-up per message. `handle_one` pops and processes one input
-// and returns its data time, or nullopt when there was none (its message was dropped by the
-// producer, or the wake-up was the stop signal).
+// and returns its data time (or a Handled), or nullopt when there was none (its message was
+// dropped by the producer, or the wake-up was the stop signal).
 // `after_activation` runs once the activation has been timed and recorded, before its input leaves
 // the pipeline: a task that feeds another (lidar odometry -> fusion) hands its messages on there,
 // so that in lock-step its own timing record always precedes the consumer's and outputs stay
@@ -37,12 +47,15 @@ void run_queue_task(Pipeline& p, TaskId id, HandleOne&& handle_one, AfterActivat
   for (;;) {
     wakeup.wait();
     const TimeNs wall0 = wall_time_ns(), cpu0 = thread_cpu_time_ns();
-    const std::optional<TimeNs> stamp = handle_one();
-    if (!stamp) {
+    const auto result = handle_one();
+    if (!result) {
       if (p.stopping.load(std::memory_order_acquire)) return;
       continue;
     }
-    record_activation(p, id, *stamp, wall_time_ns() - wall0, thread_cpu_time_ns() - cpu0);
+    const Handled handled = as_handled(*result);
+    if (handled.timed) {
+      record_activation(p, id, handled.stamp, wall_time_ns() - wall0, thread_cpu_time_ns() - cpu0);
+    }
     after_activation();
     p.in_flight.done();
   }

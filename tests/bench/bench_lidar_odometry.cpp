@@ -1,8 +1,9 @@
-// Time per sweep of the lidar odometry (feature extraction, deskew, scan-to-scan, scan-to-map and
-// map update: one LidarOdometry::process call) on one core, on the sweeps of the simulator's
-// nominal scenario (32 x 360, generated in-process with the camera disabled). Sweeps are processed
-// in order, as the service does; the counters give the mean and the 99th percentile per sweep, of
-// the wall time and of the thread's CPU time (cpu_*: what the sweep costs, whatever else runs).
+// Time per sweep of the lidar odometry (feature extraction, IMU-aided prediction, deskew,
+// scan-to-scan, scan-to-map and map update: one LidarOdometry::process call) on one core, on the
+// sweeps and IMU samples of the simulator's nominal scenario (32 x 360, generated in-process with
+// the camera disabled), configured as the service configures it. Sweeps are processed in order,
+// as the service does; the counters give the mean and the 99th percentile per sweep, of the wall
+// time and of the thread's CPU time (cpu_*: what the sweep costs, whatever else runs).
 //   build/bin/bench_lidar_odometry
 //   build/bin/bench_lidar_odometry --benchmark_filter=Nominal/300   # 30 s of the run
 #include <benchmark/benchmark.h>
@@ -11,12 +12,14 @@
 #include <chrono>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "estimation/lidar_odometry/lidar_odometry.hpp"
 #include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/service/backend_factory.hpp"
+#include "firmware_app/service/processing_tasks.hpp"
 
 namespace deckloc {
 namespace {
@@ -45,7 +48,8 @@ void add_distribution(benchmark::State& state, const std::string& prefix, const 
 
 struct Recording {
   std::vector<est::lo::LidarSweep> sweeps;
-  std::size_t max_points = 0;
+  est::lo::InertialSamples imu;  // the whole run's, in time order
+  est::lo::LidarOdometryConfig config;
   std::string error;
 };
 
@@ -56,12 +60,24 @@ const Recording& nominal_sweeps() {
     try {
       const app::ServiceConfig cfg = app::load_config(
           std::string(DECKLOC_SOURCE_DIR) + "/config/scenarios/nominal.yaml", {"sensors.camera.enabled=false"});
-      r.max_points = static_cast<std::size_t>(cfg.sensors.lidar.max_points);
       const std::unique_ptr<hal::Backend> backend = app::open_backend(cfg);
+      r.config = app::lidar_odometry_config_of(cfg, backend->rig());
       hal::LidarScan scan;
-      scan.reserve(r.max_points);
+      scan.reserve(r.config.max_points);
       hal::Lidar* lidar = backend->lidar();
+      hal::Imu* imu = backend->imu();
       while (lidar->next_sample_time() && static_cast<int>(r.sweeps.size()) < kMaxSweeps) {
+        // The IMU samples that reach the service before the scan, as the acquisition sends them.
+        const std::optional<TimeNs> available = lidar->next_available_time();
+        hal::ImuSample sample;
+        while (imu != nullptr && available && imu->next_sample_time() && *imu->next_sample_time() <= *available) {
+          if (imu->read(sample) != hal::ReadStatus::kOk) continue;
+          est::lo::InertialSample x;
+          x.t_s = to_seconds(sample.stamp);
+          x.specific_force_mps2 = Eigen::Vector3d(sample.specific_force[0], sample.specific_force[1], sample.specific_force[2]);
+          x.angular_rate_radps = Eigen::Vector3d(sample.angular_rate[0], sample.angular_rate[1], sample.angular_rate[2]);
+          r.imu.push_back(x);
+        }
         if (lidar->read(scan) != hal::ReadStatus::kOk) continue;
         est::lo::LidarSweep s;
         s.stamp_s = to_seconds(scan.stamp);
@@ -86,22 +102,19 @@ void BM_LidarOdometryNominal(benchmark::State& state) {
     return;
   }
   const std::size_t count = std::min(rec.sweeps.size(), static_cast<std::size_t>(state.range(0)));
-  est::lo::LidarOdometryConfig config;
-  config.max_points = rec.max_points;
-  config.rings.beams = 32;
   std::vector<double> ms, cpu_ms;
   ms.reserve(count);
   cpu_ms.reserve(count);
   for (auto _ : state) {
     state.PauseTiming();
-    est::lo::LidarOdometry lo(config);  // a fresh run each iteration: allocation is not timed
+    est::lo::LidarOdometry lo(rec.config);  // a fresh run each iteration: allocation is not timed
     ms.clear();
     cpu_ms.clear();
     state.ResumeTiming();
     for (std::size_t i = 0; i < count; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_ms();
-      benchmark::DoNotOptimize(lo.process(rec.sweeps[i]).T_map_lidar);
+      benchmark::DoNotOptimize(lo.process(rec.sweeps[i], &rec.imu).T_map_lidar);
       cpu_ms.push_back(thread_cpu_ms() - c0);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
