@@ -9,6 +9,7 @@ loop:
   mode: lockstep        # lockstep: deterministic replay and sim; realtime: follow the wall clock
   max_duration_s: 0     # 0 = until the input ends or SIGINT/SIGTERM
   lock_memory: true     # mlockall where permitted; a warning where not
+  pin_threads: true     # false: threads[].cpu and the bundle adjustment's cpu are not applied
 
 # Every queue and pool is allocated once at start-up and never grows; a full queue drops its
 # oldest entry and counts it.

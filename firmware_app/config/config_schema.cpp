@@ -174,6 +174,7 @@ void read_loop(FieldReader& top, LoopConfig& loop) {
   reader.read_choice("mode", loop.mode, loop_mode_choices());
   reader.read_number("max_duration_s", loop.max_duration_s, kLoopMaxDurationS);
   reader.read_flag("lock_memory", loop.lock_memory);
+  reader.read_flag("pin_threads", loop.pin_threads);
   reader.finish();
 }
 

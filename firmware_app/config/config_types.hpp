@@ -113,6 +113,10 @@ struct LoopConfig {
   LoopMode mode = LoopMode::kLockStep;  // lockstep|realtime
   double max_duration_s = 0;  // [0, 86400]; 0 = until the input ends or a signal arrives
   bool lock_memory = true;    // mlockall when permitted; a warning when not
+  // false: no task thread is pinned, whatever threads[].cpu and
+  // visual_odometry.bundle_adjustment.cpu say. For runs side by side on a shared machine (the
+  // scenario checks): the configured placement is the target's.
+  bool pin_threads = true;
 };
 
 // Capacities of every queue and pool; allocated once at start-up, never grown. When a queue is

@@ -46,6 +46,7 @@ void put_loop(YAML::Emitter& out, const LoopConfig& loop) {
   out << YAML::Key << "mode" << YAML::Value << choice_name(loop_mode_choices(), loop.mode);
   put_number(out, "max_duration_s", loop.max_duration_s);
   put_flag(out, "lock_memory", loop.lock_memory);
+  put_flag(out, "pin_threads", loop.pin_threads);
   out << YAML::EndMap;
 }
 

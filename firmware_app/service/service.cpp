@@ -114,6 +114,7 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
     // producer waiting on a lower-priority consumer pinned to its CPU would starve it forever.
     // Priorities are a real-time matter, so lock-step uses normal scheduling (pinning stays).
     if (p.lock_step) tr.config.priority = 0;
+    if (!p.config.loop.pin_threads) tr.config.cpu = -1;
     threads.push_back(start_task_thread(tr.config, errors.guard(task_names()[index_of(id)].c_str(),
                                                                 std::move(body)),
                                         &tr.placement));

@@ -59,7 +59,8 @@ class VisualOdometryRunner {
         T_deck_world_(sim::isometry_from_pose(to_pose(p.config.visual_odometry.initial_pose)) * T_body_camera_),
         resets_(p.odometry_resets),
         pause_(p.mode) {
-    const BundleAdjustmentTaskConfig& ba = p.config.visual_odometry.bundle_adjustment;
+    BundleAdjustmentTaskConfig ba = p.config.visual_odometry.bundle_adjustment;
+    if (!p.config.loop.pin_threads) ba.cpu = -1;
     if (ba.mode == BundleAdjustmentMode::kThread) {
       ba_task_ = std::make_unique<LocalBaTask>(ba, p.lock_step, odometry_.config().local_ba, p.local_ba_stats);
       if (!ba_task_->placement().warning.empty())

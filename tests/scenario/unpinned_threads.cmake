@@ -3,6 +3,4 @@
 # on the simulator the acquisition thread renders the cameras and is the heaviest, and ctest runs
 # several checks side by side, so with it pinned every check's renderer shared cpu 0 while cpu 1
 # stood ~40% idle. Lock-step runs are deterministic whatever the placement.
-set(DECKLOC_UNPINNED_THREADS
-    --set threads[0].cpu=-1 --set threads[1].cpu=-1 --set threads[2].cpu=-1 --set threads[3].cpu=-1
-    --set threads[4].cpu=-1 --set threads[5].cpu=-1 --set visual_odometry.bundle_adjustment.cpu=-1)
+set(DECKLOC_UNPINNED_THREADS --set loop.pin_threads=false)

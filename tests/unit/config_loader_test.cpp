@@ -31,7 +31,7 @@ TEST(ConfigLoader, MinimalConfigKeepsTheDocumentedDefaults) {
 
 TEST(ConfigLoader, ReadsEveryKindOfValue) {
   const ServiceConfig cfg = load_minimal_with(
-      "loop: {mode: realtime, max_duration_s: 12.5, lock_memory: false}\n"
+      "loop: {mode: realtime, max_duration_s: 12.5, lock_memory: false, pin_threads: false}\n"
       "sensors:\n"
       "  camera: {rate_hz: 15, max_width: 800, fx: 718.856, "
       "T_body_camera: {xyz_m: [0.1, -0.2, +1.5], rpy_deg: [-90, 0, -90]}}\n"
@@ -44,6 +44,7 @@ TEST(ConfigLoader, ReadsEveryKindOfValue) {
   EXPECT_EQ(cfg.loop.mode, LoopMode::kRealTime);
   EXPECT_EQ(cfg.loop.max_duration_s, 12.5);
   EXPECT_FALSE(cfg.loop.lock_memory);
+  EXPECT_FALSE(cfg.loop.pin_threads);
   EXPECT_EQ(cfg.sensors.camera.rate_hz, 15);
   EXPECT_EQ(cfg.sensors.camera.max_width, 800);
   EXPECT_EQ(cfg.sensors.camera.fx, 718.856);

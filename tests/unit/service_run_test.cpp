@@ -119,6 +119,18 @@ TEST_F(ServiceRun, LockStepIsDeterministic) {
             first_columns(read_file(out("det_b") / "timing.csv")));
 }
 
+// loop.pin_threads=false (the scenario checks, run side by side): the configured cpus are not
+// applied to any task thread.
+TEST_F(ServiceRun, PinThreadsOffLeavesEveryThreadUnpinned) {
+  const RunReport pinned = run(config(), out("pinned"));
+  bool any_pinned = false;
+  for (const ThreadReport& t : pinned.threads) any_pinned = any_pinned || t.config.cpu >= 0;
+  EXPECT_TRUE(any_pinned);  // the configured placement pins some
+  const RunReport r = run(config({"loop.pin_threads=false"}), out("unpinned"));
+  ASSERT_EQ(r.threads.size(), pinned.threads.size());
+  for (const ThreadReport& t : r.threads) EXPECT_EQ(t.config.cpu, -1) << t.config.name;
+}
+
 TEST_F(ServiceRun, LockStepNeverDropsEvenWithTinyQueues) {
   const RunReport r = run(config({"capacity.camera_queue=1", "capacity.lidar_queue=1",
                                   "capacity.stereo_frame_pool=3", "capacity.lidar_scan_pool=3",
