@@ -57,7 +57,7 @@ set_tests_properties(scenario_lidar_odometry PROPERTIES LABELS scenario TIMEOUT 
 #
 # Fusion on every scenario of config/scenarios/ at CI size, one test each so that ctest runs them
 # in parallel (tests/scenario/fusion_scenario.cmake, which holds each one's CI size and bounds;
-# ~1-2 min each on one core).
+# 3-5 min each with four checks on two cores).
 file(GLOB DECKLOC_SCENARIO_FILES CONFIGURE_DEPENDS ${DECKLOC_ROOT}/config/scenarios/*.yaml)
 foreach(file IN LISTS DECKLOC_SCENARIO_FILES)
   get_filename_component(name ${file} NAME_WE)

@@ -13,17 +13,18 @@ set(CI_DURATION_S 25)
 set(overrides "sim.camera_scale=0.5" "sim.duration_s=${CI_DURATION_S}")
 # Bounds: the issue's targets where this size meets them with margin, else what this size
 # measured (fused ATE / max, metres; the runs are lock-step, so they repeat exactly) plus about
-# a quarter. Measured: nominal 0.021/0.049, rough_sea 0.028/0.061, visual_degraded 0.038/0.083,
-# lidar_dropout 0.022/0.064, camera_freeze 0.037/0.099, extrinsic_shift 0.023/0.051 (the
-# camera's mount change is not followed: live calibration does not detect it within this run),
-# lidar_degenerate 0.043/0.083 (the lidar, 0.79 m off, is biased along the deck while it says it
-# is whole: its bias per interval is below what one interval's gate can tell).
+# a quarter. Measured with the lidar odometry's IMU-aided prediction: nominal 0.018/0.051,
+# rough_sea 0.030/0.065, visual_degraded 0.034/0.081, lidar_dropout 0.025/0.092 (along the deck
+# 1-3 s after the lidar returns, while its new map is degenerate along it; 0.022/0.064 before the
+# IMU-aided prediction), camera_freeze 0.026/0.091, extrinsic_shift 0.020/0.054 (the camera's
+# mount change is not followed: live calibration does not detect it within this run),
+# lidar_degenerate 0.035/0.070.
 set(max_ate_m 0.05)
 set(max_error_m 0.10)
 if(SCENARIO STREQUAL "camera_freeze")
   list(APPEND overrides "sim.faults=[{kind: camera_freeze, start_s: 10, duration_s: 8}]")
   set(max_ate_m 0.07)
-  set(max_error_m 0.13)
+  set(max_error_m 0.115)
 elseif(SCENARIO STREQUAL "lidar_dropout")
   list(APPEND overrides "sim.faults=[{kind: lidar_dropout, start_s: 10, duration_s: 8}]")
   set(max_ate_m 0.07)
@@ -32,9 +33,6 @@ elseif(SCENARIO STREQUAL "visual_degraded")
 elseif(SCENARIO STREQUAL "extrinsic_shift")
   list(APPEND overrides
        "sim.mount_shifts=[{sensor: camera, start_s: 10, ramp_s: 0.2, xyz_m: [0.03, -0.03, 0.0283], rpy_deg: [1.2, -1.0, 1.2]}]")
-elseif(SCENARIO STREQUAL "lidar_degenerate")
-  set(max_ate_m 0.055)
-  set(max_error_m 0.105)
 endif()
 
 set(out ${OUT_DIR}/${SCENARIO})

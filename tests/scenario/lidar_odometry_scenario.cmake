@@ -1,8 +1,9 @@
 # Scenario check of the lidar odometry (label "scenario", not part of -L unit; ~10 s):
 #   1. the first 20 s of `nominal` with the camera disabled: lo.tum against ground truth, SE(3)-
-#      aligned ATE RMSE and drift per 10 m within regression bounds (measured 0.043 m and 0.71 %
-#      with paint points and the tracked motion prior; 0.28 m and 3.0 % before them; the issue's
-#      targets, 0.10 m and 0.5 % over the whole run, are not met yet: the whole run gives 3.6 m);
+#      aligned ATE RMSE and drift per 10 m within regression bounds (measured 0.043 m and 0.57 %
+#      with paint points, the tracked motion prior and the IMU-aided prediction; 0.28 m and 3.0 %
+#      before the first two; the issue's targets, 0.10 m and 0.5 % over the whole run, are not met
+#      yet: the whole run gives 0.65 m and 1.8 %);
 #   2. the first 5 s of `lidar_degenerate`: health.csv must report lidar_odometry degenerate or
 #      lost within the first second (the cleared deck leaves the along-deck motion unconstrained).
 # Run: ctest --test-dir BUILD -L scenario
