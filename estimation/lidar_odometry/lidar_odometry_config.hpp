@@ -141,7 +141,7 @@ struct LidarOdometryConfig {
   // IMU-aided prediction (inertial_prediction.hpp): off by default, and off whenever the sweep
   // comes without samples covering it (constant velocity then, as eq. 16).
   InertialConfig inertial;
-  bool deskew = true;             // undistort with the constant-velocity motion, then re-undistort
+  bool deskew = true;             // undistort with the predicted motion, then re-undistort
   int map_every_n_scans = 1;      // scan-to-map refinement rate (1 = every scan)
   // Scan-to-map matches every edge and planar candidate of the sweep, not only E_k and H_k (on a
   // flight deck the few surfaces facing along the deck are otherwise crowded out by the deck),

@@ -22,7 +22,6 @@ constexpr double kImuMaxMissedSamples = 5.0;
 // half a sweep before the previous scan).
 constexpr double kImuWindowSweeps = 4.0;
 
-
 void copy_covariance(const est::lo::Matrix6d& cov, std::array<double, 36>& out) {
   for (int r = 0; r < 6; ++r) {
     for (int c = 0; c < 6; ++c) out[static_cast<std::size_t>(r * 6 + c)] = cov(r, c);

@@ -112,7 +112,8 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
     ThreadReport tr{p.thread_of(id), {}};
     // Lock-step runs on simulated time, where producers wait for consumers: a SCHED_FIFO
     // producer waiting on a lower-priority consumer pinned to its CPU would starve it forever.
-    // Priorities are a real-time matter, so lock-step uses normal scheduling (pinning stays).
+    // Priorities are a real-time matter, so lock-step uses normal scheduling (pinning stays,
+    // unless loop.pin_threads is off).
     if (p.lock_step) tr.config.priority = 0;
     if (!p.config.loop.pin_threads) tr.config.cpu = -1;
     threads.push_back(start_task_thread(tr.config, errors.guard(task_names()[index_of(id)].c_str(),
