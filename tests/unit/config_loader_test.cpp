@@ -121,7 +121,7 @@ TEST(ConfigErrors, NotANumberAndInfinityAreRejected) {
 TEST(ConfigErrors, SectionThatIsNotAMapListsItsKeys) {
   EXPECT_EQ(load_error(kMinimalConfig + "loop: 5\n"),
             "test.yaml:9: loop: expected a map of keys (got '5'; allowed keys: mode, "
-            "max_duration_s, lock_memory)");
+            "max_duration_s, lock_memory, pin_threads)");
 }
 
 TEST(ConfigErrors, MissingRequiredKeyIsNamed) {
