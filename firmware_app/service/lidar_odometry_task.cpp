@@ -49,11 +49,7 @@ class LidarOdometryRunner {
   void take_imu(const hal::ImuSample& s) {
     if (!odometry_.config().inertial.enabled) return;
     if (imu_.size() >= imu_capacity_) imu_.erase(imu_.begin());
-    est::lo::InertialSample x;
-    x.t_s = to_seconds(s.stamp);
-    x.specific_force_mps2 = Eigen::Vector3d(s.specific_force[0], s.specific_force[1], s.specific_force[2]);
-    x.angular_rate_radps = Eigen::Vector3d(s.angular_rate[0], s.angular_rate[1], s.angular_rate[2]);
-    imu_.push_back(x);
+    imu_.push_back(inertial_sample_of(s));
   }
 
   void process(const hal::LidarScan& scan) {
@@ -265,6 +261,14 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   const Eigen::Isometry3d T_deck_map = sim::isometry_from_pose(to_pose(t.initial_pose)) * c.inertial.T_body_lidar;
   c.inertial.gravity_map_mps2 = T_deck_map.linear().transpose() * Eigen::Vector3d(0, 0, -est::lo::kStandardGravityMps2);
   return c;
+}
+
+est::lo::InertialSample inertial_sample_of(const hal::ImuSample& s) {
+  est::lo::InertialSample x;
+  x.t_s = to_seconds(s.stamp);
+  x.specific_force_mps2 = Eigen::Vector3d(s.specific_force[0], s.specific_force[1], s.specific_force[2]);
+  x.angular_rate_radps = Eigen::Vector3d(s.angular_rate[0], s.angular_rate[1], s.angular_rate[2]);
+  return x;
 }
 
 void run_lidar_odometry_task(Pipeline& p) {

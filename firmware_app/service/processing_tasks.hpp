@@ -30,6 +30,9 @@ Eigen::Isometry3d body_lidar_of(const ServiceConfig& cfg, const hal::RigDescript
 // IMU-aided prediction's mount and gravity (the benchmark runs the library with it too).
 est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, const hal::RigDescription& rig);
 
+// A HAL IMU sample as the lidar odometry's prediction takes it (seconds, Eigen vectors).
+est::lo::InertialSample inertial_sample_of(const hal::ImuSample& s);
+
 // An odometry's health row for health.csv (through the output queue).
 inline void send_estimator_health(Pipeline& p, TimeNs stamp, EstimatorId estimator, EstimatorState state,
                                   const char* reason) {

@@ -71,12 +71,7 @@ const Recording& nominal_sweeps() {
         const std::optional<TimeNs> available = lidar->next_available_time();
         hal::ImuSample sample;
         while (imu != nullptr && available && imu->next_sample_time() && *imu->next_sample_time() <= *available) {
-          if (imu->read(sample) != hal::ReadStatus::kOk) continue;
-          est::lo::InertialSample x;
-          x.t_s = to_seconds(sample.stamp);
-          x.specific_force_mps2 = Eigen::Vector3d(sample.specific_force[0], sample.specific_force[1], sample.specific_force[2]);
-          x.angular_rate_radps = Eigen::Vector3d(sample.angular_rate[0], sample.angular_rate[1], sample.angular_rate[2]);
-          r.imu.push_back(x);
+          if (imu->read(sample) == hal::ReadStatus::kOk) r.imu.push_back(app::inertial_sample_of(sample));
         }
         if (lidar->read(scan) != hal::ReadStatus::kOk) continue;
         est::lo::LidarSweep s;
