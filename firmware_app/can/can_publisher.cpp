@@ -391,6 +391,11 @@ void CanPublisher::receive_all(TimeNs now) {
           command.mode = m;
           if (hand_over(command)) {
             mode_ = m;
+            // The heartbeat carries the new mode at once, out of its cycle (which restarts from
+            // now): a pose group sent under Localize never precedes the heartbeat saying so, and
+            // a receiver learns of a pause without waiting a heartbeat period.
+            send_heartbeat(now);
+            heartbeat_.next = now + heartbeat_.period;
             std::snprintf(rest, room, "now %s (%s)", to_string(m), mode_effect(m));
           } else {
             std::snprintf(rest, room, "not applied: no task takes it");

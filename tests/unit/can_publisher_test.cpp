@@ -278,7 +278,7 @@ TEST(CanPublisher, ModeRequestsSetTheModeThatTheHeartbeatCarriesAndOnlyLocalizeS
   EXPECT_EQ(pub.stats().poses_published, 1u);
 
   std::uint8_t counter = 0;
-  // Received at t (after that tick's heartbeat); the heartbeat 0.1 s later carries the mode.
+  // Received at t (after that tick's cyclic heartbeat); the heartbeat sent on applying it carries the mode.
   const auto send_mode = [&](double mode, double t) {
     bus.inbox.push_back(encode(request, std::vector<double>{mode}, counter++).frame);
     pub.tick(from_seconds(t), figures);
@@ -308,6 +308,50 @@ TEST(CanPublisher, ModeRequestsSetTheModeThatTheHeartbeatCarriesAndOnlyLocalizeS
   const std::vector<ServiceMode> expected = {ServiceMode::kStandby, ServiceMode::kCalibrateOnly,
                                              ServiceMode::kLocalize};
   EXPECT_EQ(modes, expected);
+}
+
+// The race a HIL run met: the request is read in a tick after that tick's heartbeat, and a pose
+// comes before the next tick. On the bus, no pose group may follow a heartbeat saying Standby.
+TEST(CanPublisher, AnAppliedModeGoesOutInAHeartbeatAtOnceAndTheCycleRestartsFromThere) {
+  RecordingBus bus;
+  CanConfig cfg = lidar_config();
+  cfg.heartbeat_rate_hz = 10;
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  pub.set_command_sink([](const DeckCommand&) { return true; });
+  NoFigures figures;
+  const MessageSpec& request = message(MessageId::kModeRequest);
+  pub.tick(from_seconds(1.0), figures);  // heartbeat (Localize), next due at 1.1 s
+  std::uint8_t counter = 0;
+  const auto request_mode = [&](double mode, double t) {
+    bus.inbox.push_back(encode(request, std::vector<double>{mode}, counter++).frame);
+    pub.tick(from_seconds(t), figures);
+  };
+  request_mode(0, 1.05);  // Standby, read between two heartbeats: one goes out now
+  pub.on_pose(pose_at(1.06, 1, 0, 0));
+  pub.tick(from_seconds(1.16), figures);  // the cyclic heartbeat, due at 1.15 s
+  request_mode(1, 1.18);                  // Localize, read after that tick's heartbeat
+  pub.on_pose(pose_at(1.19, 2, 0, 0));
+  pub.tick(from_seconds(1.25), figures);  // not due: the cycle restarted at 1.18 s
+  pub.tick(from_seconds(1.29), figures);  // due
+
+  // The bus as a receiver sees it: the pose groups sent while the last heartbeat said Standby.
+  int mode = -1, poses_in_standby = 0, poses = 0;
+  std::vector<int> heartbeat_modes;
+  for (const hal::CanFrame& f : bus.sent) {
+    DecodedFrame d;
+    ASSERT_EQ(decode(f, d), DecodeStatus::kOk);
+    if (f.id == static_cast<std::uint32_t>(MessageId::kHeartbeat)) {
+      mode = static_cast<int>(d.values[heartbeat::kMode]);
+      heartbeat_modes.push_back(mode);
+    } else if (f.id == static_cast<std::uint32_t>(MessageId::kPoseTime)) {
+      ++poses;
+      if (mode == 0) ++poses_in_standby;
+    }
+  }
+  EXPECT_EQ(heartbeat_modes, (std::vector<int>{1, 0, 0, 1, 1}));
+  EXPECT_EQ(poses, 1);  // the one after Localize; the one in Standby was withheld
+  EXPECT_EQ(poses_in_standby, 0);
+  EXPECT_EQ(pub.stats().poses_withheld, 1u);
 }
 
 // The sink of a service whose live calibration is off: it takes all but the calibration's reset.
