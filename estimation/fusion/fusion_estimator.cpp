@@ -122,6 +122,7 @@ FusionEstimator::LidarCandidate FusionEstimator::lidar_candidate_of(const Odomet
     c.covariance += config_.degenerate_variance * u * u.transpose();
     c.degenerate = true;
     c.degenerate_direction = u;
+    c.degenerate_direction_inertial = m.degenerate_direction_inertial;
   }
   return c;
 }
@@ -320,6 +321,7 @@ void FusionEstimator::finalise(const PendingNode& node) {
     lidar.reported_covariance = interval.reported_covariance;
     lidar.degenerate = interval.degenerate;
     lidar.degenerate_direction = interval.degenerate_direction;
+    lidar.degenerate_direction_inertial = interval.degenerate_direction_inertial;
   } else if (interval.present) {
     ++counters_.factors_outside_window;  // its start is not the previous node (after a gap)
   }
@@ -364,9 +366,14 @@ void FusionEstimator::finalise(const PendingNode& node) {
   // With no sensor, or only a lidar degenerate along a direction, the motion model carries the
   // node (along that direction): without it the solver is free to wander there.
   // Before any interval is fused there is no motion model; a degenerate lidar's own motion is
-  // then the best guess there is.
+  // then the best guess there is. So it is when that motion follows the lidar odometry's inertial
+  // prediction along its degenerate direction: the IMU measured the change of velocity that the
+  // motion model cannot know (camera disabled, nominal whole run, degenerate along the deck at
+  // 66-93 s while the aircraft sped up from 1.5 to 2.5 m/s: fused 5.51 m ATE against the lidar
+  // odometry's own 0.65 m).
   if (!visual.present && !(lidar.present && !lidar.degenerate)) {
-    graph_.add_between(prev, id, have_motion_model_ || !lidar.present ? predicted : lidar.motion,
+    const bool lidar_guess = lidar.present && (!have_motion_model_ || lidar.degenerate_direction_inertial);
+    graph_.add_between(prev, id, lidar_guess ? lidar.motion : predicted,
                        diagonal_covariance(config_.coast_sigma_translation_m, config_.coast_sigma_rotation_rad));
   }
   if (!visual.present && !lidar.present) {

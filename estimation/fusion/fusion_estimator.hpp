@@ -96,6 +96,7 @@ class FusionEstimator {
     Matrix6d reported_covariance = Matrix6d::Identity();  // without
     bool degenerate = false;
     Vector6d degenerate_direction = Vector6d::Zero();  // unit, body frame
+    bool degenerate_direction_inertial = false;        // see OdometryMeasurement
     OdometryHealth health = OdometryHealth::kOk;
   };
   struct PendingNode {
@@ -111,6 +112,7 @@ class FusionEstimator {
     double probability = 1.0;
     bool degenerate = false;
     Vector6d degenerate_direction = Vector6d::Zero();
+    bool degenerate_direction_inertial = false;
   };
   // One sensor's trajectory in its own frame, composed from its admitted motions since it was
   // last (re)started: Z at the latest node, and at recent nodes for motions over several.

@@ -28,6 +28,9 @@ struct OdometryMeasurement {
   OdometryHealth health = OdometryHealth::kOk;
   // kDegenerate: the weakest direction [t; θ] in the sensor frame at to_s (need not be unit).
   Vector6d degenerate_direction = Vector6d::Zero();
+  // kDegenerate: the motion along that direction is the odometry's own inertial prediction (the
+  // lidar odometry's IMU-aided one, which keeps it there), not a constant-velocity guess.
+  bool degenerate_direction_inertial = false;
 };
 
 // Why a sensor's factors were or were not used over the latest node interval.

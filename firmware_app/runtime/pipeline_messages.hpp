@@ -40,8 +40,10 @@ struct OdometryMessage {
   hal::Pose3 motion;  // T_from_to
   std::array<double, 36> covariance{};  // row-major; right perturbation of motion, [t; theta]
   EstimatorState health = EstimatorState::kOk;
-  // kDegenerate: the weakest direction [t; theta] in the sensor frame at to_stamp (unit).
+  // kDegenerate: the weakest direction [t; theta] in the sensor frame at to_stamp (unit), and
+  // whether the motion along it is the odometry's IMU-aided prediction.
   std::array<double, 6> degenerate_direction{};
+  bool degenerate_direction_inertial = false;
 };
 
 // A bounded text field: messages carry no heap strings.

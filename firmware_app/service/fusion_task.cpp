@@ -89,6 +89,7 @@ fu::OdometryMeasurement measurement_of(const OdometryMessage& msg) {
     m.degenerate_direction(r) = msg.degenerate_direction[static_cast<std::size_t>(r)];
   }
   m.health = health_of(msg.health);
+  m.degenerate_direction_inertial = msg.degenerate_direction_inertial;
   return m;
 }
 

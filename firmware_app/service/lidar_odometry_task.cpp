@@ -143,6 +143,8 @@ class LidarOdometryRunner {
     for (std::size_t i = 0; i < staged_count_; ++i) {
       staged_[i].health = state;
       for (int k = 0; k < 6; ++k) staged_[i].degenerate_direction[static_cast<std::size_t>(k)] = d(k);
+      // The registration keeps the prediction along a degenerate direction (solution remapping).
+      staged_[i].degenerate_direction_inertial = step.inertial_prediction;
     }
   }
 

@@ -111,6 +111,44 @@ TEST(FusionEstimator, DegenerateLidarLeavesOutOnlyItsDegenerateDirection) {
   }
 }
 
+// Without a camera, a lidar degenerate along x leaves that direction to a guess. When the lidar
+// odometry's motion there is its IMU-aided prediction, that guess is the lidar's motion (the
+// IMU saw the speed change along the weave); otherwise it is fusion's constant-velocity model.
+TEST(FusionEstimator, ADegenerateLidarsInertialPredictionCarriesItsDegenerateDirectionWithoutACamera) {
+  StreamOptions o;
+  o.duration_s = 20.0;
+  const auto fused_error = [&o](bool inertial) {
+    std::vector<StreamEvent> events;
+    for (StreamEvent e : make_streams(o)) {
+      if (e.m.kind != fu::MeasurementKind::kLidarScan) continue;  // no camera on this rig
+      e.m.health = fu::OdometryHealth::kDegenerate;
+      e.m.degenerate_direction << 1, 0, 0, 0, 0, 0;
+      e.m.degenerate_direction_inertial = inertial;
+      events.push_back(e);
+    }
+    fu::FusionEstimator f(fu::FusionConfig{}, truth_at(0.0), false, true);
+    f.set_extrinsics(camera_mount(), lidar_mount());
+    const std::vector<fu::FusedPose> fused = run_fusion(f, events);
+    EXPECT_GT(fused.size(), 190u);
+    for (std::size_t i = 8; i < fused.size(); ++i) {
+      EXPECT_EQ(fused[i].sensors[kLidar].verdict, fu::SensorVerdict::kUsedPartly) << i;
+    }
+    return fused_rmse(fused);
+  };
+  const double coasted = fused_error(false), inertial = fused_error(true);
+  std::vector<StreamEvent> lidar_only;
+  for (const StreamEvent& e : make_streams(o)) {
+    if (e.m.kind == fu::MeasurementKind::kLidarScan) lidar_only.push_back(e);
+  }
+  const DeadReckoning lo = dead_reckon(lidar_only, fu::MeasurementKind::kLidarScan, lidar_mount());
+  const double lidar = position_rmse(lo.stamps, lo.poses);
+  RecordProperty("fused_coasted_m", std::to_string(coasted));
+  RecordProperty("fused_inertial_m", std::to_string(inertial));
+  RecordProperty("lidar_alone_m", std::to_string(lidar));
+  EXPECT_LT(inertial, 1.5 * lidar + 0.01) << "lidar alone " << lidar;
+  EXPECT_GT(coasted, 2.0 * inertial) << "inertial " << inertial << ", lidar alone " << lidar;
+}
+
 TEST(FusionEstimator, VisualTrackingLossLeavesTheLidarAloneAndTheCameraComesBackWithHysteresis) {
   StreamOptions o;
   o.duration_s = 12.0;
