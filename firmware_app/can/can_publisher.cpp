@@ -78,6 +78,9 @@ const char* mode_effect(ServiceMode m) {
     case ServiceMode::kStandby: return "the odometries and fusion pause, no pose on CAN";
     case ServiceMode::kLocalize: return "everything runs, the pose goes out; a paused part starts at its latest pose";
     case ServiceMode::kCalibrateOnly: return "everything runs, no pose on CAN";
+    case ServiceMode::kMaintenance:
+      return "the odometries, fusion and the live calibration pause, no pose on CAN; after it the calibration "
+             "starts again from the configured mount";
   }
   return "";
 }
@@ -381,12 +384,10 @@ void CanPublisher::receive_all(TimeNs now) {
         const int used = std::snprintf(text, sizeof text, "received DL_ModeRequest mode=%d%s; ", mode, counter_note);
         char* rest = text + std::clamp(used, 0, static_cast<int>(sizeof text) - 1);
         const std::size_t room = sizeof text - static_cast<std::size_t>(rest - text);
-        if (mode == static_cast<int>(ModeRequest::kMaintenance)) {
-          std::snprintf(rest, room, "not applied: Maintenance is not a mode of this build");
-        } else if (mode > static_cast<int>(ModeRequest::kMaintenance)) {
+        if (mode > static_cast<int>(ModeRequest::kMaintenance)) {
           std::snprintf(rest, room, "not applied: %d is not in the DBC's Mode table (0-3)", mode);
         } else {
-          const auto m = static_cast<ServiceMode>(mode);  // ModeRequest's values 0-2 are ServiceMode's
+          const auto m = static_cast<ServiceMode>(mode);  // ModeRequest's values are ServiceMode's
           DeckCommand command{DeckCommand::Kind::kSetMode, now, 0, 0, 0, 0};
           command.mode = m;
           if (hand_over(command)) {

@@ -8,6 +8,9 @@
 //   Standby        the odometries and fusion pause, and no pose goes out on CAN; the live
 //                  calibration, without their motions, keeps its estimate (its motion chains
 //                  break at the gap by their stamps).
+//   Maintenance    as Standby, and the live calibration pauses too (no solve); the ground crew
+//                  may work on the sensor mounts, so when the mode is left the calibration starts
+//                  again from the configured mount, as after a DL_Reset of it.
 // A paused task takes its inputs off its queue without using them, so nothing backs up. When it
 // runs again, the odometries and fusion start from their latest poses (new maps, a new window):
 // what happened during the pause was not followed.
@@ -16,24 +19,29 @@
 
 namespace deckloc::app {
 
-// Values as in the DBC's DL_ModeRequest.Mode table (Maintenance, 3, is not a mode of this build).
-enum class ServiceMode : std::uint8_t { kStandby = 0, kLocalize = 1, kCalibrateOnly = 2 };
+// Values as in the DBC's DL_ModeRequest.Mode table.
+enum class ServiceMode : std::uint8_t { kStandby = 0, kLocalize = 1, kCalibrateOnly = 2, kMaintenance = 3 };
 
-inline bool estimators_run_in(ServiceMode m) { return m != ServiceMode::kStandby; }
+inline bool estimators_run_in(ServiceMode m) {
+  return m == ServiceMode::kLocalize || m == ServiceMode::kCalibrateOnly;
+}
 inline bool pose_goes_out_in(ServiceMode m) { return m == ServiceMode::kLocalize; }
+inline bool calibration_runs_in(ServiceMode m) { return m != ServiceMode::kMaintenance; }
 
 inline const char* to_string(ServiceMode m) {
   switch (m) {
     case ServiceMode::kStandby: return "standby";
     case ServiceMode::kLocalize: return "localize";
     case ServiceMode::kCalibrateOnly: return "calibrate-only";
+    case ServiceMode::kMaintenance: return "maintenance";
   }
   return "?";
 }
 
 // Written by one thread (the output task), read by every estimation task; lock-free. Besides the
-// mode it counts the pauses, so that a task which had no input while paused (fusion, whose inputs
-// are the paused odometries' motions) still knows at its next input that it was.
+// mode it counts the pauses and the maintenance periods, so that a task which had no input or
+// period while paused (fusion, whose inputs are the paused odometries' motions; the calibration,
+// whose period may not fall inside a short maintenance) still knows afterwards that it was.
 class ServiceModeSwitch {
  public:
   void set(ServiceMode m) {
@@ -41,13 +49,37 @@ class ServiceModeSwitch {
     // The mode first: a reader that sees a pause's count then sees the mode that caused it.
     mode_.store(static_cast<std::uint8_t>(m), std::memory_order_release);
     if (estimators_run_in(old) && !estimators_run_in(m)) pauses_.fetch_add(1, std::memory_order_release);
+    if (calibration_runs_in(old) && !calibration_runs_in(m)) maintenances_.fetch_add(1, std::memory_order_release);
   }
   ServiceMode current() const { return static_cast<ServiceMode>(mode_.load(std::memory_order_acquire)); }
   std::uint32_t pauses() const { return pauses_.load(std::memory_order_acquire); }
+  std::uint32_t maintenances() const { return maintenances_.load(std::memory_order_acquire); }
 
  private:
   std::atomic<std::uint8_t> mode_{static_cast<std::uint8_t>(ServiceMode::kLocalize)};
   std::atomic<std::uint32_t> pauses_{0};
+  std::atomic<std::uint32_t> maintenances_{0};
+};
+
+// The live calibration's view of maintenance, taken once per period: whether it may solve now,
+// and whether a maintenance period began since it last looked (then it starts again from the
+// configured mount once the mode is left).
+class MaintenanceWatch {
+ public:
+  enum class Step : std::uint8_t { kRun, kRestart, kPaused };
+  explicit MaintenanceWatch(const ServiceModeSwitch& mode) : mode_(mode), seen_(mode.maintenances()) {}
+
+  Step next() {
+    const std::uint32_t maintenances = mode_.maintenances();  // before the mode, as in PauseWatch
+    if (!calibration_runs_in(mode_.current())) return Step::kPaused;
+    if (maintenances == seen_) return Step::kRun;
+    seen_ = maintenances;
+    return Step::kRestart;
+  }
+
+ private:
+  const ServiceModeSwitch& mode_;
+  std::uint32_t seen_;
 };
 
 // One task's view of the mode, taken once per input.

@@ -57,17 +57,22 @@ class CalibrationRunner {
         calibration_(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera)).inverse() *
                          body_lidar_of(p.config, p.rig),
                      online_config_of(p.config.calibration)),
-        resets_(p.calibration_resets) {}
+        resets_(p.calibration_resets),
+        maintenance_(p.mode) {}
 
   // One period: the queued motions into the calibration, then at most one solve. A DL_Reset of
-  // the calibration restarts it from the configured mount first (fusion keeps the extrinsic it
-  // was last handed until a new estimate converges).
+  // the calibration, or the end of a maintenance period, restarts it from the configured mount
+  // first (fusion keeps the extrinsic it was last handed until a new estimate converges). In
+  // maintenance the queue is drained and nothing is solved.
   TimeNs run_once() {
-    if (resets_.take()) calibration_.restart();
+    const MaintenanceWatch::Step step = maintenance_.next();
+    const bool paused = step == MaintenanceWatch::Step::kPaused;
+    if (resets_.take() || step == MaintenanceWatch::Step::kRestart) calibration_.restart();
     OdometryMessage m;
     TimeNs newest = 0;
     while (p_.calibration_queue.pop(m)) {
       newest = std::max(newest, m.to_stamp);
+      if (paused) continue;
       const bool usable = m.has_motion && m.health == EstimatorState::kOk;
       const Eigen::Isometry3d motion = sim::isometry_from_pose(m.motion);
       if (m.source == OdometryMessage::Source::kVisualFrame) {
@@ -76,6 +81,7 @@ class CalibrationRunner {
         calibration_.add_lidar_motion(m.from_stamp, m.to_stamp, motion, usable);
       }
     }
+    if (paused) return newest > 0 ? newest : p_.clock.now();
     const TimeNs cpu0 = thread_cpu_time_ns();
     const std::optional<ca::OnlineHandEyeUpdate> u = calibration_.solve();
     const TimeNs cpu_ns = thread_cpu_time_ns() - cpu0;
@@ -112,6 +118,7 @@ class CalibrationRunner {
   Pipeline& p_;
   ca::OnlineHandEyeCalibration calibration_;
   ResetWatch resets_;
+  MaintenanceWatch maintenance_;
 };
 
 }  // namespace

@@ -1,8 +1,8 @@
-"""The flight computer's DL_ModeRequest in a HIL run: Standby, then Localize. The frame to send,
-and the check that the service applied both: the can rows say so, the heartbeat's Mode follows
-(1, then 0, then 1 again), no pose group goes out while the heartbeat says Standby, the lidar
-odometry reports its pause and its resumption and writes no lo.tum row between them, and fusion
-starts a new window after the pause.
+"""The flight computer's DL_ModeRequest in a HIL run: Standby, Maintenance, then Localize. The
+frame to send, and the check that the service applied the three: the can rows say so, the
+heartbeat's Mode follows (1, then 0, 3 and 1 again), no pose group goes out while the heartbeat
+says Standby or Maintenance, the lidar odometry reports its pause and its resumption and writes no
+lo.tum row between them, and fusion starts a new window after the pause.
 
 usage: mode_command.py frame DBC MODE COUNTER
          prints the frame for cansend (ID#HEX), encoded with dbc.py (independent of the service)
@@ -15,7 +15,7 @@ import sys
 import dbc
 from can_capture_check import read_candump, read_tum
 
-STANDBY, LOCALIZE = 0, 1
+STANDBY, LOCALIZE, MAINTENANCE = 0, 1, 3
 
 
 def frame(dbc_path, mode, counter):
@@ -32,7 +32,7 @@ def rows(health_path, sensor, text):
 
 def check(dbc_path, candump_path, health_path, lo_path):
     failures = []
-    for mode, name in ((STANDBY, 'standby'), (LOCALIZE, 'localize')):
+    for mode, name in ((STANDBY, 'standby'), (MAINTENANCE, 'maintenance'), (LOCALIZE, 'localize')):
         ack = rows(health_path, 'can', f'received DL_ModeRequest mode={mode}')
         if not ack:
             failures.append(f'no can row says DL_ModeRequest mode={mode} was received')
@@ -41,7 +41,7 @@ def check(dbc_path, candump_path, health_path, lo_path):
         else:
             print(f'mode_command: health.csv at {float(ack[0]["stamp_s"]):.3f} s: {ack[0]["reason"]}')
 
-    # The heartbeat's Mode over the capture, and the pose groups while it said Standby.
+    # The heartbeat's Mode over the capture, and the pose groups while it said Standby or Maintenance.
     messages = dbc.load(dbc_path)
     by_name = {m.name: m for m in messages.values()}
     heartbeat, pose_time = by_name['DL_Heartbeat'], by_name['DL_PoseTime']
@@ -52,15 +52,16 @@ def check(dbc_path, candump_path, health_path, lo_path):
             mode = int(heartbeat.decode(data)['Mode'])
             if not modes or modes[-1][1] != mode:
                 modes.append((t, mode))
-        elif frame_id == pose_time.frame_id and modes and modes[-1][1] == STANDBY:
+        elif frame_id == pose_time.frame_id and modes and modes[-1][1] in (STANDBY, MAINTENANCE):
             poses_in_standby += 1
     sequence = [m for _, m in modes]
-    if sequence != [LOCALIZE, STANDBY, LOCALIZE]:
-        failures.append(f'the heartbeat\'s Mode went {sequence}, not [1, 0, 1]')
+    if sequence != [LOCALIZE, STANDBY, MAINTENANCE, LOCALIZE]:
+        failures.append(f'the heartbeat\'s Mode went {sequence}, not [1, 0, 3, 1]')
     else:
-        print(f'mode_command: heartbeat Mode 0 for {modes[2][0] - modes[1][0]:.3f} s of bus time')
+        print(f'mode_command: heartbeat Mode 0 for {modes[2][0] - modes[1][0]:.3f} s and Mode 3 for '
+              f'{modes[3][0] - modes[2][0]:.3f} s of bus time')
     if poses_in_standby:
-        failures.append(f'{poses_in_standby} pose groups on the bus while the heartbeat said Standby')
+        failures.append(f'{poses_in_standby} pose groups on the bus while the heartbeat said Standby or Maintenance')
 
     paused = rows(health_path, 'lidar_odometry', 'paused (mode standby)')
     resumed = rows(health_path, 'lidar_odometry', 'resuming (mode localize)')

@@ -4,9 +4,9 @@
 # the deck handler's DL_SetInitialPose is sent with cansend; the fused trajectory must move to that
 # spot (initial_pose_command.py). Five poses later DL_Reset (target All) is sent: every part must
 # say it restarts, and the lidar odometry's trajectory must go on without a jump (reset_command.py).
-# Three poses after that DL_ModeRequest Standby, and five heartbeats later Localize: the heartbeat
-# must carry the mode, no pose go out in standby, and the odometry and fusion start again after it
-# (mode_command.py).
+# Three poses after that DL_ModeRequest Standby, five heartbeats later Maintenance, and five more
+# later Localize: the heartbeat must carry each mode, no pose go out in standby or maintenance, and
+# the odometry and fusion start again after them (mode_command.py).
 #   service_hil.sh DECKLOC SOURCE_DIR MODE DURATION_S SPEED [--set key=value]...
 # MODE: lockstep or realtime; SPEED: replay.playback_speed (real time only). Writes run/,
 # candump.log and can_summary.json in the working directory.
@@ -24,7 +24,8 @@ frame=$(/usr/bin/python3 "$src/tests/hil/initial_pose_command.py" frame "$src/co
 # Then, five poses later, the flight computer's DL_Reset of everything (target All).
 reset=$(/usr/bin/python3 "$src/tests/hil/reset_command.py" frame "$src/config/deckloc.dbc" 0)
 standby=$(/usr/bin/python3 "$src/tests/hil/mode_command.py" frame "$src/config/deckloc.dbc" 0 0)
-localize=$(/usr/bin/python3 "$src/tests/hil/mode_command.py" frame "$src/config/deckloc.dbc" 1 1)
+maintenance=$(/usr/bin/python3 "$src/tests/hil/mode_command.py" frame "$src/config/deckloc.dbc" 3 1)
+localize=$(/usr/bin/python3 "$src/tests/hil/mode_command.py" frame "$src/config/deckloc.dbc" 1 2)
 # Waits until candump.log holds N more frames with id ID than it did when asked.
 wait_for_more() {
   local before
@@ -44,6 +45,8 @@ wait_for_more() {
   cansend "$DECKLOC_CAN_IF" "$reset" && echo "service_hil: sent DL_Reset $reset"
   wait_for_more 100 3
   cansend "$DECKLOC_CAN_IF" "$standby" && echo "service_hil: sent DL_ModeRequest (Standby) $standby"
+  wait_for_more 120 5
+  cansend "$DECKLOC_CAN_IF" "$maintenance" && echo "service_hil: sent DL_ModeRequest (Maintenance) $maintenance"
   wait_for_more 120 5
   cansend "$DECKLOC_CAN_IF" "$localize" && echo "service_hil: sent DL_ModeRequest (Localize) $localize"
 ) &

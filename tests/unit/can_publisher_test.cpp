@@ -293,11 +293,15 @@ TEST(CanPublisher, ModeRequestsSetTheModeThatTheHeartbeatCarriesAndOnlyLocalizeS
   pub.on_pose(pose_at(1.4, 3, 0, 0));
   EXPECT_EQ(pub.stats().poses_published, 1u);
   EXPECT_EQ(pub.stats().poses_withheld, 2u);
-  send_mode(3, 1.5);  // Maintenance: not a mode of this build
-  EXPECT_NE(latest_event().find("mode=3; not applied: Maintenance is not a mode of this build"), std::string::npos);
+  send_mode(3, 1.5);  // Maintenance
+  EXPECT_NE(latest_event().find("mode=3; now maintenance (the odometries, fusion and the live calibration pause"),
+            std::string::npos);
+  EXPECT_EQ(heartbeat_mode(), 3.0);
+  pub.on_pose(pose_at(1.55, 3.5, 0, 0));
+  EXPECT_EQ(pub.stats().poses_withheld, 3u);
   send_mode(6, 1.6);  // outside the table
   EXPECT_NE(latest_event().find("mode=6; not applied: 6 is not in the DBC's Mode table"), std::string::npos);
-  EXPECT_EQ(heartbeat_mode(), 2.0);  // still CalibrateOnly
+  EXPECT_EQ(heartbeat_mode(), 3.0);  // still Maintenance
   send_mode(1, 1.7);
   EXPECT_EQ(heartbeat_mode(), 1.0);
   pub.on_pose(pose_at(1.8, 4, 0, 0));
@@ -306,7 +310,7 @@ TEST(CanPublisher, ModeRequestsSetTheModeThatTheHeartbeatCarriesAndOnlyLocalizeS
   ASSERT_EQ(position.size(), 2u);
   EXPECT_NEAR(position[1].values[pose_position::kX], 4.0, 0.001);
   const std::vector<ServiceMode> expected = {ServiceMode::kStandby, ServiceMode::kCalibrateOnly,
-                                             ServiceMode::kLocalize};
+                                             ServiceMode::kMaintenance, ServiceMode::kLocalize};
   EXPECT_EQ(modes, expected);
 }
 

@@ -9,13 +9,41 @@ namespace {
 
 using Step = PauseWatch::Step;
 
-TEST(ServiceMode, StandbyPausesTheEstimatorsAndOnlyLocalizeSendsThePose) {
+TEST(ServiceMode, StandbyAndMaintenancePauseTheEstimatorsAndOnlyLocalizeSendsThePose) {
   EXPECT_TRUE(estimators_run_in(ServiceMode::kLocalize));
   EXPECT_TRUE(estimators_run_in(ServiceMode::kCalibrateOnly));
   EXPECT_FALSE(estimators_run_in(ServiceMode::kStandby));
+  EXPECT_FALSE(estimators_run_in(ServiceMode::kMaintenance));
   EXPECT_TRUE(pose_goes_out_in(ServiceMode::kLocalize));
   EXPECT_FALSE(pose_goes_out_in(ServiceMode::kCalibrateOnly));
   EXPECT_FALSE(pose_goes_out_in(ServiceMode::kStandby));
+  EXPECT_FALSE(pose_goes_out_in(ServiceMode::kMaintenance));
+  // Only maintenance stops the live calibration: in standby it keeps its estimate.
+  EXPECT_TRUE(calibration_runs_in(ServiceMode::kStandby));
+  EXPECT_TRUE(calibration_runs_in(ServiceMode::kLocalize));
+  EXPECT_FALSE(calibration_runs_in(ServiceMode::kMaintenance));
+}
+
+TEST(ServiceMode, TheCalibrationPausesInMaintenanceAndRestartsOnceAfterIt) {
+  using MStep = MaintenanceWatch::Step;
+  ServiceModeSwitch mode;
+  MaintenanceWatch calibration(mode);
+  EXPECT_EQ(calibration.next(), MStep::kRun);
+  mode.set(ServiceMode::kStandby);  // not a maintenance: no restart after it
+  EXPECT_EQ(calibration.next(), MStep::kRun);
+  mode.set(ServiceMode::kMaintenance);
+  EXPECT_EQ(calibration.next(), MStep::kPaused);
+  EXPECT_EQ(calibration.next(), MStep::kPaused);
+  EXPECT_EQ(mode.pauses(), 1u);  // standby to maintenance is the same pause of the estimators
+  mode.set(ServiceMode::kLocalize);
+  EXPECT_EQ(calibration.next(), MStep::kRestart);
+  EXPECT_EQ(calibration.next(), MStep::kRun);
+  // A maintenance that began and ended between two periods still restarts it.
+  mode.set(ServiceMode::kMaintenance);
+  mode.set(ServiceMode::kCalibrateOnly);
+  EXPECT_EQ(calibration.next(), MStep::kRestart);
+  EXPECT_EQ(calibration.next(), MStep::kRun);
+  EXPECT_EQ(mode.maintenances(), 2u);
 }
 
 TEST(ServiceMode, APauseIsSeenOnceAtItsStartAndOnceAtItsEnd) {
