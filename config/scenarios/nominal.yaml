@@ -44,6 +44,13 @@ sensors:
   imu:
     enabled: true
     rate_hz: 100
+    # At the body origin, with body axes. Not where a real unit sits: the simulated taxi steps
+    # the yaw rate where its straights meet its arcs, so a point off the origin jumps in velocity
+    # (0.8 m/s sideways 3 m ahead in a 15 deg/s turn) at an instant no accelerometer sample holds.
+    # Measured with the IMU 3 m ahead and 1.2 m up (forward-right-down axes), calm sea, no shake:
+    # the lidar odometry alone 2.04 m ATE against 0.38 m here. Curvature-continuous turns in the
+    # simulator come first.
+    T_body_imu: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
 
 # The parking spot at the route's start, as the deck handler would give it (CAN "set initial
 # pose"): the fused pose is published in the deck frame. The odometries' own trajectories

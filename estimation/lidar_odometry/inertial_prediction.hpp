@@ -22,7 +22,7 @@ namespace deckloc::est::lo {
 
 inline constexpr double kStandardGravityMps2 = 9.80665;
 
-// One IMU sample, axes of the body frame B, at the body origin.
+// One IMU sample in the IMU's frame I (its axes; the specific force of its origin).
 struct InertialSample {
   double t_s = 0;
   Eigen::Vector3d specific_force_mps2 = Eigen::Vector3d::Zero();
@@ -34,7 +34,7 @@ using InertialSamples = std::vector<InertialSample>;
 
 struct InertialConfig {
   bool enabled = false;
-  Eigen::Isometry3d T_body_lidar = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();  // the lidar's mount in the IMU frame
   // Gravity in the map frame (the first sweep's lidar frame): the deck's down, as the lidar's
   // mount and the start pose put it.
   Eigen::Vector3d gravity_map_mps2 = Eigen::Vector3d(0, 0, -kStandardGravityMps2);
@@ -48,6 +48,7 @@ struct InertialConfig {
   double max_sample_gap_s = 0.05;
 };
 
+// The body B below is the rigid body the samples describe, in the IMU's axes (B = I).
 // Rotation of the body over [t0, t1]: R_B(t0)^T R_B(t1). False when the samples do not cover it.
 bool body_rotation(const InertialSamples& samples, double t0, double t1, double max_gap_s, Eigen::Matrix3d& R_t0_t1);
 

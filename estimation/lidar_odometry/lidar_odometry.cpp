@@ -168,21 +168,22 @@ bool LidarOdometry::inertial_guess(const InertialSamples& imu, double stamp_s, d
   const InertialConfig& c = config_.inertial;
   const double t_before = stamp_before_s_, t_previous = last_stamp_s_;
   if (!(t_previous > t_before) || !(stamp_s > t_previous) || !(duration_s > 0)) return false;
-  const Eigen::Matrix3d R_body_lidar = c.T_body_lidar.linear();
-  const Eigen::Matrix3d R_map_body = T_map_lidar_.linear() * R_body_lidar.transpose();  // at t_previous
+  // The IMU frame I is the rigid body the samples describe; the lidar sits on it at T_imu_lidar.
+  const Eigen::Matrix3d R_imu_lidar = c.T_imu_lidar.linear();
+  const Eigen::Matrix3d R_map_imu = T_map_lidar_.linear() * R_imu_lidar.transpose();  // at t_previous
   // velocity_ is the last interval's motion per sweep in the lidar frame at t_before: its mean
   // velocity, which the lidar had at the interval's middle. The new interval's mean velocity is
   // the one at its own middle, the accelerometer's change between the two added.
   const Eigen::Vector3d v_before = T_map_before_.linear() * velocity_.translation() / duration_s;
   const double middle_before = 0.5 * (t_before + t_previous), middle = 0.5 * (t_previous + stamp_s);
   Eigen::Vector3d dv;
-  Eigen::Matrix3d R_body;
-  if (!velocity_change(imu, middle_before, middle, t_previous, R_map_body, c.T_body_lidar.translation(),
+  Eigen::Matrix3d R_imu;
+  if (!velocity_change(imu, middle_before, middle, t_previous, R_map_imu, c.T_imu_lidar.translation(),
                        c.gravity_map_mps2, c.max_sample_gap_s, dv) ||
-      !body_rotation(imu, t_previous, stamp_s, c.max_sample_gap_s, R_body)) {
+      !body_rotation(imu, t_previous, stamp_s, c.max_sample_gap_s, R_imu)) {
     return false;
   }
-  guess.linear() = R_body_lidar.transpose() * R_body * R_body_lidar;
+  guess.linear() = R_imu_lidar.transpose() * R_imu * R_imu_lidar;
   guess.translation() = T_map_lidar_.linear().transpose() * (v_before + dv) * (stamp_s - t_previous);
   return true;
 }

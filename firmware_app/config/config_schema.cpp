@@ -153,6 +153,7 @@ void read_imu(FieldReader& sensors, ImuConfig& imu) {
   FieldReader reader = sensors.section("imu");
   reader.read_flag("enabled", imu.enabled);
   reader.read_number("rate_hz", imu.rate_hz, kImuRateHz);
+  read_transform(reader, "T_body_imu", imu.T_body_imu);
   reader.finish();
 }
 

@@ -49,6 +49,9 @@ struct LidarConfig {
 struct ImuConfig {
   bool enabled = true;
   double rate_hz = 100.0;  // (0, 2000]
+  // The IMU's frame (its samples' axes and the point whose specific force it measures) in the
+  // body frame; identity = at the body origin with body axes. The simulator mounts its IMU here.
+  TransformConfig T_body_imu;
 };
 
 struct SensorsConfig {

@@ -84,6 +84,7 @@ void put_sensors(YAML::Emitter& out, const SensorsConfig& sensors) {
   out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap;
   put_flag(out, "enabled", sensors.imu.enabled);
   put_number(out, "rate_hz", sensors.imu.rate_hz);
+  put_transform(out, "T_body_imu", sensors.imu.T_body_imu);
   out << YAML::EndMap;
   out << YAML::EndMap;
 }

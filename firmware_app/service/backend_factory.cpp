@@ -82,6 +82,7 @@ sim::SimScenario sim_scenario_of(const ServiceConfig& cfg) {
   }
   s.camera_mount.T_B_S_nominal = sim::isometry_from_pose(to_pose(cfg.sensors.camera.T_body_camera));
   s.lidar_mount.T_B_S_nominal = sim::isometry_from_pose(to_pose(cfg.sensors.lidar.T_body_lidar));
+  s.T_body_imu = sim::isometry_from_pose(to_pose(cfg.sensors.imu.T_body_imu));
   return s;
 }
 

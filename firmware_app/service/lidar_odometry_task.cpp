@@ -258,9 +258,10 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   c.inertial.accel_error_mps2 = t.imu_accel_error_mps2;
   c.inertial.gyro_error_radps = t.imu_gyro_error_radps;
   c.inertial.max_sample_gap_s = kImuMaxMissedSamples / cfg.sensors.imu.rate_hz;
-  c.inertial.T_body_lidar = body_lidar_of(cfg, rig);
+  const Eigen::Isometry3d T_body_lidar = body_lidar_of(cfg, rig);
+  c.inertial.T_imu_lidar = sim::isometry_from_pose(to_pose(cfg.sensors.imu.T_body_imu)).inverse() * T_body_lidar;
   // The map is the first scan's lidar frame; the deck's down in it, as the start pose puts it.
-  const Eigen::Isometry3d T_deck_map = sim::isometry_from_pose(to_pose(t.initial_pose)) * c.inertial.T_body_lidar;
+  const Eigen::Isometry3d T_deck_map = sim::isometry_from_pose(to_pose(t.initial_pose)) * T_body_lidar;
   c.inertial.gravity_map_mps2 = T_deck_map.linear().transpose() * Eigen::Vector3d(0, 0, -est::lo::kStandardGravityMps2);
   return c;
 }

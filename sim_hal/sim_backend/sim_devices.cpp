@@ -135,7 +135,9 @@ hal::ReadStatus SimLidar::read(hal::LidarScan& out) {
 
 SimImu::SimImu(std::shared_ptr<const SimWorldState> state)
     : state_(std::move(state)),
-      model_(state_->scenario().imu, [s = state_.get()](double t) { return s->trajectory().body_in_world(t); }) {}
+      model_(state_->scenario().imu, [s = state_.get()](double t) {
+        return motion::compose(s->trajectory().body_in_world(t), motion::stationary(s->scenario().T_body_imu));
+      }) {}
 
 std::optional<TimeNs> SimImu::next_sample_time() {
   return due_within(next_index_, state_->scenario().imu.rate_hz, state_->duration_s());

@@ -51,6 +51,9 @@ struct SimScenario {
   SceneLighting lighting;
   SpinningLidarConfig lidar;
   motion::ImuConfig imu;
+  // The IMU's rigid mount: its samples are the specific force of this point and the rate, in
+  // these axes (no vibration model: IMUs sit on isolators tuned below the airframe's shake).
+  Eigen::Isometry3d T_body_imu = Eigen::Isometry3d::Identity();
   double ground_truth_rate_hz = 100.0;
 
   std::vector<SimFault> faults;

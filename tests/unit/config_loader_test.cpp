@@ -36,7 +36,7 @@ TEST(ConfigLoader, ReadsEveryKindOfValue) {
       "  camera: {rate_hz: 15, max_width: 800, fx: 718.856, "
       "T_body_camera: {xyz_m: [0.1, -0.2, +1.5], rpy_deg: [-90, 0, -90]}}\n"
       "  lidar: {enabled: false, beams: 0, min_range_m: 1, max_range_m: 80}\n"
-      "  imu: {rate_hz: 200}\n"
+      "  imu: {rate_hz: 200, T_body_imu: {xyz_m: [3, 0, 1.2], rpy_deg: [180, 0, 0]}}\n"
       "replay: {sequence_dir: /data/kitti/00, playback_speed: 2}\n"
       "sim: {scenario_name: lidar_dropout, seed: 42, duration_s: 1e2}\n"
       "capacity: {output_queue: 4096}\n"
@@ -54,6 +54,8 @@ TEST(ConfigLoader, ReadsEveryKindOfValue) {
   EXPECT_EQ(cfg.sensors.lidar.beams, 0);
   EXPECT_EQ(cfg.sensors.lidar.max_range_m, 80);
   EXPECT_EQ(cfg.sensors.imu.rate_hz, 200);
+  EXPECT_EQ(cfg.sensors.imu.T_body_imu.xyz_m, (std::array<double, 3>{3, 0, 1.2}));
+  EXPECT_EQ(cfg.sensors.imu.T_body_imu.rpy_deg, (std::array<double, 3>{180, 0, 0}));
   EXPECT_EQ(cfg.replay.sequence_dir, "/data/kitti/00");
   EXPECT_EQ(cfg.replay.playback_speed, 2);
   EXPECT_EQ(cfg.sim.scenario_name, "lidar_dropout");

@@ -97,7 +97,8 @@ struct CorridorRun {
   bool degenerate_at_end = false;
 };
 
-CorridorRun run_corridor(bool with_imu) {
+// T_imu_lidar: the lidar's mount in the IMU frame; the samples are in the IMU's axes.
+CorridorRun run_corridor(bool with_imu, const Eigen::Isometry3d& T_imu_lidar = Eigen::Isometry3d::Identity()) {
   test::Scene corridor;
   corridor.walls_y = {-4.0, 4.0};
   const test::LidarModel model;
@@ -109,13 +110,16 @@ CorridorRun run_corridor(bool with_imu) {
   for (double t = -0.2; t <= kSweeps * model.sweep_s + 1e-9; t += kImuPeriodS) {
     InertialSample x;
     x.t_s = t;
-    x.specific_force_mps2 = Eigen::Vector3d(t >= kStartsMovingS - 1e-9 ? kAccelerationMps2 : 0.0, 0, kStandardGravityMps2);
+    // The rig does not rotate: every point of it has the lidar's acceleration.
+    const Eigen::Vector3d f_lidar(t >= kStartsMovingS - 1e-9 ? kAccelerationMps2 : 0.0, 0, kStandardGravityMps2);
+    x.specific_force_mps2 = T_imu_lidar.linear() * f_lidar;
     imu.push_back(x);
   }
   LidarOdometryConfig config;
   config.max_points = 40000;
   config.max_rings = 64;
-  config.inertial.enabled = with_imu;  // lidar frame = body frame = map frame at the start: level
+  config.inertial.enabled = with_imu;  // the lidar frame is the map frame at the start: level
+  config.inertial.T_imu_lidar = T_imu_lidar;
   LidarOdometry lo(config);
   CorridorRun r;
   for (int k = 0; k < kSweeps; ++k) {
@@ -139,6 +143,62 @@ TEST(LidarOdometryInertial, FollowsAnAccelerationTheSceneCannotSee) {
   // With it every sweep from the third on is predicted from the samples, and the position follows.
   EXPECT_EQ(with_imu.inertial_sweeps, kSweeps - 2);
   EXPECT_LT(std::abs(with_imu.along_error_m), 0.05);
+}
+
+TEST(LidarOdometryInertial, TakesTheSamplesInTheImusOwnAxesWhereverItIsMounted) {
+  // An IMU with forward-right-down axes (as avionics give them) 1.5 m behind and 2 m below the
+  // lidar: its samples read gravity along its -z. Taken in the lidar's axes they would add 2 g.
+  Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
+  T_imu_lidar.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  T_imu_lidar.translation() = Eigen::Vector3d(1.5, 0.0, -2.0);
+  const CorridorRun mounted = run_corridor(true, T_imu_lidar);
+  EXPECT_EQ(mounted.inertial_sweeps, kSweeps - 2);
+  EXPECT_LT(std::abs(mounted.along_error_m), 0.05);
+}
+
+// The same samples in other IMU axes, with the mount rotated to match, are the same prediction:
+// two odometries on the same sweeps end at the same pose. The samples turn the rig (which the
+// sweeps do not), so the attitude, the rotation guess and the lever arm all take part.
+TEST(LidarOdometryInertial, RotatingTheImusAxesAndItsMountTogetherChangesNothing) {
+  const test::Scene scene = test::rich_scene();
+  const test::LidarModel model;
+  const test::PoseAt rig = test::moving_pose(test::pose_xyz_yaw(0, 0, kHeightM, 0), 0.0, Eigen::Vector3d(3, 0, 0), 0.1);
+  Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();  // lidar axes, 1 m behind, 2 m below
+  T_imu_lidar.translation() = Eigen::Vector3d(1.0, 0.0, 2.0);
+  Eigen::Isometry3d T_frd_lidar = Eigen::Isometry3d::Identity();  // forward-right-down axes there
+  const Eigen::Matrix3d D = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  T_frd_lidar.linear() = D;
+  T_frd_lidar.translation() = D * T_imu_lidar.translation();
+  InertialSamples lidar_axes, frd_axes;
+  for (double t = -0.2; t <= 1.0 + 1e-9; t += kImuPeriodS) {
+    InertialSample x;
+    x.t_s = t;
+    x.specific_force_mps2 = Eigen::Vector3d(0.4 * std::sin(3 * t), 0.2, kStandardGravityMps2);
+    x.angular_rate_radps = Eigen::Vector3d(0.01, -0.02, 0.05 * std::cos(2 * t));
+    lidar_axes.push_back(x);
+    x.specific_force_mps2 = D * x.specific_force_mps2;
+    x.angular_rate_radps = D * x.angular_rate_radps;
+    frd_axes.push_back(x);
+  }
+  LidarOdometryConfig config;
+  config.max_points = 40000;
+  config.max_rings = 64;
+  config.inertial.enabled = true;
+  LidarOdometryConfig frd_config = config;
+  config.inertial.T_imu_lidar = T_imu_lidar;
+  frd_config.inertial.T_imu_lidar = T_frd_lidar;
+  LidarOdometry a(config), b(frd_config);
+  int predicted = 0;
+  for (int k = 0; k < 8; ++k) {
+    const est::lo::LidarSweep sweep = test::cast_sweep(scene, model, k * model.sweep_s, rig);
+    const OdometryStep sa = a.process(sweep, &lidar_axes);
+    const OdometryStep sb = b.process(sweep, &frd_axes);
+    EXPECT_EQ(sa.inertial_prediction, sb.inertial_prediction);
+    predicted += sa.inertial_prediction ? 1 : 0;
+    EXPECT_LT((sa.T_map_lidar.translation() - sb.T_map_lidar.translation()).norm(), 1e-9) << "sweep " << k;
+    EXPECT_LT(Eigen::AngleAxisd(sa.T_map_lidar.linear().transpose() * sb.T_map_lidar.linear()).angle(), 1e-9);
+  }
+  EXPECT_EQ(predicted, 6);
 }
 
 TEST(LidarOdometryInertial, WithoutSamplesItPredictsAtConstantVelocity) {

@@ -129,6 +129,40 @@ TEST(SimBackend, WithoutShakeOrSeaTheImuReadsGravity) {
   EXPECT_NEAR(imu.angular_rate[2], 0.0, 0.01);
 }
 
+TEST(SimBackend, TheImuReadsInItsOwnAxesAtItsMount) {
+  // Forward-right-down axes, 3 m ahead of the body origin and 1.2 m up. Both units draw the same
+  // noise in their own axes, so readings agree through the axes only to the noise (0.02 m/s^2
+  // and 0.002 rad/s per sample).
+  const auto mounted = [](SimScenario s) {
+    s.T_body_imu.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    s.T_body_imu.translation() = Eigen::Vector3d(3.0, 0.0, 1.2);
+    return s;
+  };
+  const auto in_imu_axes = [](const double* v) { return Eigen::Vector3d(v[0], -v[1], -v[2]); };
+  // At rest, without shake or sea, it reads gravity along its -z.
+  SimScenario still = small_scenario();
+  still.trajectory.shake.shake_scale = 0;
+  still.trajectory.ship.sea = motion::calm_sea_state();
+  hal::ImuSample a, b;
+  ASSERT_EQ(SimBackend::open(mounted(still))->imu()->read(b), hal::ReadStatus::kOk);
+  EXPECT_NEAR(b.specific_force[2], -9.80665, 0.1);
+  // With the airframe's shake the body rotates: the rates agree through the axes, while the
+  // forces differ by the lever arm's tangential and centripetal terms.
+  auto origin = SimBackend::open(small_scenario());
+  auto imu = SimBackend::open(mounted(small_scenario()));
+  double max_force_difference = 0, max_rate_difference = 0;
+  while (origin->imu()->next_sample_time()) {
+    ASSERT_EQ(origin->imu()->read(a), hal::ReadStatus::kOk);
+    ASSERT_EQ(imu->imu()->read(b), hal::ReadStatus::kOk);
+    const Eigen::Vector3d rate_b(b.angular_rate[0], b.angular_rate[1], b.angular_rate[2]);
+    const Eigen::Vector3d force_b(b.specific_force[0], b.specific_force[1], b.specific_force[2]);
+    max_rate_difference = std::max(max_rate_difference, (in_imu_axes(a.angular_rate.data()) - rate_b).norm());
+    max_force_difference = std::max(max_force_difference, (in_imu_axes(a.specific_force.data()) - force_b).norm());
+  }
+  EXPECT_LT(max_rate_difference, 0.02);
+  EXPECT_GT(max_force_difference, 0.5);
+}
+
 TEST(SimBackend, CameraFreezeRepeatsTheLastFrameAndDropoutSilencesTheLidar) {
   SimScenario s = small_scenario();
   s.faults = {{SimFaultKind::kCameraFreeze, 0.2, 0.3, LightingCondition::kDay},
