@@ -20,6 +20,7 @@ AcquisitionTask::AcquisitionTask(Pipeline& pipeline, hal::Backend& backend,
   if (!cfg.sensors.camera.enabled) result_.sensors[0].ended = true;
   if (!cfg.sensors.lidar.enabled) result_.sensors[1].ended = true;
   if (!cfg.sensors.imu.enabled) result_.sensors[2].ended = true;
+  imu_consumed_ = cfg.lidar_odometry.enabled && cfg.lidar_odometry.imu_aided && cfg.sensors.lidar.enabled;
   const auto pixels = static_cast<std::size_t>(cfg.sensors.camera.max_width) *
                       static_cast<std::size_t>(cfg.sensors.camera.max_height);
   scratch_frame_.left = hal::ImageBuffer(pixels);
@@ -167,7 +168,7 @@ void AcquisitionTask::read_imu(TimeNs stamp) {
   if (st == hal::ReadStatus::kError) return report_error(SensorId::kImu, stamp, imu.error());
   if (st != hal::ReadStatus::kOk) return;
   note_sample(SensorId::kImu, stamp);
-  p_.send(p_.imu_queue, sample, TaskId::kLidarOdometry);  // its prediction between scans
+  if (imu_consumed_) p_.send(p_.imu_queue, sample, TaskId::kLidarOdometry);  // its prediction between scans
 }
 
 void AcquisitionTask::read_ground_truth(TimeNs stamp) {

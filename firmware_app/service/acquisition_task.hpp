@@ -68,6 +68,9 @@ class AcquisitionTask {
   // Last state reported to health.csv per sensor; kEnded doubles as "nothing reported yet".
   std::array<SensorState, 4> state_{SensorState::kEnded, SensorState::kEnded, SensorState::kEnded,
                                     SensorState::kEnded};
+  // The samples go to the lidar odometry only when its prediction takes them: otherwise its task
+  // would be woken 100 times a second to drop them.
+  bool imu_consumed_ = false;
   hal::StereoFrame scratch_frame_;  // reads a frame to discard when the pool is exhausted
   hal::LidarScan scratch_scan_;
 };
