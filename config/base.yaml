@@ -75,7 +75,11 @@ lidar_odometry:
   # A direction whose normal-matrix eigenvalue (rotation scaled at a 10 m lever) is below this is
   # degenerate: it keeps its prediction and the health says "degenerate along deck <axis>".
   degenerate_eigenvalue: 2.0
-  map_keyframes: 12          # bounded local map: a ring of this many keyframes, allocated at start-up
+  # Bounded local map: a ring of this many keyframes, allocated at start-up. 24 (~48 m of deck)
+  # made the lidar odometry alone better over whole runs (nominal 0.65 -> 0.32 m ATE, seed 2 1.18
+  # -> 0.39 m, lidar_degenerate 2.00 -> 0.48 m; 36 gave 0.45 m) but fused lidar_degenerate worse
+  # (0.091 -> 0.135 m: fusion lets a lidar biased along the deck through its gates), so 12 stays.
+  map_keyframes: 12
   map_points_per_keyframe: 6000
   map_voxel_m: 0.4           # keyframe features downsampled on this grid
   keyframe_distance_m: 2.0   # a new keyframe after this much travel...
