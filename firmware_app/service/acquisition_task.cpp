@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "firmware_app/runtime/task_stats.hpp"
+#include "firmware_app/service/processing_tasks.hpp"
 
 namespace deckloc::app {
 namespace {
@@ -20,7 +21,7 @@ AcquisitionTask::AcquisitionTask(Pipeline& pipeline, hal::Backend& backend,
   if (!cfg.sensors.camera.enabled) result_.sensors[0].ended = true;
   if (!cfg.sensors.lidar.enabled) result_.sensors[1].ended = true;
   if (!cfg.sensors.imu.enabled) result_.sensors[2].ended = true;
-  imu_consumed_ = cfg.lidar_odometry.enabled && cfg.lidar_odometry.imu_aided && cfg.sensors.lidar.enabled;
+  imu_consumed_ = imu_aids_lidar_odometry(cfg);
   const auto pixels = static_cast<std::size_t>(cfg.sensors.camera.max_width) *
                       static_cast<std::size_t>(cfg.sensors.camera.max_height);
   scratch_frame_.left = hal::ImageBuffer(pixels);

@@ -254,7 +254,7 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   c.map.voxel_size_m = t.map_voxel_m;
   c.map.keyframe_distance_m = t.keyframe_distance_m;
   c.map.keyframe_angle_deg = t.keyframe_angle_deg;
-  c.inertial.enabled = t.imu_aided && cfg.sensors.imu.enabled;
+  c.inertial.enabled = imu_aids_lidar_odometry(cfg);
   c.inertial.accel_error_mps2 = t.imu_accel_error_mps2;
   c.inertial.gyro_error_radps = t.imu_gyro_error_radps;
   c.inertial.max_sample_gap_s = kImuMaxMissedSamples / cfg.sensors.imu.rate_hz;
@@ -264,6 +264,11 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   const Eigen::Isometry3d T_deck_map = sim::isometry_from_pose(to_pose(t.initial_pose)) * T_body_lidar;
   c.inertial.gravity_map_mps2 = T_deck_map.linear().transpose() * Eigen::Vector3d(0, 0, -est::lo::kStandardGravityMps2);
   return c;
+}
+
+bool imu_aids_lidar_odometry(const ServiceConfig& cfg) {
+  const LidarOdometryTaskConfig& t = cfg.lidar_odometry;
+  return t.enabled && t.imu_aided && cfg.sensors.imu.enabled && cfg.sensors.lidar.enabled;
 }
 
 est::lo::InertialSample inertial_sample_of(const hal::ImuSample& s) {

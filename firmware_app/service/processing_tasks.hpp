@@ -32,6 +32,9 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
 
 // A HAL IMU sample as the lidar odometry's prediction takes it (seconds, Eigen vectors).
 est::lo::InertialSample inertial_sample_of(const hal::ImuSample& s);
+// Whether the lidar odometry's prediction takes the IMU samples (the acquisition sends them to it
+// only then).
+bool imu_aids_lidar_odometry(const ServiceConfig& cfg);
 
 // An odometry's health row for health.csv (through the output queue).
 inline void send_estimator_health(Pipeline& p, TimeNs stamp, EstimatorId estimator, EstimatorState state,

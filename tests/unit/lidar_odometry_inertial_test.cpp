@@ -83,6 +83,14 @@ TEST(InertialPrediction, AnIntervalTheSamplesDoNotCoverIsRefused) {
   EXPECT_TRUE(body_rotation(s, 0.55, 0.75, kMaxGapS, R));
 }
 
+// The odometry as these tests run it: room for the synthetic scans' points and rings.
+LidarOdometryConfig test_config() {
+  LidarOdometryConfig c;
+  c.max_points = 40000;
+  c.max_rings = 64;
+  return c;
+}
+
 // A rig 2 m up in a corridor (floor and walls along x), at rest over the first sweep and then
 // speeding up at 1 m/s^2 along it: nothing in the scene constrains the motion along x. (The
 // second sweep's guess is "standing still", which is then right.)
@@ -115,9 +123,7 @@ CorridorRun run_corridor(bool with_imu, const Eigen::Isometry3d& T_imu_lidar = E
     x.specific_force_mps2 = T_imu_lidar.linear() * f_lidar;
     imu.push_back(x);
   }
-  LidarOdometryConfig config;
-  config.max_points = 40000;
-  config.max_rings = 64;
+  LidarOdometryConfig config = test_config();
   config.inertial.enabled = with_imu;  // the lidar frame is the map frame at the start: level
   config.inertial.T_imu_lidar = T_imu_lidar;
   LidarOdometry lo(config);
@@ -180,9 +186,7 @@ TEST(LidarOdometryInertial, RotatingTheImusAxesAndItsMountTogetherChangesNothing
     x.angular_rate_radps = D * x.angular_rate_radps;
     frd_axes.push_back(x);
   }
-  LidarOdometryConfig config;
-  config.max_points = 40000;
-  config.max_rings = 64;
+  LidarOdometryConfig config = test_config();
   config.inertial.enabled = true;
   LidarOdometryConfig frd_config = config;
   config.inertial.T_imu_lidar = T_imu_lidar;
@@ -202,9 +206,7 @@ TEST(LidarOdometryInertial, RotatingTheImusAxesAndItsMountTogetherChangesNothing
 }
 
 TEST(LidarOdometryInertial, WithoutSamplesItPredictsAtConstantVelocity) {
-  LidarOdometryConfig config;
-  config.max_points = 40000;
-  config.max_rings = 64;
+  LidarOdometryConfig config = test_config();
   config.inertial.enabled = true;
   LidarOdometryConfig plain_config = config;
   plain_config.inertial.enabled = false;
