@@ -90,6 +90,15 @@ lidar_odometry:
   imu_aided: true
   imu_accel_error_mps2: 0.2
   imu_gyro_error_radps: 0.01
+  # Deskew each sweep with the gyro's rotation within it, not at constant velocity: the airframe's
+  # 1-5 Hz rocking reverses its rates within a sweep. Lidar alone, whole runs: roll and pitch
+  # follow the rocking with a gain of 0.92 instead of 0.61-0.68 (nominal and rough_sea), their
+  # residual 0.02 degrees RMS instead of 0.06 (rough_sea: 0.05 instead of 0.13-0.14).
+  imu_deskew: true
+  # The gyro reads the ship's roll and pitch too, which the deck does not show; the deskew takes
+  # off the gyro's difference from the solved motion in the deck's plane, smoothed over this time
+  # constant (s). rough_sea, lidar alone: attitude residual 0.05 degrees; 0.07-0.10 at 10 s.
+  imu_deskew_correction_s: 0.5
 
 # Camera-lidar calibration (paper section 2; estimation/calibration/). The MI keys are used by
 # `deckloc calibrate`; the rest by the live calibration task of `deckloc run`, which solves hand-eye

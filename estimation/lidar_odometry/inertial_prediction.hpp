@@ -46,6 +46,12 @@ struct InertialConfig {
   // The samples cover an interval when none of its parts is farther than this from a sample
   // (5 periods of a 100 Hz IMU); otherwise the prediction falls back to constant velocity.
   double max_sample_gap_s = 0.05;
+  // Deskew each sweep the samples cover with the gyro's rotation within it
+  // (inertial_deskew.hpp) instead of at constant velocity.
+  bool deskew = true;
+  // The deskew's correction for the ship's turn (the gyro's rotation against the solved one) is
+  // smoothed over this time constant; 0 takes each interval's as it is.
+  double deskew_correction_time_constant_s = 0.5;
 };
 
 // The body B below is the rigid body the samples describe, in the IMU's axes (B = I).

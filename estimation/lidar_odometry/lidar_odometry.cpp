@@ -79,12 +79,20 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const Inerti
   step_.edges = cur.edges.size();
   step_.planes = cur.planes.size();
   ++sweeps_;
+  // The gyro's rotation within this sweep, when the IMU covers it; it needs no velocity, so even
+  // the first two sweeps have it.
+  InertialSweepProfile& profile = sweep_profiles_[current_];
+  profile.invalidate();
+  if (imu != nullptr && config_.inertial.enabled && config_.inertial.deskew) {
+    step_.inertial_deskew = profile.build(*imu, sweep.stamp_s, duration, config_.inertial.T_imu_lidar,
+                                          config_.inertial.max_sample_gap_s);
+  }
 
   if (!initialised_) {
-    // The first sweep defines the map frame. With no motion known yet it is taken as static for
-    // the first scan-to-scan match, and enters the map only once the second sweep has given the
-    // motion to deskew it with.
-    deskew(cur, Eigen::Isometry3d::Identity(), duration);
+    // The first sweep defines the map frame. With no motion known yet it is taken as static (but
+    // for the gyro's rotation) for the first scan-to-scan match, and enters the map only once the
+    // second sweep has given the motion to deskew it with.
+    deskew_sweep(cur, profile, Eigen::Isometry3d::Identity(), duration);
     scan_matcher_.set_target(cur);
     initialised_ = true;
     last_stamp_s_ = last_map_stamp_s_ = stamp_before_s_ = sweep.stamp_s;
@@ -101,7 +109,13 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const Inerti
   Eigen::Isometry3d guess = scale_motion(velocity_, dt, duration);
   step_.inertial_prediction = velocity_known && imu != nullptr && config_.inertial.enabled &&
                               inertial_guess(*imu, sweep.stamp_s, duration, guess);
-  if (config_.deskew) deskew(cur, step_.inertial_prediction ? scale_motion(guess, duration, dt) : velocity_, duration);
+  // The gyro's rotation since the last sweep, which the solved motions below turn into the
+  // correction of the next deskews (the ship's rotation, which the deck does not show).
+  Eigen::Matrix3d R_gyro_interval;
+  const bool gyro_interval = profile.valid() && gyro_rotation(*imu, last_stamp_s_, sweep.stamp_s, R_gyro_interval);
+  if (config_.deskew) {
+    deskew_sweep(cur, profile, step_.inertial_prediction ? scale_motion(guess, duration, dt) : velocity_, duration);
+  }
   const Matrix6d guess_covariance = predicted_motion_covariance(sweeps, duration, step_.inertial_prediction);
   const MotionPrior scan_prior{guess, inverse_of(guess_covariance)};
   step_.scan_result = registration_.solve(scan_matcher_, cur, guess, velocity_known ? &scan_prior : nullptr);
@@ -111,10 +125,12 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const Inerti
   step_.scan_covariance = step_.scan_result.covariance;
 
   // 5: re-deskew with the solved motion (per sweep).
-  if (config_.deskew) deskew(cur, scale_motion(motion, duration, dt), duration);
+  if (config_.deskew) deskew_sweep(cur, profile, scale_motion(motion, duration, dt), duration);
   if (map_.empty()) {
     FeatureSet& first = features_[current_ ^ 1];
-    if (config_.deskew) deskew(first, scale_motion(motion, duration, dt), duration);
+    if (config_.deskew) {
+      deskew_sweep(first, sweep_profiles_[current_ ^ 1], scale_motion(motion, duration, dt), duration);
+    }
     map_.insert(first, T_map_lidar_);
   }
 
@@ -135,6 +151,9 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const Inerti
   }
   update_velocity_covariance(information, sweeps);
   velocity_ = scale_motion(T_previous.inverse() * T_map_lidar_, duration, dt);
+  if (gyro_interval && (step_.map_refined || step_.scan_result.ok())) {
+    update_gyro_correction(R_gyro_interval, T_previous.inverse() * T_map_lidar_, sweeps, duration);
+  }
   step_.T_map_lidar = T_map_lidar_;
   if (map_.wants_keyframe(T_map_lidar_)) map_.insert(cur, T_map_lidar_);
   scan_matcher_.set_target(cur);
@@ -150,6 +169,7 @@ void LidarOdometry::restart(RestartFrom from) {
   velocity_covariance_ = Matrix6d::Zero();
   published_state_ = HealthState::kOk;
   well_constrained_sweeps_ = 0;
+  gyro_correction_ = Eigen::Quaterniond::Identity();
   if (from == RestartFrom::kNextSweep) {
     // The first-sweep path keeps T_map_lidar_: the new map starts where the old one ended.
     initialised_ = false;
@@ -161,6 +181,40 @@ void LidarOdometry::restart(RestartFrom from) {
   // its initial guess and first deskew: from standing still instead, on the restart test's 6 m/s,
   // the undeskewed first registration built a new map 6-20 cm off (measured).
   sweeps_ = initialised_ ? 1 : 0;
+}
+
+void LidarOdometry::deskew_sweep(FeatureSet& set, const InertialSweepProfile& profile, const Eigen::Isometry3d& motion,
+                                 double duration_s) const {
+  if (profile.valid()) {
+    deskew(set, profile, motion, gyro_correction_, duration_s);
+  } else {
+    deskew(set, motion, duration_s);
+  }
+}
+
+bool LidarOdometry::gyro_rotation(const InertialSamples& imu, double t0, double t1, Eigen::Matrix3d& R_lidar) const {
+  const Eigen::Matrix3d R_il = config_.inertial.T_imu_lidar.linear();
+  Eigen::Matrix3d R_imu;
+  if (!body_rotation(imu, t0, t1, config_.inertial.max_sample_gap_s, R_imu)) return false;
+  R_lidar = R_il.transpose() * R_imu * R_il;
+  return true;
+}
+
+void LidarOdometry::update_gyro_correction(const Eigen::Matrix3d& R_gyro_interval, const Eigen::Isometry3d& solved,
+                                           double sweeps, double duration_s) {
+  // The ship turns about axes in the deck's plane (roll and pitch; a carrier's yaw at these
+  // periods is an order of magnitude smaller), so only that part of the difference is the ship's;
+  // about the deck's normal it would only feed the solves' own heading error back into the next
+  // deskews, where the heading has nothing absolute to hold it. One interval's difference also carries that solve's error (~2.5 mrad) while the ship's turn
+  // is ~1 mrad per sweep and changes over seconds: smoothed over the configured time constant.
+  const Eigen::AngleAxisd interval(R_gyro_interval.transpose() * solved.linear());
+  const Eigen::Vector3d up = -(T_map_lidar_.linear().transpose() * config_.inertial.gravity_map_mps2).normalized();
+  Eigen::Vector3d phi = interval.axis() * interval.angle() / std::max(sweeps, 1.0);
+  phi -= phi.dot(up) * up;
+  const Eigen::Quaterniond per_sweep(Eigen::AngleAxisd(phi.norm(), phi.norm() > 0 ? phi.normalized() : up));
+  const double span = std::max(sweeps, 1.0) * duration_s;
+  const double tau = config_.inertial.deskew_correction_time_constant_s;
+  gyro_correction_ = gyro_correction_.slerp(span / (tau + span), per_sweep).normalized();
 }
 
 bool LidarOdometry::inertial_guess(const InertialSamples& imu, double stamp_s, double duration_s,

@@ -3,9 +3,10 @@
 //   1. rings recovered from elevation when the sweep has none;
 //   2. edge and planar features per ring by smoothness (eq. 13);
 //   3. deskew with the predicted motion: constant velocity, or the IMU's rotation and velocity
-//      change when samples come with the sweep (inertial_prediction.hpp);
+//      change when samples come with the sweep (inertial_prediction.hpp), the rotation within
+//      the sweep then the gyro's (inertial_deskew.hpp);
 //   4. scan-to-scan registration (eqs. 14-16) against the previous sweep, from that guess;
-//   5. re-deskew with the solved motion;
+//   5. re-deskew with the solved motion (its translation; the gyro's rotation where it has one);
 //   6. scan-to-map registration against the bounded local map, from the scan-to-scan result;
 //   7. the map takes the sweep as a keyframe when the lidar has moved enough.
 // Each registration reports its normal matrix's eigenvalues and weakest direction; degenerate
@@ -18,6 +19,7 @@
 #include <Eigen/Geometry>
 
 #include "estimation/lidar_odometry/feature_extraction.hpp"
+#include "estimation/lidar_odometry/inertial_deskew.hpp"
 #include "estimation/lidar_odometry/lidar_odometry_config.hpp"
 #include "estimation/lidar_odometry/lidar_point.hpp"
 #include "estimation/lidar_odometry/local_map.hpp"
@@ -47,6 +49,7 @@ struct OdometryStep {
   double stamp_s = 0, previous_stamp_s = 0;
   bool has_motion = false;  // false on the first sweep
   bool inertial_prediction = false;  // the guess and its prior came from the IMU (else constant velocity)
+  bool inertial_deskew = false;      // deskewed with the gyro's rotation within the sweep
   // Scan-to-scan: T_{L(k-1) L(k)} (sweep-start frames) and its covariance in [dt; dtheta] of the
   // L(k-1) frame.
   Eigen::Isometry3d scan_motion = Eigen::Isometry3d::Identity();
@@ -93,6 +96,14 @@ class LidarOdometry {
   void run_scan_to_map(const Eigen::Isometry3d& T_previous, const Eigen::Isometry3d& guess,
                        const Matrix6d* guess_covariance);
   bool inertial_guess(const InertialSamples& imu, double stamp_s, double duration_s, Eigen::Isometry3d& guess) const;
+  // The gyro's rotation over [t0, t1] in the lidar's axes; false when the samples do not cover it.
+  bool gyro_rotation(const InertialSamples& imu, double t0, double t1, Eigen::Matrix3d& R_lidar) const;
+  // gyro_correction_ from an interval of `sweeps` sweeps: the gyro's rotation and the solved one.
+  void update_gyro_correction(const Eigen::Matrix3d& R_gyro_interval, const Eigen::Isometry3d& solved, double sweeps,
+                              double duration_s);
+  // Deskews `set` with `motion` over one sweep: through `profile` (its sweep's) when it is valid.
+  void deskew_sweep(FeatureSet& set, const InertialSweepProfile& profile, const Eigen::Isometry3d& motion,
+                    double duration_s) const;
   Matrix6d predicted_motion_covariance(double sweeps, double duration_s, bool inertial) const;
   void update_velocity_covariance(const Matrix6d& motion_information, double sweeps);
   void update_health();
@@ -108,6 +119,11 @@ class LidarOdometry {
   std::array<FeatureSet, 2> features_;  // current and previous sweep, swapped each sweep
   FeatureSet map_source_;               // the current sweep's candidates, thinned, for scan-to-map
   VoxelFilter voxel_filter_;
+  // The gyro's rotation within the current and the previous sweep (indexed as features_).
+  std::array<InertialSweepProfile, 2> sweep_profiles_;
+  // The rotation over one sweep that takes the gyro's to the deck-relative one (the ship's turn,
+  // inertial_deskew.hpp), from the solved intervals, smoothed.
+  Eigen::Quaterniond gyro_correction_ = Eigen::Quaterniond::Identity();
   std::size_t current_ = 0;
   bool initialised_ = false;
   long sweeps_ = 0;

@@ -62,6 +62,7 @@ constexpr NumberRange kLoKeyframeDistanceM = NumberRange::above(0, 100);
 constexpr NumberRange kLoKeyframeAngleDeg = NumberRange::above(0, 180);
 constexpr NumberRange kLoImuAccelErrorMps2 = NumberRange::above(0, 10);
 constexpr NumberRange kLoImuGyroErrorRadps = NumberRange::above(0, 1);
+constexpr NumberRange kLoImuDeskewCorrectionS = NumberRange::closed(0, 10);
 // calibration: (config_types.hpp, CalibrationConfig)
 constexpr NumberRange kCalibMaxFrames = NumberRange::closed(1, 50);
 constexpr NumberRange kCalibMaxTranslationM = NumberRange::above(0, 2);
@@ -268,6 +269,8 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   reader.read_flag("imu_aided", lo.imu_aided);
   reader.read_number("imu_accel_error_mps2", lo.imu_accel_error_mps2, kLoImuAccelErrorMps2);
   reader.read_number("imu_gyro_error_radps", lo.imu_gyro_error_radps, kLoImuGyroErrorRadps);
+  reader.read_flag("imu_deskew", lo.imu_deskew);
+  reader.read_number("imu_deskew_correction_s", lo.imu_deskew_correction_s, kLoImuDeskewCorrectionS);
   reader.finish();
   if (!NumberRange::above(0, lo.edge_threshold).contains(lo.planar_threshold) ||
       lo.planar_threshold >= lo.edge_threshold) {

@@ -191,6 +191,11 @@ struct LidarOdometryTaskConfig {
   bool imu_aided = true;
   double imu_accel_error_mps2 = 0.2;      // (0, 10]
   double imu_gyro_error_radps = 0.01;     // (0, 1]
+  // With imu_aided: each sweep deskewed with the gyro's rotation within it (and its lever arm)
+  // instead of a constant velocity (estimation/lidar_odometry/inertial_deskew.hpp).
+  bool imu_deskew = true;
+  // Time constant over which that deskew's correction for the ship's turn is smoothed.
+  double imu_deskew_correction_s = 0.5;   // [0, 10]
 };
 
 // Visual odometry (issue 5, paper section 3.1). The algorithm's parameters are the defaults of

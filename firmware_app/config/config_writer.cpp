@@ -212,6 +212,8 @@ void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
   put_flag(out, "imu_aided", lo.imu_aided);
   put_number(out, "imu_accel_error_mps2", lo.imu_accel_error_mps2);
   put_number(out, "imu_gyro_error_radps", lo.imu_gyro_error_radps);
+  put_flag(out, "imu_deskew", lo.imu_deskew);
+  put_number(out, "imu_deskew_correction_s", lo.imu_deskew_correction_s);
   out << YAML::EndMap;
 }
 

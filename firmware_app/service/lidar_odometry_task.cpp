@@ -257,6 +257,8 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   c.inertial.enabled = imu_aids_lidar_odometry(cfg);
   c.inertial.accel_error_mps2 = t.imu_accel_error_mps2;
   c.inertial.gyro_error_radps = t.imu_gyro_error_radps;
+  c.inertial.deskew = t.imu_deskew;
+  c.inertial.deskew_correction_time_constant_s = t.imu_deskew_correction_s;
   c.inertial.max_sample_gap_s = kImuMaxMissedSamples / cfg.sensors.imu.rate_hz;
   const Eigen::Isometry3d T_body_lidar = body_lidar_of(cfg, rig);
   c.inertial.T_imu_lidar = sim::isometry_from_pose(to_pose(cfg.sensors.imu.T_body_imu)).inverse() * T_body_lidar;

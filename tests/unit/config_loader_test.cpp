@@ -40,7 +40,8 @@ TEST(ConfigLoader, ReadsEveryKindOfValue) {
       "replay: {sequence_dir: /data/kitti/00, playback_speed: 2}\n"
       "sim: {scenario_name: lidar_dropout, seed: 42, duration_s: 1e2}\n"
       "capacity: {output_queue: 4096}\n"
-      "output: {pose_rate_hz: 100, write_report: false}\n");
+      "output: {pose_rate_hz: 100, write_report: false}\n"
+      "lidar_odometry: {imu_deskew: false}\n");
   EXPECT_EQ(cfg.loop.mode, LoopMode::kRealTime);
   EXPECT_EQ(cfg.loop.max_duration_s, 12.5);
   EXPECT_FALSE(cfg.loop.lock_memory);
@@ -65,6 +66,8 @@ TEST(ConfigLoader, ReadsEveryKindOfValue) {
   EXPECT_EQ(cfg.output.pose_rate_hz, 100);
   EXPECT_FALSE(cfg.output.write_report);
   EXPECT_TRUE(cfg.output.write_groundtruth);
+  EXPECT_FALSE(cfg.lidar_odometry.imu_deskew);
+  EXPECT_TRUE(ServiceConfig{}.lidar_odometry.imu_deskew);
 }
 
 TEST(ConfigLoader, EmptySectionKeepsDefaults) {
