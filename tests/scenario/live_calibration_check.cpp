@@ -27,9 +27,9 @@ constexpr double kRunSeconds = 20.0;
 // What the check asserts, from what was measured when written (the check prints every figure).
 // The live hand-eye does NOT reach issue 6's 1 cm / 0.2 degrees on the simulated deck: taxiing on
 // a ship that barely rolls leaves the translation unobserved (it stays at the configured mount,
-// which on `nominal` is the truth: measured < 0.2 cm) and the rotation about camera x and y ends
-// 1.5-2 degrees off (measured at 20 s: see the README / issue note). The bounds catch a broken
-// pipeline (wrong frames or time alignment give tens of degrees), not the issue's figure.
+// which on `nominal` is the truth: measured < 0.7 cm) and the rotation about camera x ends 0.36
+// degrees off (measured at 20 s; 0.47 before the lidar odometry's gyro deskew). The bounds catch
+// a broken pipeline (wrong frames or time alignment give tens of degrees), not the issue's figure.
 constexpr double kMaxTranslationErrorM = 0.03;
 constexpr double kMaxRotationErrorDeg = 3.0;
 constexpr std::size_t kMinRows = 10;  // one solve per second from a few seconds in
