@@ -30,7 +30,18 @@ bool InertialSweepProfile::build(const InertialSamples& samples, double start_s,
   return true;
 }
 
+Eigen::Vector3d InertialSweepProfile::constant_velocity_translation(const Eigen::Isometry3d& motion,
+                                                                   const Eigen::Quaterniond& correction) const {
+  const Eigen::Matrix3d R_end = (rotation_[kKnots - 1] * correction).toRotationMatrix();
+  return motion.translation() - (R_end - Eigen::Matrix3d::Identity()) * lidar_position_;
+}
+
 Eigen::Isometry3d InertialSweepProfile::at(double s, const Eigen::Isometry3d& motion,
+                                           const Eigen::Quaterniond& correction) const {
+  return at(s, constant_velocity_translation(motion, correction), correction);
+}
+
+Eigen::Isometry3d InertialSweepProfile::at(double s, const Eigen::Vector3d& constant_velocity,
                                            const Eigen::Quaterniond& correction) const {
   const double u = std::clamp(s, 0.0, 1.0);
   const double x = u * (kKnots - 1);
@@ -40,23 +51,20 @@ Eigen::Isometry3d InertialSweepProfile::at(double s, const Eigen::Isometry3d& mo
   const Eigen::Quaterniond identity = Eigen::Quaterniond::Identity();
   const Eigen::Matrix3d R =
       (rotation_[a].slerp(f, rotation_[b]) * identity.slerp(u, correction)).toRotationMatrix();
-  const Eigen::Matrix3d R_end = (rotation_[kKnots - 1] * correction).toRotationMatrix();
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R;
-  T.translation() =
-      (R - I) * lidar_position_ + u * (motion.translation() - (R_end - I) * lidar_position_);
+  T.translation() = (R - Eigen::Matrix3d::Identity()) * lidar_position_ + u * constant_velocity;
   return T;
 }
 
 namespace {
 
 void deskew_features(std::vector<Feature>& features, const InertialSweepProfile& profile,
-                     const Eigen::Isometry3d& motion, const Eigen::Quaterniond& correction,
+                     const Eigen::Vector3d& constant_velocity, const Eigen::Quaterniond& correction,
                      double inv_duration) {
   for (Feature& f : features) {
-    f.p =
-        profile.at(static_cast<double>(f.time_offset_s) * inv_duration, motion, correction) * f.raw;
+    const double s = static_cast<double>(f.time_offset_s) * inv_duration;
+    f.p = profile.at(s, constant_velocity, correction) * f.raw;
   }
 }
 
@@ -65,9 +73,11 @@ void deskew_features(std::vector<Feature>& features, const InertialSweepProfile&
 void deskew(FeatureSet& set, const InertialSweepProfile& profile, const Eigen::Isometry3d& motion,
             const Eigen::Quaterniond& correction, double duration_s) {
   const double inv_duration = duration_s > 0 ? 1.0 / duration_s : 0.0;
+  // Once per sweep, not per point: the part of the translation at constant velocity.
+  const Eigen::Vector3d constant_velocity = profile.constant_velocity_translation(motion, correction);
   for (std::vector<Feature>* f :
        {&set.edges, &set.planes, &set.edge_targets, &set.plane_targets, &set.paint_targets}) {
-    deskew_features(*f, profile, motion, correction, inv_duration);
+    deskew_features(*f, profile, constant_velocity, correction, inv_duration);
   }
 }
 

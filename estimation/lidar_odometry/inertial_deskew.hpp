@@ -15,14 +15,15 @@
 // comes off as a correction spread evenly over the sweep, the caller's estimate of it (the lidar
 // odometry's: the gyro against its solved motions, in the deck's plane, smoothed). Translation
 // of the lidar's origin: the rotation's lever arm from the IMU's origin plus the IMU origin's
-// displacement at constant velocity, fitted to the sweep's motion (prediction or solved). With T_{I
-// L} the lidar's mount on the IMU (rotation R_IL, position r_IL), R_I(tau) the IMU's rotation since
-// the sweep's start, C the correction over one sweep and s = tau / T:
+// displacement at constant velocity, fitted to the sweep's motion (prediction or solved). With
+// T_{I L} the lidar's mount on the IMU (rotation R_IL, position r_IL), R_I(tau) the IMU's rotation
+// since the sweep's start, C the correction over one sweep and s = tau / T:
 //   R(tau) = R_IL^T R_I(tau) R_IL C^s,
 //   t(tau) = lever(tau) + s (t_motion - lever(T)),  lever(tau) = (R(tau) - I) R_IL^T r_IL,
 // so that tau = T gives `motion`'s translation.
-#include <Eigen/Geometry>
 #include <array>
+
+#include <Eigen/Geometry>
 
 #include "estimation/lidar_odometry/feature_set.hpp"
 #include "estimation/lidar_odometry/inertial_prediction.hpp"
@@ -46,6 +47,12 @@ class InertialSweepProfile {
   // the translation and the correction C of the gyro's rotation over one sweep.
   Eigen::Isometry3d at(double s, const Eigen::Isometry3d& motion,
                        const Eigen::Quaterniond& correction = Eigen::Quaterniond::Identity()) const;
+  // The same, given constant_velocity_translation(motion, correction) computed once per sweep.
+  Eigen::Isometry3d at(double s, const Eigen::Vector3d& constant_velocity,
+                       const Eigen::Quaterniond& correction) const;
+  // t_motion - lever(T): the translation over the sweep the IMU origin's constant velocity makes.
+  Eigen::Vector3d constant_velocity_translation(const Eigen::Isometry3d& motion,
+                                                const Eigen::Quaterniond& correction) const;
   // R_IL^T R_I(T) R_IL: the gyro's rotation over the whole sweep, in the lidar's axes.
   const Eigen::Quaterniond& sweep_rotation() const { return rotation_[kKnots - 1]; }
 
