@@ -110,9 +110,12 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const Inerti
   step_.inertial_prediction = velocity_known && imu != nullptr && config_.inertial.enabled &&
                               inertial_guess(*imu, sweep.stamp_s, duration, guess);
   // The gyro's rotation since the last sweep, which the solved motions below turn into the
-  // correction of the next deskews (the ship's rotation, which the deck does not show).
-  Eigen::Matrix3d R_gyro_interval;
-  const bool gyro_interval = profile.valid() && gyro_rotation(*imu, last_stamp_s_, sweep.stamp_s, R_gyro_interval);
+  // correction of the next deskews (the ship's rotation, which the deck does not show). The
+  // inertial guess's rotation is that one, over the same interval: not integrated twice.
+  Eigen::Matrix3d R_gyro_interval = guess.linear();
+  const bool gyro_interval =
+      profile.valid() &&
+      (step_.inertial_prediction || gyro_rotation(*imu, last_stamp_s_, sweep.stamp_s, R_gyro_interval));
   if (config_.deskew) {
     deskew_sweep(cur, profile, step_.inertial_prediction ? scale_motion(guess, duration, dt) : velocity_, duration);
   }
@@ -205,8 +208,9 @@ void LidarOdometry::update_gyro_correction(const Eigen::Matrix3d& R_gyro_interva
   // The ship turns about axes in the deck's plane (roll and pitch; a carrier's yaw at these
   // periods is an order of magnitude smaller), so only that part of the difference is the ship's;
   // about the deck's normal it would only feed the solves' own heading error back into the next
-  // deskews, where the heading has nothing absolute to hold it. One interval's difference also carries that solve's error (~2.5 mrad) while the ship's turn
-  // is ~1 mrad per sweep and changes over seconds: smoothed over the configured time constant.
+  // deskews, where the heading has nothing absolute to hold it. One interval's difference also
+  // carries that solve's error (~2.5 mrad) while the ship's turn is ~1 mrad per sweep and changes
+  // over seconds: smoothed over the configured time constant.
   const Eigen::AngleAxisd interval(R_gyro_interval.transpose() * solved.linear());
   const Eigen::Vector3d up = -(T_map_lidar_.linear().transpose() * config_.inertial.gravity_map_mps2).normalized();
   Eigen::Vector3d phi = interval.axis() * interval.angle() / std::max(sweeps, 1.0);
