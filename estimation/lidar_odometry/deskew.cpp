@@ -20,11 +20,7 @@ void deskew(std::vector<Feature>& features, const Eigen::Isometry3d& motion, dou
 }
 
 void deskew(FeatureSet& set, const Eigen::Isometry3d& motion, double duration_s) {
-  deskew(set.edges, motion, duration_s);
-  deskew(set.planes, motion, duration_s);
-  deskew(set.edge_targets, motion, duration_s);
-  deskew(set.plane_targets, motion, duration_s);
-  deskew(set.paint_targets, motion, duration_s);
+  for (std::vector<Feature>* list : set.lists()) deskew(*list, motion, duration_s);
 }
 
 }  // namespace deckloc::est::lo

@@ -4,6 +4,7 @@
 // map match against. Beyond the paper: paint points, returns much brighter than the surface around
 // them on their ring (deck markings). They lie on the painted lines, which a flat deck otherwise
 // hides from the geometry, and are matched point-to-line against the local map.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -26,12 +27,12 @@ struct FeatureSet {
   std::vector<Feature> edge_targets;   // every edge candidate
   std::vector<Feature> plane_targets;  // every planar candidate
   std::vector<Feature> paint_targets;  // every paint candidate (the map's input and its source)
+  // Every list, for what treats all features alike (deskew, clearing).
+  std::array<std::vector<Feature>*, 5> lists() {
+    return {&edges, &planes, &edge_targets, &plane_targets, &paint_targets};
+  }
   void clear() {
-    edges.clear();
-    planes.clear();
-    edge_targets.clear();
-    plane_targets.clear();
-    paint_targets.clear();
+    for (std::vector<Feature>* list : lists()) list->clear();
   }
 };
 

@@ -75,9 +75,8 @@ void deskew(FeatureSet& set, const InertialSweepProfile& profile, const Eigen::I
   const double inv_duration = duration_s > 0 ? 1.0 / duration_s : 0.0;
   // Once per sweep, not per point: the part of the translation at constant velocity.
   const Eigen::Vector3d constant_velocity = profile.constant_velocity_translation(motion, correction);
-  for (std::vector<Feature>* f :
-       {&set.edges, &set.planes, &set.edge_targets, &set.plane_targets, &set.paint_targets}) {
-    deskew_features(*f, profile, constant_velocity, correction, inv_duration);
+  for (std::vector<Feature>* list : set.lists()) {
+    deskew_features(*list, profile, constant_velocity, correction, inv_duration);
   }
 }
 

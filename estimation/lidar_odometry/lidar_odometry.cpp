@@ -153,9 +153,10 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const Inerti
     information += registration_.measurement_information(step_.scan_result);
   }
   update_velocity_covariance(information, sweeps);
-  velocity_ = scale_motion(T_previous.inverse() * T_map_lidar_, duration, dt);
+  const Eigen::Isometry3d solved = T_previous.inverse() * T_map_lidar_;
+  velocity_ = scale_motion(solved, duration, dt);
   if (gyro_interval && (step_.map_refined || step_.scan_result.ok())) {
-    update_gyro_correction(R_gyro_interval, T_previous.inverse() * T_map_lidar_, sweeps, duration);
+    update_gyro_correction(R_gyro_interval, solved, sweeps, duration);
   }
   step_.T_map_lidar = T_map_lidar_;
   if (map_.wants_keyframe(T_map_lidar_)) map_.insert(cur, T_map_lidar_);
@@ -235,13 +236,13 @@ bool LidarOdometry::inertial_guess(const InertialSamples& imu, double stamp_s, d
   const Eigen::Vector3d v_before = T_map_before_.linear() * velocity_.translation() / duration_s;
   const double middle_before = 0.5 * (t_before + t_previous), middle = 0.5 * (t_previous + stamp_s);
   Eigen::Vector3d dv;
-  Eigen::Matrix3d R_imu;
+  Eigen::Matrix3d R_lidar;
   if (!velocity_change(imu, middle_before, middle, t_previous, R_map_imu, c.T_imu_lidar.translation(),
                        c.gravity_map_mps2, c.max_sample_gap_s, dv) ||
-      !body_rotation(imu, t_previous, stamp_s, c.max_sample_gap_s, R_imu)) {
+      !gyro_rotation(imu, t_previous, stamp_s, R_lidar)) {
     return false;
   }
-  guess.linear() = R_imu_lidar.transpose() * R_imu * R_imu_lidar;
+  guess.linear() = R_lidar;
   guess.translation() = T_map_lidar_.linear().transpose() * (v_before + dv) * (stamp_s - t_previous);
   return true;
 }
