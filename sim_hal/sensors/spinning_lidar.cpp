@@ -27,12 +27,12 @@ double SpinningLidarConfig::beam_elevation_rad(int ring) const {
   return (min_elevation_deg + fraction * (max_elevation_deg - min_elevation_deg)) * kDegToRad;
 }
 
-double SpinningLidarConfig::column_azimuth_rad(int column) const {
-  return kPi - 2.0 * kPi * (column + 0.5) / columns();
+double SpinningLidarConfig::column_azimuth_rad(int column, double phase) const {
+  return kPi - 2.0 * kPi * (column + phase) / columns();
 }
 
-double SpinningLidarConfig::column_time_offset_s(int column) const {
-  return (column + 0.5) / columns() * sweep_duration_s();
+double SpinningLidarConfig::column_time_offset_s(int column, double phase) const {
+  return (column + phase) / columns() * sweep_duration_s();
 }
 
 void SpinningLidarConfig::validate() const {
@@ -87,12 +87,16 @@ LidarScanStats SpinningLidar::scan(const DeckWorld& world, const SeaSurface& sea
   const std::vector<SurfaceMaterial>& materials = world.materials();
   LidarScanStats stats;
   RayHit hit;
+  // The phase has its own stream, after the columns' (derive_seed(seed, column), column < columns).
+  const double phase = config_.random_firing_phase
+                           ? SplitMix64(derive_seed(seed, static_cast<std::uint64_t>(config_.columns()))).uniform()
+                           : SpinningLidarConfig::kMidColumnPhase;
   for (int column = 0; column < config_.columns(); ++column) {
     // Each column draws from its own stream: a scan does not depend on how many returns came before.
     SplitMix64 rng(derive_seed(seed, static_cast<std::uint64_t>(column)));
-    const double time_offset = config_.column_time_offset_s(column);
+    const double time_offset = config_.column_time_offset_s(column, phase);
     const Eigen::Isometry3d T_D_lidar = T_D_lidar_at(sweep_start_s + time_offset);
-    const double azimuth = config_.column_azimuth_rad(column);
+    const double azimuth = config_.column_azimuth_rad(column, phase);
     hal::LidarPoint point;
     point.time_offset_s = static_cast<float>(time_offset);
     for (int ring = 0; ring < config_.beams; ++ring) {

@@ -5,10 +5,15 @@
 // Sweep convention (the one KITTI/Velodyne data and sim_hal/replay assume): the head spins
 // clockwise seen from above (azimuth atan2(y, x) decreasing), starting and ending pointing
 // backwards (azimuth +-180 degrees) and facing forward (0) at mid-sweep. Column c is fired at
-// time_offset (c + 0.5) / columns x sweep duration from the lidar pose at that instant, so a
+// time_offset (c + phase) / columns x sweep duration from the lidar pose at that instant, so a
 // moving lidar's scan is distorted exactly as a real one's; each point is in the lidar frame at
 // its own capture time. The sea is taken at the instant given (its motion within 0.1 s is
 // irrelevant to a lidar that barely sees it).
+// The firing phase in [0, 1) is drawn anew for every sweep: a real head's firings are not locked
+// to the azimuth where its driver starts a sweep, so the columns of two sweeps do not fall on the
+// same azimuths. (With phase 0.5 in every sweep, the rings crossed a deck stripe at the same
+// quantised azimuths sweep after sweep, and while the aircraft crept the lidar odometry took the
+// slow drift of that aliasing for motion: +-6 cm per sweep at the end of `nominal`, +-3 cm now.)
 //
 // Returns: the received power of a Lambertian target is P = reflectivity cos(incidence) (R0/r)^2.
 // A return is reported with probability 1 / (1 + (P0 / P)^k): 50 % at the detection threshold P0,
@@ -48,13 +53,17 @@ struct SpinningLidarConfig {
   // Full beam divergence: the footprint on a surface is range x this / cos(incidence) across
   // (a VLP-32C-class sensor: ~3 mrad).
   double beam_divergence_rad = 0.003;
+  // Draw each sweep's firing phase (see above); false fires every sweep at phase 0.5.
+  bool random_firing_phase = true;
 
   int columns() const;
   std::size_t max_points() const { return static_cast<std::size_t>(beams) * columns(); }
   double sweep_duration_s() const { return 1.0 / rate_hz; }
   double beam_elevation_rad(int ring) const;
-  double column_azimuth_rad(int column) const;
-  double column_time_offset_s(int column) const;
+  // Column c at firing phase `phase` in [0, 1): azimuth and time offset within the sweep.
+  static constexpr double kMidColumnPhase = 0.5;
+  double column_azimuth_rad(int column, double phase = kMidColumnPhase) const;
+  double column_time_offset_s(int column, double phase = kMidColumnPhase) const;
   void validate() const;  // throws std::invalid_argument naming the bad field
 };
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "sim_hal/sensors/spinning_lidar.hpp"
@@ -58,13 +59,65 @@ TEST(SensorsSpinningLidar, RingsElevationsAndTimeOffsetsAreRight) {
   for (const hal::LidarPoint& p : scan) {
     const double elevation = std::atan2(p.z, std::hypot(p.x, p.y));
     EXPECT_NEAR(elevation, c.beam_elevation_rad(p.ring), 1e-5);
-    // The column follows from the azimuth; its fire time from the column.
+    // The head turns clockwise from the rear at a constant rate: the fire time follows from the
+    // azimuth, whatever the sweep's firing phase (modulo the sweep, for a column at +-180).
     const double azimuth = std::atan2(p.y, p.x);
-    const int column = static_cast<int>(std::floor((kPi - azimuth) / (2.0 * kPi) * c.columns()));
-    EXPECT_NEAR(p.time_offset_s, c.column_time_offset_s(column), 1e-6);
+    const double from_azimuth_s = (kPi - azimuth) / (2.0 * kPi) * c.sweep_duration_s();
+    EXPECT_NEAR(std::remainder(p.time_offset_s - from_azimuth_s, c.sweep_duration_s()), 0.0, 1e-6);
   }
   EXPECT_EQ(scan.stamp, from_seconds(5.0));
   EXPECT_EQ(scan.sweep_duration, from_seconds(0.1));
+}
+
+// The firing phase of a scan: where its columns fall within the azimuth step, in [0, 1).
+std::vector<double> firing_phases(const hal::LidarScan& scan, int columns) {
+  std::vector<double> phases;
+  for (const hal::LidarPoint& p : scan) {
+    const double steps = (kPi - std::atan2(p.y, p.x)) / (2.0 * kPi) * columns;
+    phases.push_back(steps - std::floor(steps));
+  }
+  return phases;
+}
+
+double phase_of(const hal::LidarScan& scan, int columns) {
+  const std::vector<double> phases = firing_phases(scan, columns);
+  EXPECT_FALSE(phases.empty());
+  // One phase per sweep (away from the wrap at 0 / 1, where float rounding may flip it).
+  const bool away_from_wrap = !phases.empty() && phases.front() > 1e-3 && phases.front() < 1 - 1e-3;
+  for (double phase : phases) {
+    if (away_from_wrap) {
+      EXPECT_NEAR(phase, phases.front(), 1e-4);
+    }
+  }
+  return phases.empty() ? -1.0 : phases.front();
+}
+
+TEST(SensorsSpinningLidar, EverySweepFiresAtItsOwnPhase) {
+  FlatDeckWorld world;
+  const SpinningLidar lidar;
+  const int columns = lidar.config().columns();
+  hal::LidarScan scan = make_scan(lidar.config());
+  std::vector<double> phases;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    lidar.scan(world, SeaSurface{}, 0.0, standing_at({0, 0, kLidarHeightM}), seed, scan);
+    phases.push_back(phase_of(scan, columns));
+  }
+  // The same seed fires at the same phase; the phases of many sweeps cover the step.
+  lidar.scan(world, SeaSurface{}, 0.0, standing_at({0, 0, kLidarHeightM}), 1, scan);
+  EXPECT_DOUBLE_EQ(phase_of(scan, columns), phases.front());
+  std::sort(phases.begin(), phases.end());
+  EXPECT_LT(phases.front(), 0.1);
+  EXPECT_GT(phases.back(), 0.9);
+  for (std::size_t i = 1; i < phases.size(); ++i) EXPECT_LT(phases[i] - phases[i - 1], 0.25);
+
+  // Without the draw every sweep fires mid-step, as column_azimuth_rad's default says.
+  SpinningLidarConfig locked;
+  locked.random_firing_phase = false;
+  const SpinningLidar locked_lidar(locked);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    locked_lidar.scan(world, SeaSurface{}, 0.0, standing_at({0, 0, kLidarHeightM}), seed, scan);
+    EXPECT_NEAR(phase_of(scan, columns), SpinningLidarConfig::kMidColumnPhase, 1e-4);
+  }
 }
 
 TEST(SensorsSpinningLidar, DeckRangesMatchGeometryWithinNoise) {
