@@ -120,6 +120,8 @@ calibration:
   translation_sigma_m: 0.01
   change_gate_chi2: 22.46         # tracker gate (6 dof, 99.9 %); outside it twice = a mount change
   change_confirmations: 2
+  recent_change_pairs: 8          # each solve tests its newest pairs alone against the rest of the
+  recent_change_gate_chi2: 16.27  # window (0 = off), on X's rotation (3 dof, 99.9 %)
   apply_to_fusion: false          # hand the estimate to fusion when converged / tracking a change (off:
                                   # on nominal it is worse than the configured mount, 1.6 deg off)
   write_overlay: true             # overlay.png: the scan at overlay_at_s on its camera frame...

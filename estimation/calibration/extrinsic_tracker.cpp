@@ -51,13 +51,7 @@ const ExtrinsicState& ExtrinsicTracker::update(const ExtrinsicEstimate& z) {
       state_.status = status_from_covariance();
       return state_;
     }
-    // The mount moved: restart from the measurement.
-    out_of_gate_run_ = 0;
-    ++state_.changes_detected;
-    tracking_change_ = true;
-    updates_since_restart_ = 1;
-    state_.estimate.T_camera_lidar = z.T_camera_lidar;
-    P = z.covariance;
+    restart_from(z);  // the mount moved
   } else {
     out_of_gate_run_ = 0;
     const Matrix6 K = S_ldlt.solve(P).transpose();  // P S^-1 (P, S symmetric)
@@ -65,9 +59,30 @@ const ExtrinsicState& ExtrinsicTracker::update(const ExtrinsicEstimate& z) {
     P = (Matrix6::Identity() - K) * P;
     P = 0.5 * (P + P.transpose());
   }
+  finish_update();
+  return state_;
+}
+
+const ExtrinsicState& ExtrinsicTracker::restart_at_change(const ExtrinsicEstimate& z) {
+  ++state_.updates;
+  if (!z.valid) return state_;
+  restart_from(z);
+  finish_update();
+  return state_;
+}
+
+void ExtrinsicTracker::restart_from(const ExtrinsicEstimate& z) {
+  out_of_gate_run_ = 0;
+  ++state_.changes_detected;
+  tracking_change_ = true;
+  updates_since_restart_ = 1;
+  state_.estimate.T_camera_lidar = z.T_camera_lidar;
+  state_.estimate.covariance = z.covariance;
+}
+
+void ExtrinsicTracker::finish_update() {
   state_.status = status_from_covariance();
   if (state_.status == ExtrinsicStatus::kConverged) tracking_change_ = false;
-  return state_;
 }
 
 }  // namespace deckloc::est::calib

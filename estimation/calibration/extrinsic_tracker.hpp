@@ -54,10 +54,15 @@ class ExtrinsicTracker {
   ExtrinsicTracker(const ExtrinsicEstimate& initial, const ExtrinsicTrackerConfig& config = {});
 
   const ExtrinsicState& update(const ExtrinsicEstimate& measurement);
+  // A mount change found by another test (the newest pairs alone, recent_pairs_change_test.hpp):
+  // restart from `measurement` as after confirmed out-of-gate updates.
+  const ExtrinsicState& restart_at_change(const ExtrinsicEstimate& measurement);
   const ExtrinsicState& state() const { return state_; }
 
  private:
   ExtrinsicStatus status_from_covariance() const;
+  void restart_from(const ExtrinsicEstimate& measurement);
+  void finish_update();
 
   ExtrinsicTrackerConfig config_;
   ExtrinsicState state_;

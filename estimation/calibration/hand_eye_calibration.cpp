@@ -63,21 +63,21 @@ PairResidual residual_of(const MotionPair& p, const HandEyeConfig& c) {
           p.A_camera.translation(), p.B_lidar.translation(), 1.0 / c.rotation_sigma_rad, 1.0 / c.translation_sigma_m};
 }
 
-// Sum of the Cauchy-robustified pair costs at X: which of two starts is nearer the basin.
-double robust_cost(const std::vector<MotionPair>& pairs, const Isometry3& X, const HandEyeConfig& c) {
-  const Eigen::Vector4d q = Eigen::Quaterniond(X.linear()).normalized().coeffs();
-  const Eigen::Vector3d t = X.translation();
-  const double a2 = c.robust_loss_scale * c.robust_loss_scale;
+}  // namespace
+
+double hand_eye_cost(std::vector<MotionPair>::const_iterator begin, std::vector<MotionPair>::const_iterator end,
+                     const Isometry3& T_camera_lidar, const HandEyeConfig& config) {
+  const Eigen::Vector4d q = Eigen::Quaterniond(T_camera_lidar.linear()).normalized().coeffs();
+  const Eigen::Vector3d t = T_camera_lidar.translation();
+  const double a2 = config.robust_loss_scale * config.robust_loss_scale;
   double cost = 0.0;
-  for (const MotionPair& p : pairs) {
+  for (auto p = begin; p != end; ++p) {
     double res[6];
-    residual_of(p, c)(q.data(), t.data(), res);
+    residual_of(*p, config)(q.data(), t.data(), res);
     cost += a2 * std::log1p(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(res).squaredNorm() / a2);
   }
   return cost;
 }
-
-}  // namespace
 
 const char* to_string(HandEyeStatus s) {
   switch (s) {
@@ -110,14 +110,17 @@ HandEyeResult calibrate_hand_eye(const std::vector<MotionPair>& pairs, const Iso
   // OpenCV's linear estimate is least squares: a few bad pairs can throw it far off (tens of
   // degrees with 20 % outliers). The refinement starts from it or from the prior, whichever the
   // robust cost prefers.
-  if (const std::optional<Isometry3> X0 = initial_hand_eye(pairs, config)) {
+  if (config.hold_translation) {
+    r.initial_T_camera_lidar = prior_T_camera_lidar;
+  } else if (const std::optional<Isometry3> X0 = initial_hand_eye(pairs, config)) {
     r.initial_T_camera_lidar = *X0;
     r.initial_from_opencv = true;
   }
-  const Isometry3 start = !r.initial_from_opencv || robust_cost(pairs, r.initial_T_camera_lidar, config) <=
-                                                        robust_cost(pairs, prior_T_camera_lidar, config)
-                              ? r.initial_T_camera_lidar
-                              : prior_T_camera_lidar;
+  const Isometry3 start =
+      !r.initial_from_opencv || hand_eye_cost(pairs.begin(), pairs.end(), r.initial_T_camera_lidar, config) <=
+                                    hand_eye_cost(pairs.begin(), pairs.end(), prior_T_camera_lidar, config)
+          ? r.initial_T_camera_lidar
+          : prior_T_camera_lidar;
 
   Eigen::Quaterniond q(start.linear());
   q.normalize();
@@ -127,6 +130,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<MotionPair>& pairs, const Iso
   ceres::Problem problem(po);
   problem.AddParameterBlock(q.coeffs().data(), 4, new ceres::EigenQuaternionManifold);
   problem.AddParameterBlock(t.data(), 3);
+  if (config.hold_translation) problem.SetParameterBlockConstant(t.data());
   for (const MotionPair& p : pairs) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PairResidual, 6, 4, 3>(new PairResidual(residual_of(p, config))),
                              new ceres::CauchyLoss(config.robust_loss_scale), q.coeffs().data(), t.data());

@@ -50,4 +50,9 @@ struct HandEyeResult {
 HandEyeResult calibrate_hand_eye(const std::vector<MotionPair>& pairs, const Isometry3& prior_T_camera_lidar,
                                  const HandEyeConfig& config = {});
 
+// The refinement's cost of pairs [begin, end) at X without the prior: the sum of each pair's
+// Cauchy-robustified squared whitened residual (in sigma^2).
+double hand_eye_cost(std::vector<MotionPair>::const_iterator begin, std::vector<MotionPair>::const_iterator end,
+                     const Isometry3& T_camera_lidar, const HandEyeConfig& config);
+
 }  // namespace deckloc::est::calib

@@ -34,6 +34,9 @@ struct HandEyeConfig {
   // far beyond this (an odometry failure, a wrong time alignment) gets little weight.
   double robust_loss_scale = 3.0;
   int max_iterations = 50;
+  // Refine X's rotation only, its translation held at the prior's (no OpenCV start): for a test
+  // of what a few seconds of taxiing observe (recent_pairs_change_test.hpp).
+  bool hold_translation = false;
 
   // A prior on X around the caller's current extrinsic keeps directions the motions do not
   // observe where they were, instead of letting noise set them. Wide: it must not pull an

@@ -31,6 +31,7 @@ OnlineHandEyeCalibration::OnlineHandEyeCalibration(const Isometry3& initial_T_ca
   camera_.history.reserve(config_.history_capacity);
   lidar_.history.reserve(config_.history_capacity);
   window_pairs_.reserve(config_.window_pairs);
+  recent_pairs_.reserve(config_.recent_change.pairs);
 }
 
 void OnlineHandEyeCalibration::restart() {
@@ -45,6 +46,7 @@ void OnlineHandEyeCalibration::restart() {
   newest_pair_ns_ = 0;
   recent_new_pairs_.fill(0);
   recent_next_ = new_pairs_of_current_ = 0;
+  recent_out_of_gate_run_ = 0;
 }
 
 void OnlineHandEyeCalibration::add_camera_motion(std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T,
@@ -142,13 +144,34 @@ std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
   if (config_.overlap_scaling) {
     u.measurement.covariance *= std::max(1.0, static_cast<double>(u.pairs) / static_cast<double>(u.new_pairs));
   }
+  const auto confirmations = std::max(config_.tracker.change_confirmations, 1);
+  u.recent = test_recent_pairs(window_pairs_, u.hand_eye, config_.hand_eye, config_.recent_change, recent_pairs_);
+  recent_out_of_gate_run_ = u.recent.out_of_gate ? recent_out_of_gate_run_ + 1 : 0;
+  if (recent_out_of_gate_run_ >= confirmations) {
+    // The newest pairs no longer fit the rest of the window: the mount moved within them. The older
+    // pairs saw the old mount; the estimate starts again from a full solve over the newest pairs,
+    // from their rotation-only fit.
+    recent_out_of_gate_run_ = 0;
+    window_.keep_latest(config_.recent_change.pairs);
+    window_.copy_to(window_pairs_);
+    u.recent_change = true;
+    u.pairs = window_.size();
+    u.hand_eye = calibrate_hand_eye(window_pairs_, u.recent.recent_fit.T_camera_lidar, config_.hand_eye);
+    if (!u.hand_eye.ok()) {
+      ++counters_.failed_solves;
+      u.hand_eye = u.recent.recent_fit;
+    }
+    u.measurement = estimate_of(u.hand_eye);
+    u.state = tracker_.restart_at_change(u.measurement);
+    remember_new_pairs(u.new_pairs);
+    return u;
+  }
   const std::int64_t changes_before = tracker_.state().changes_detected;
   u.state = tracker_.update(u.measurement);
   if (u.state.changes_detected > changes_before) {
     // The mount moved: the pairs from before the first out-of-gate solve describe the old mount
     // and would hold the next solves between the two. Keep those of the confirming solves only.
-    const auto confirming = static_cast<std::size_t>(std::max(config_.tracker.change_confirmations, 1));
-    window_.keep_latest(recent_new_pairs(confirming));
+    window_.keep_latest(recent_new_pairs(static_cast<std::size_t>(confirmations)));
   }
   remember_new_pairs(u.new_pairs);
   return u;

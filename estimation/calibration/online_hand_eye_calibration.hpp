@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "estimation/calibration/extrinsic_tracker.hpp"
+#include "estimation/calibration/recent_pairs_change_test.hpp"
 #include "estimation/calibration/hand_eye_calibration.hpp"
 #include "estimation/calibration/motion_pair_window.hpp"
 #include "estimation/calibration/stamped_pose_interpolation.hpp"
@@ -26,6 +27,10 @@ struct OnlineHandEyeConfig {
   MotionPairingConfig pairing;
   HandEyeConfig hand_eye;
   ExtrinsicTrackerConfig tracker;
+  // The newest pairs tested alone against the tracked extrinsic each solve; out of its gate in
+  // tracker.change_confirmations consecutive solves, the mount moved within them: the window is cut
+  // to them and the tracker restarts from their fit.
+  RecentPairsChangeConfig recent_change;
   // Motion pairs the hand-eye solve runs over: the most recent ones. 60 pairs of 0.5 s span the
   // last 30 s of motion; a mount shift has left the window after that.
   std::size_t window_pairs = 60;
@@ -55,6 +60,8 @@ struct OnlineHandEyeUpdate {
   HandEyeResult hand_eye;
   ExtrinsicEstimate measurement;  // as offered to the tracker (covariance scaled for the overlap)
   ExtrinsicState state;
+  RecentPairsChangeResult recent;  // the newest pairs' change test
+  bool recent_change = false;      // this solve confirmed a change from the newest pairs
   std::size_t pairs = 0;       // in the window
   std::size_t new_pairs = 0;   // since the previous solve
   std::int64_t newest_pair_ns = 0;  // end of the newest pair in the window
@@ -104,6 +111,8 @@ class OnlineHandEyeCalibration {
   Chain camera_, lidar_;
   MotionPairWindow window_;
   std::vector<MotionPair> window_pairs_;  // scratch for the solve, reserved to the window's capacity
+  std::vector<MotionPair> recent_pairs_;  // scratch for the recent-pairs test, reserved likewise
+  int recent_out_of_gate_run_ = 0;
   ExtrinsicTracker tracker_;
   ExtrinsicTracker initial_tracker_;     // tracker_ as constructed, for restart()
   std::size_t new_pairs_ = 0;

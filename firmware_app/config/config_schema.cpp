@@ -301,6 +301,9 @@ void read_calibration(FieldReader& top, CalibrationConfig& c) {
   reader.read_number("translation_sigma_m", c.translation_sigma_m, kCalibTranslationSigmaM);
   reader.read_number("change_gate_chi2", c.change_gate_chi2, kCalibGateChi2);
   reader.read_whole_number("change_confirmations", c.change_confirmations, kCalibConfirmations);
+  reader.read_whole_number("recent_change_pairs", c.recent_change_pairs,
+                           NumberRange::closed(0, static_cast<double>(c.window_pairs / 2)));
+  reader.read_number("recent_change_gate_chi2", c.recent_change_gate_chi2, kCalibGateChi2);
   reader.read_flag("apply_to_fusion", c.apply_to_fusion);
   reader.read_flag("write_overlay", c.write_overlay);
   reader.read_number("overlay_at_s", c.overlay_at_s, kCalibOverlayAtS);

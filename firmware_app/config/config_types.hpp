@@ -250,6 +250,12 @@ struct CalibrationConfig {
   double translation_sigma_m = 0.01;      // (0, 1]; 1 sigma of one odometry motion's translation
   double change_gate_chi2 = 22.46;        // (0, 1000]; tracker gate on d^2 (6 dof; 99.9 %)
   int change_confirmations = 2;           // [1, 16]; consecutive updates outside the gate = a mount change
+  // Each solve also tests its newest pairs alone against the rest of the window (a mount shift is
+  // confirmed within seconds, not when the window has turned over): this many pairs, 0 = off
+  // ([0, window_pairs / 2]: tested once the window holds twice as many), and the gate on the drop
+  // of their cost when X's rotation is fitted to them alone (chi-square, 3 dof; 16.27 = 99.9 %).
+  int recent_change_pairs = 8;            // [0, window_pairs / 2]
+  double recent_change_gate_chi2 = 16.27; // (0, 1000]
   // Hand the estimate to fusion (as T_body_camera = T_body_lidar T_camera_lidar^-1, the lidar mount
   // kept as configured) when its status is converged or tracking a change. Off by default: on the
   // simulated `nominal` deck the live estimate is worse than the configured mount (rotation 1.6

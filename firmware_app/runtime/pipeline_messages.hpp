@@ -145,6 +145,9 @@ struct ExtrinsicSample {
   std::uint32_t pairs = 0;              // motion pairs in the solve's window
   std::uint32_t changes_detected = 0;   // mount changes the tracker has detected so far
   double solve_cpu_ms = 0.0;            // CPU time of this update's hand-eye solve
+  // The newest pairs' change test (recent_pairs_change_test.hpp): its statistic, against the gate
+  // calibration.recent_change_gate_chi2; negative when it did not run.
+  double recent_change_statistic = -1.0;
 };
 
 using OutputRecord = std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample,

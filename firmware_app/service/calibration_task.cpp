@@ -37,6 +37,9 @@ ca::OnlineHandEyeConfig online_config_of(const CalibrationConfig& c) {
   o.hand_eye.translation_sigma_m = c.translation_sigma_m;
   o.tracker.change_gate_chi2 = c.change_gate_chi2;
   o.tracker.change_confirmations = c.change_confirmations;
+  o.recent_change.enabled = c.recent_change_pairs > 0;
+  o.recent_change.pairs = static_cast<std::size_t>(c.recent_change_pairs);
+  o.recent_change.gate_chi2 = c.recent_change_gate_chi2;
   return o;
 }
 
@@ -112,6 +115,7 @@ class CalibrationRunner {
     s.pairs = static_cast<std::uint32_t>(u.pairs);
     s.changes_detected = static_cast<std::uint32_t>(u.state.changes_detected);
     s.solve_cpu_ms = static_cast<double>(cpu_ns) / kNsPerMs;
+    s.recent_change_statistic = u.recent.tested ? u.recent.statistic : -1.0;
     p_.send_output(s);
   }
 

@@ -62,11 +62,12 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
   if (p_.config.calibration.online) {
     // The columns run_report_inputs.hpp reads (stamp_s, the pose, true_* when known), then the
     // calibration's own: status, slot version, window size, whether the solve succeeded, changes
-    // detected, the tracked standard deviations, the solve's CPU time and the window's raw
-    // hand-eye solve (he_*, before the tracker's gate and smoothing).
+    // detected, the tracked standard deviations, the solve's CPU time, the newest pairs' change
+    // statistic (blank when not tested) and the window's raw hand-eye solve (he_*, before the
+    // tracker's gate and smoothing).
     const std::string header =
         std::string("stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,changes_detected,") +
-        "std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,std_rz_rad,solve_cpu_ms," +
+        "std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,std_rz_rad,solve_cpu_ms,recent_change_statistic," +
         "he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw" +
         (true_extrinsic_ ? ",true_tx,true_ty,true_tz,true_qx,true_qy,true_qz,true_qw" : "");
     extrinsic_csv_ = open_csv(extrinsic_path_, header.c_str());
@@ -158,7 +159,9 @@ void OutputTask::write_extrinsic(const ExtrinsicSample& e) {
   f << ',' << to_string(e.status) << ',' << e.version << ',' << e.pairs << ',' << (e.hand_eye_ok ? 1 : 0) << ','
     << e.changes_detected;
   for (double v : e.std_dev) f << ',' << v;
-  f << ',' << std::setprecision(4) << e.solve_cpu_ms << std::setprecision(7);
+  f << ',' << std::setprecision(4) << e.solve_cpu_ms << ',';
+  if (e.recent_change_statistic >= 0.0) f << e.recent_change_statistic;
+  f << std::setprecision(7);
   for (double v : e.hand_eye_T_camera_lidar.translation) f << ',' << v;
   for (double v : e.hand_eye_T_camera_lidar.quaternion_xyzw) f << ',' << v;
   if (true_extrinsic_) {

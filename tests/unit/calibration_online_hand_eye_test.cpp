@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "calibration_hand_eye_motions.hpp"
@@ -118,18 +119,23 @@ TEST(OnlineHandEye, FollowsAMountShift) {
   ASSERT_LT(error_of(c, s.X).head<3>().cwiseAbs().maxCoeff(), kTranslationBoundM);
   s.X = offset(s.X, {0.03, -0.03, 0.028}, {0.021, -0.017, 0.021});  // 5 cm, ~2 degrees
   // Measured with the default config (a 60-pair window, 30 s of pairs, covariances scaled for the
-  // overlap): the change is confirmed 17 s after the shift (the window's solve moves only as new
-  // pairs replace old ones; 13 s without the overlap scaling), then the window is cut to the
-  // confirming solves' pairs and the estimate converges on the new mount. Issue 6's 10 s is not
-  // reached this way (a shorter window detects sooner, at more noise).
+  // overlap): the newest 8 pairs (4 s) alone no longer fit the rest of the window 2 s after the
+  // shift, and the change is confirmed by the next solve, 3 s after it (the window's solve alone
+  // against the tracker confirmed it after 17 s: it moves only as new pairs replace old ones). The
+  // window is then cut to those 8 pairs; the estimate is within 3 cm 9 s after the shift and
+  // within 0.2 / 0.1 degrees after 14 / 22 s, as the window fills again. No second change.
   double detected_after_s = -1.0;
   for (int k = 30; k < 70; ++k) {
     s.run(c, k, k + 1);
     if (detected_after_s < 0.0 && c.state().changes_detected > 0) detected_after_s = k + 1 - 30.0;
   }
   const est::calib::Vector6 e = error_of(c, s.X);
+  std::printf("mount shift detected after %.0f s, %lld change(s); then error t %.4f m, r %.3f deg\n", detected_after_s,
+              static_cast<long long>(c.state().changes_detected), e.head<3>().cwiseAbs().maxCoeff(),
+              e.tail<3>().cwiseAbs().maxCoeff() * 180.0 / M_PI);
   EXPECT_GT(detected_after_s, 0.0) << "no change detected";
-  EXPECT_LE(detected_after_s, 25.0);
+  EXPECT_LE(detected_after_s, 5.0);
+  EXPECT_EQ(c.state().changes_detected, 1);
   EXPECT_LT(e.head<3>().cwiseAbs().maxCoeff(), kTranslationBoundM) << e.transpose();
   EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), kRotationBoundRad) << e.transpose();
 }

@@ -19,6 +19,8 @@ TEST(ConfigCalibration, LiveKeysHaveTheirDocumentedDefaults) {
   EXPECT_EQ(c.window_pairs, 60);
   EXPECT_EQ(c.pair_span_s, 0.5);
   EXPECT_EQ(c.min_new_pairs, 2);
+  EXPECT_EQ(c.recent_change_pairs, 8);
+  EXPECT_EQ(c.recent_change_gate_chi2, 16.27);
   EXPECT_FALSE(c.apply_to_fusion);
   EXPECT_TRUE(c.write_overlay);
   EXPECT_EQ(cfg.capacity.calibration_queue, 128);
@@ -27,7 +29,7 @@ TEST(ConfigCalibration, LiveKeysHaveTheirDocumentedDefaults) {
 TEST(ConfigCalibration, ReadsTheLiveKeys) {
   const ServiceConfig cfg = load_config_from_string(
       kMinimalConfig + "calibration: {online: false, window_pairs: 20, pair_span_s: 0.3, apply_to_fusion: true, "
-                       "overlay_at_s: 3, change_confirmations: 4}\ncapacity: {calibration_queue: 16}\n",
+                       "overlay_at_s: 3, change_confirmations: 4, recent_change_pairs: 0}\ncapacity: {calibration_queue: 16}\n",
       kTestSource, {});
   EXPECT_FALSE(cfg.calibration.online);
   EXPECT_EQ(cfg.calibration.window_pairs, 20);
@@ -35,12 +37,16 @@ TEST(ConfigCalibration, ReadsTheLiveKeys) {
   EXPECT_TRUE(cfg.calibration.apply_to_fusion);
   EXPECT_EQ(cfg.calibration.overlay_at_s, 3.0);
   EXPECT_EQ(cfg.calibration.change_confirmations, 4);
+  EXPECT_EQ(cfg.calibration.recent_change_pairs, 0);
   EXPECT_EQ(cfg.capacity.calibration_queue, 16);
 }
 
 TEST(ConfigCalibration, BadLiveValuesNameTheKeyValueAndRange) {
   EXPECT_EQ(load_error(kMinimalConfig + "calibration: {window_pairs: 2}\n"),
             "test.yaml:9: calibration.window_pairs: out of range (got '2'; allowed [4, 1000])");
+  // The recent-pairs test needs twice its pairs in the window.
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {window_pairs: 20, recent_change_pairs: 11}\n"),
+                           {"calibration.recent_change_pairs: out of range", "got '11'", "[0, 10]"}));
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {pair_span_s: 0}\n"),
                            {"calibration.pair_span_s: out of range", "(0, 10]"}));
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {apply_to_fusion: maybe}\n"),
