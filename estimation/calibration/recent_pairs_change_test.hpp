@@ -8,13 +8,12 @@
 // are fitted on their own (X's rotation only, from the window's solution: a few seconds of taxiing
 // barely observe its translation) and the drop of their robust cost, C(X_window) - C(X_recent), is
 // compared with its distribution when they agree with the window: about chi-square with 3 degrees
-// of freedom in units of the residuals' variance, which
-// the window's fit gives (its cost per residual at its solution; 1 when the odometries' noise is as
-// configured). Directions the recent pairs do not observe barely lower the cost, so the test looks
-// only at what they do observe - for straight taxiing, the rotation through the direction of
-// travel: a 2 degree knock moves a 1 m pair's translation by 3.5 cm. Against the window rather than
-// the tracked estimate: after a restart the tracked estimate is still rough, and recent pairs that
-// fit better than it are not a new change.
+// of freedom in units of the residuals' variance, which the window's fit gives (its cost per
+// residual at its solution; 1 when the odometries' noise is as configured). Directions the recent
+// pairs do not observe barely lower the cost, so the test looks only at what they do observe - for
+// straight taxiing, the direction of travel: a 2 degree knock turns a 1 m pair's translation by
+// 3.5 cm. Against the window rather than the tracked estimate: after a restart the tracked
+// estimate is still rough, and recent pairs that fit better than it are not a new change.
 #include <cstddef>
 #include <vector>
 
