@@ -109,7 +109,7 @@ HandEyeResult calibrate_hand_eye(const std::vector<MotionPair>& pairs, const Iso
 
   // OpenCV's linear estimate is least squares: a few bad pairs can throw it far off (tens of
   // degrees with 20 % outliers). The refinement starts from it or from the prior, whichever the
-  // robust cost prefers.
+  // robust cost prefers (holding the translation: from the prior).
   if (config.hold_translation) {
     r.initial_T_camera_lidar = prior_T_camera_lidar;
   } else if (const std::optional<Isometry3> X0 = initial_hand_eye(pairs, config)) {

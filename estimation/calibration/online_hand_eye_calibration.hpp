@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "estimation/calibration/extrinsic_tracker.hpp"
-#include "estimation/calibration/recent_pairs_change_test.hpp"
 #include "estimation/calibration/hand_eye_calibration.hpp"
 #include "estimation/calibration/motion_pair_window.hpp"
+#include "estimation/calibration/recent_pairs_change_test.hpp"
 #include "estimation/calibration/stamped_pose_interpolation.hpp"
 
 namespace deckloc::est::calib {
@@ -27,9 +27,9 @@ struct OnlineHandEyeConfig {
   MotionPairingConfig pairing;
   HandEyeConfig hand_eye;
   ExtrinsicTrackerConfig tracker;
-  // The newest pairs tested alone against the tracked extrinsic each solve; out of its gate in
+  // Each solve tests its newest pairs alone against the rest of the window; out of the gate in
   // tracker.change_confirmations consecutive solves, the mount moved within them: the window is cut
-  // to them and the tracker restarts from their fit.
+  // to them and the tracker restarts from a solve over them.
   RecentPairsChangeConfig recent_change;
   // Motion pairs the hand-eye solve runs over: the most recent ones. 60 pairs of 0.5 s span the
   // last 30 s of motion; a mount shift has left the window after that.
