@@ -11,7 +11,7 @@ RecentPairsChangeResult test_recent_pairs(const std::vector<MotionPair>& pairs, 
                                           const HandEyeConfig& hand_eye,
                                           const RecentPairsChangeConfig& config, std::vector<MotionPair>& scratch) {
   RecentPairsChangeResult r;
-  if (!config.enabled || config.pairs == 0 || !window_fit.ok() || pairs.size() < 2 * config.pairs) return r;
+  if (config.pairs == 0 || !window_fit.ok() || pairs.size() < 2 * config.pairs) return r;
   const auto recent_begin = pairs.end() - static_cast<std::ptrdiff_t>(config.pairs);
   // The residual variance from the window's fit, in the whitened units (1 = the configured noise).
   const double variance = std::max(

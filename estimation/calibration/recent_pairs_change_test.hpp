@@ -22,8 +22,7 @@
 namespace deckloc::est::calib {
 
 struct RecentPairsChangeConfig {
-  bool enabled = true;
-  std::size_t pairs = 8;      // the newest pairs tested (8 x 0.5 s: the last 4 s of motion)
+  std::size_t pairs = 8;      // the newest pairs tested (8 x 0.5 s: the last 4 s of motion); 0 = off
   double gate_chi2 = 16.27;   // on the normalised cost drop: 3 dof, 99.9 %
 };
 

@@ -37,7 +37,6 @@ ca::OnlineHandEyeConfig online_config_of(const CalibrationConfig& c) {
   o.hand_eye.translation_sigma_m = c.translation_sigma_m;
   o.tracker.change_gate_chi2 = c.change_gate_chi2;
   o.tracker.change_confirmations = c.change_confirmations;
-  o.recent_change.enabled = c.recent_change_pairs > 0;
   o.recent_change.pairs = static_cast<std::size_t>(c.recent_change_pairs);
   o.recent_change.gate_chi2 = c.recent_change_gate_chi2;
   return o;

@@ -28,7 +28,7 @@ HandEyeConfig whitened_as_generated(const test::MotionNoise& noise) {
   return c;
 }
 
-// `window` - n pairs from X, then n of them from `X_recent` (planar taxiing, as on the deck).
+// A window of kWindowPairs: the first from X, the newest n from `X_recent` (planar taxiing, as on the deck).
 std::vector<MotionPair> window_with_recent(const Eigen::Isometry3d& X, const Eigen::Isometry3d& X_recent, std::size_t n,
                                            unsigned seed, const test::MotionNoise& noise) {
   test::MotionSpec spec;
@@ -91,7 +91,7 @@ TEST(RecentPairsChange, NotTestedWithoutTwiceTheRecentPairsOrWhenOff) {
   const std::vector<MotionPair> full = test::synthetic_motion_pairs(X, spec, noise);
   const est::calib::HandEyeResult full_fit = est::calib::calibrate_hand_eye(full, X, he);
   EXPECT_TRUE(est::calib::test_recent_pairs(full, full_fit, he, cfg, scratch).tested);
-  cfg.enabled = false;
+  cfg.pairs = 0;
   EXPECT_FALSE(est::calib::test_recent_pairs(full, full_fit, he, cfg, scratch).tested);
 }
 
