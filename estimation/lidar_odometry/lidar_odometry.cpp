@@ -170,21 +170,22 @@ const OdometryStep& LidarOdometry::process(const LidarSweep& sweep, const Inerti
 
 void LidarOdometry::restart(RestartFrom from) {
   map_.clear();
-  velocity_covariance_ = Matrix6d::Zero();
   published_state_ = HealthState::kOk;
   well_constrained_sweeps_ = 0;
-  gyro_correction_ = Eigen::Quaterniond::Identity();
   if (from == RestartFrom::kNextSweep) {
-    // The first-sweep path keeps T_map_lidar_: the new map starts where the old one ended.
+    // The first-sweep path keeps T_map_lidar_: the new map starts where the old one ended. The
+    // motion since the last sweep is unknown, and so is what the gyro's correction was learnt on.
     initialised_ = false;
     sweeps_ = 0;
     velocity_ = Eigen::Isometry3d::Identity();
+    velocity_covariance_ = Matrix6d::Zero();
+    gyro_correction_ = Eigen::Quaterniond::Identity();
     return;
   }
-  // The next sweep is then the second of a run: its motion prior is off. The last velocity stays
-  // its initial guess and first deskew: from standing still instead, on the restart test's 6 m/s,
-  // the undeskewed first registration built a new map 6-20 cm off (measured).
-  sweeps_ = initialised_ ? 1 : 0;
+  // The sweeps go on: the velocity, its covariance and the gyro's correction describe the motion,
+  // not the map, and stay, so the next sweep keeps its motion prior. Without it, on the deck's
+  // plane that leaves the along-deck motion to the paint, the sweep after a reset at 0.8 s of
+  // nominal came out 9 cm long and the next 6 cm (true step 4 cm; measured).
 }
 
 void LidarOdometry::deskew_sweep(FeatureSet& set, const InertialSweepProfile& profile, const Eigen::Isometry3d& motion,

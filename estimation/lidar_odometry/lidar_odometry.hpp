@@ -81,12 +81,12 @@ class LidarOdometry {
   // config.inertial enabled, `imu` holds the samples from at least half a sweep before the
   // previous sweep's start up to this sweep's start (older and later ones are ignored).
   const OdometryStep& process(const LidarSweep& sweep, const InertialSamples* imu = nullptr);
-  // Starts again at the latest pose (a commanded reset): the local map, the motion prior and the
-  // health history are dropped. The next sweep is registered against the last one (the last
-  // velocity as its initial guess only) and starts a new map with it, as the second sweep of a
-  // run does; the map frame and the pose stay, so T_map_lidar goes on without a jump and no
-  // sweep's motion is lost. With RestartFrom::kNextSweep (after a pause) the next sweep is not
-  // registered: it starts the new map at the latest pose, with no motion, as a run's first does.
+  // Starts again at the latest pose (a commanded reset): the local map and the health history are
+  // dropped. The next sweep is registered against the last one with the tracked velocity and its
+  // covariance as the motion prior, and starts a new map with it; the map frame and the pose stay,
+  // so T_map_lidar goes on without a jump and no sweep's motion is lost. With RestartFrom::kNextSweep
+  // (after a pause) the next sweep is not registered: it starts the new map at the latest pose,
+  // with no motion, as a run's first does.
   void restart(RestartFrom from = RestartFrom::kLastSweep);
   const LocalMap& map() const { return map_; }
   const FeatureSet& last_features() const { return features_[current_]; }

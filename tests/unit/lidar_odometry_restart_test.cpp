@@ -1,5 +1,5 @@
-// A commanded restart of the lidar odometry (DL_Reset over CAN): the map and the tracked velocity
-// go, the pose and the motion across the restart do not.
+// A commanded restart of the lidar odometry (DL_Reset over CAN): the map goes; the pose, the
+// tracked velocity and the motion across the restart do not.
 #include <gtest/gtest.h>
 
 #include "estimation/lidar_odometry/lidar_odometry.hpp"
@@ -32,6 +32,7 @@ struct RestartRun {
   std::size_t keyframes_after_restart = 0;                   // the map right after the next sweep
   bool map_empty_at_restart = false;
   double restart_motion_error_m = 0;                         // the motion across the restart
+  Eigen::Isometry3d restart_scan_motion = Eigen::Isometry3d::Identity();  // its scan-to-scan solve
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
 };
 
@@ -51,6 +52,7 @@ RestartRun run(bool restart) {
     const OdometryStep& step = lo.process(test::cast_sweep(scene, model, k * model.sweep_s, moving));
     if (k == kRestartAfter) {
       r.keyframes_after_restart = lo.map().keyframes();
+      r.restart_scan_motion = step.scan_motion;
       const Eigen::Isometry3d truth_motion = moving((k - 1) * model.sweep_s).inverse() * moving(k * model.sweep_s);
       r.restart_motion_error_m = (truth_motion.inverse() * (before.inverse() * step.T_map_lidar)).translation().norm();
     }
@@ -69,6 +71,12 @@ TEST(LidarOdometryRestart, DropsTheMapAndKeepsThePoseAndTheMotion) {
   EXPECT_LT(restarted.keyframes_after_restart, plain.keyframes_after_restart);
   // The sweep after the restart is registered against the one before: its motion is not lost.
   EXPECT_LT(restarted.restart_motion_error_m, 0.02);
+  // ... with the motion prior it would have had: the velocity is the motion's, not the map's. The
+  // same target, guess and prior give the same solve, to the bit. (On the deck, whose plane leaves
+  // the along-deck motion to the paint, the sweep without its prior came out 9 cm long.)
+  EXPECT_TRUE(restarted.restart_scan_motion.isApprox(plain.restart_scan_motion, 1e-12))
+      << "translation after the restart " << restarted.restart_scan_motion.translation().transpose()
+      << " m, without the restart " << plain.restart_scan_motion.translation().transpose() << " m";
   const double plain_error = (plain.truth.inverse() * plain.last).translation().norm();
   const double restarted_error = (restarted.truth.inverse() * restarted.last).translation().norm();
   EXPECT_LT(restarted_error, 0.05) << "without the restart: " << plain_error << " m";
