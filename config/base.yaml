@@ -140,6 +140,7 @@ fusion:
   motion_sigma_yaw_deg: 1.5     # eq. 17 sigma on yaw per node interval
   motion_min_probability: 0.75  # the paper's threshold on p(S)
   disagreement_gate_sigma: 3.09 # chi-square gate on the two sensors' disagreement: 99.9 %
+  disagreement_window_intervals: 10 # the same gate on their motions over this many intervals (0 = off)
   readmit_intervals: 5          # consecutive passing intervals before a failed sensor is used again
   visual_weak_is_failure: true  # visual odometry "weak" (few features) leaves the camera out
   visual_covariance_scale: 1.0  # scale on the visual odometry's reported covariances

@@ -69,6 +69,11 @@ struct FusionConfig {
   // scenarios unchanged, with 0.1 (1.0, the covariances always deciding: 0.177 / 0.182 m, but a
   // lidar that follows a moving object with a millimetre covariance would then win).
   double disagreement_probability_margin = 0.1;
+  // The same gate on the two sensors' motions composed over this many consecutive node intervals
+  // (window_disagreement_test.hpp; at most 32, 0 = off): a bias of every interval that stays
+  // inside the per-interval gate adds up over the window. When it fires, the sensor whose own
+  // covariance explains the disagreement best is left out.
+  int disagreement_window_intervals = 10;
   // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
   // intervals in which all its tests pass.
   int readmit_intervals = 5;

@@ -34,6 +34,7 @@ const char* to_string(SensorVerdict v) {
     case SensorVerdict::kOwnHealth: return "its odometry reports lost or weak";
     case SensorVerdict::kMotionModel: return "motion-model test failed (eq. 17)";
     case SensorVerdict::kDisagreement: return "disagrees with the other sensor (chi-square gate)";
+    case SensorVerdict::kWindowDisagreement: return "disagrees with the other sensor over a window";
     case SensorVerdict::kRecovering: return "passing again, waiting out the re-admission hysteresis";
     case SensorVerdict::kUsedAlone: return "used alone although it failed the motion model";
   }
@@ -50,7 +51,9 @@ FusionEstimator::FusionEstimator(const FusionConfig& config, const Eigen::Isomet
       lidar_expected_(lidar_expected),
       graph_(config),
       visual_(kVisualIncrements, config.stamp_tolerance_s),
-      gates_{SensorGate(config.readmit_intervals), SensorGate(config.readmit_intervals)} {}
+      gates_{SensorGate(config.readmit_intervals), SensorGate(config.readmit_intervals)},
+      window_(config.disagreement_window_intervals, config.disagreement_gate_z, 0.1 * config.degenerate_variance,
+              config.visual_error, config.lidar_error) {}
 
 void FusionEstimator::set_extrinsics(const Eigen::Isometry3d& T_body_camera, const Eigen::Isometry3d& T_body_lidar) {
   T_body_camera_ = T_body_camera;
@@ -62,6 +65,7 @@ void FusionEstimator::restart_at(const Eigen::Isometry3d& T_deck_body) {
   ++counters_.restarts;
   for (Trajectory& t : trajectories_) t = Trajectory{};
   gates_ = {SensorGate(config_.readmit_intervals), SensorGate(config_.readmit_intervals)};
+  window_.clear();
   if (graph_.empty()) return;  // the first measurement starts the graph at the new pose
   // A new graph whose one node is the latest, at the new pose; the nodes waiting for visual
   // frames follow it as usual.
@@ -209,7 +213,7 @@ void FusionEstimator::process_ready() {
   while (next_ready(node)) finalise(node);
 }
 
-void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, FusedPose& out) {
+void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double dt, FusedPose& out) {
   SensorStatus& vs = out.sensors[static_cast<int>(Sensor::kCamera)];
   SensorStatus& ls = out.sensors[static_cast<int>(Sensor::kLidar)];
   const double min_p = config_.motion_model.min_probability;
@@ -255,6 +259,25 @@ void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_deg
         lidar_pass = false;
         ls.verdict = SensorVerdict::kDisagreement;
       }
+    }
+  }
+  // The window holds the intervals both sensors passed so far (whether they were used or not):
+  // a sensor left out by it stays out while the disagreement lasts. An interval one of them
+  // failed is the other tests' to judge, and a window that held it would blame its effect on
+  // whichever sensor is the noisier.
+  if (visual_pass && lidar_pass && !lidar_degenerate) {
+    window_.add(dt, visual.motion, visual.reported_covariance, lidar.motion, lidar.reported_covariance);
+  } else {
+    window_.clear();
+  }
+  if (visual_pass && lidar_pass) {
+    // Both pass this interval: the window tests whether their motions still agree summed up.
+    const WindowDisagreement w = window_.test();
+    vs.window_chi2 = ls.window_chi2 = w.chi2;
+    vs.window_chi2_threshold = ls.window_chi2_threshold = w.threshold;
+    if (w.failed()) {
+      (w.visual_likelier ? visual_pass : lidar_pass) = false;
+      (w.visual_likelier ? vs : ls).verdict = SensorVerdict::kWindowDisagreement;
     }
   }
   bool visual_in = gates_[0].update(visual_pass);
@@ -342,7 +365,7 @@ void FusionEstimator::finalise(const PendingNode& node) {
     out.sensors[i].motion = candidates[i]->motion;
     out.sensors[i].covariance = candidates[i]->tested_covariance;
   }
-  decide(visual, lidar, interval.degenerate, out);
+  decide(visual, lidar, interval.degenerate, dt, out);
 
   const Eigen::Isometry3d step = visual.present ? visual.motion : lidar.present ? lidar.motion : predicted;
   const NodeId id = graph_.add_node(node.stamp_s, graph_.pose_of(prev) * step);

@@ -9,9 +9,11 @@
 // Before a node interval's factors enter the graph each sensor's motion over it is tested
 // (failure_tests.hpp): its odometry's own health (visual lost or weak, lidar lost; a degenerate
 // lidar direction is left out alone), the motion model (eq. 17) against the fused motion of the
-// interval before, and the chi-square disagreement with the other sensor; a sensor that fails is
-// left out and comes back only after passing for readmit_intervals intervals. When either sensor
-// fails the motion model but the two agree with each other, the motion changed and both are kept.
+// interval before, the chi-square disagreement with the other sensor, and the same over the last
+// disagreement_window_intervals intervals (window_disagreement_test.hpp: a small bias of every
+// interval adds up there); a sensor that fails is left out and comes back only after passing for
+// readmit_intervals intervals. When either sensor fails the motion model but the two agree with
+// each other, the motion changed and both are kept.
 // Each sensor enters the graph as its trajectory, a pose per node that walks by its motions and
 // ties to the node by its white noise (sliding_window_graph.hpp); after it was left out it starts
 // a new one at the fused pose (its re-initialisation).
@@ -28,6 +30,7 @@
 #include "estimation/fusion/fusion_types.hpp"
 #include "estimation/fusion/sliding_window_graph.hpp"
 #include "estimation/fusion/visual_interval_composer.hpp"
+#include "estimation/fusion/window_disagreement_test.hpp"
 
 namespace deckloc::est::fusion {
 
@@ -142,7 +145,7 @@ class FusionEstimator {
   void process_ready();
   bool next_ready(PendingNode& node);
   void finalise(const PendingNode& node);
-  void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, FusedPose& out);
+  void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double dt, FusedPose& out);
   void push_output(const FusedPose& pose);
   // Puts sensor s's motion over prev -> id into the graph as a pose of its trajectory.
   void add_trajectory_pose(int s, const Candidate& c, NodeId prev, NodeId id, double dt,
@@ -157,6 +160,7 @@ class FusionEstimator {
   SlidingWindowGraph graph_;
   VisualIntervalComposer visual_;
   std::array<SensorGate, kSensorCount> gates_;
+  WindowDisagreementTest window_;
   std::array<Trajectory, kSensorCount> trajectories_{};
 
   std::array<PendingNode, 8> pending_{};  // nodes from the lidar waiting for the visual frames

@@ -41,6 +41,7 @@ enum class SensorVerdict {
   kOwnHealth,          // its odometry says lost or weak
   kMotionModel,        // eq. 17: p(S) below the threshold
   kDisagreement,       // chi-square gate against the other sensor
+  kWindowDisagreement, // the same gate on the motions composed over the last intervals
   kRecovering,         // passes again, waiting out the re-admission hysteresis
   kUsedAlone,          // failed the motion model, but used: no other sensor was left
 };
@@ -53,6 +54,8 @@ struct SensorStatus {
   double motion_probability = 1.0;  // eq. 17 for this interval's motion (1 when none)
   double disagreement_chi2 = 0.0;   // against the other sensor (0 when not tested)
   double chi2_threshold = 0.0;
+  double window_chi2 = 0.0;  // the window disagreement test's (0 when not tested)
+  double window_chi2_threshold = 0.0;
   // The sensor's motion over the interval in the body frame and its covariance, as tested
   // (measured = false when it had none): for diagnostics and the run report.
   bool measured = false;

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-
+#include "estimation/fusion/window_disagreement_test.hpp"
 #include "firmware_app/config/can_config_reader.hpp"
 #include "firmware_app/config/config_include.hpp"
 #include "firmware_app/config/config_overrides.hpp"
@@ -87,6 +87,9 @@ constexpr NumberRange kFusionSigmaYawDeg = NumberRange::above(0, 90);
 constexpr NumberRange kFusionProbability = NumberRange::above(0, 1);
 constexpr NumberRange kFusionGateSigma = NumberRange::above(0, 20);
 constexpr NumberRange kFusionReadmitIntervals = NumberRange::closed(1, 1000);
+// The window's intervals are held in fixed storage (WindowDisagreementTest::kCapacity).
+constexpr NumberRange kFusionDisagreementWindow =
+    NumberRange::closed(0, static_cast<double>(est::fusion::WindowDisagreementTest::kCapacity));
 constexpr NumberRange kFusionCovarianceScale = NumberRange::above(0, 1e6);
 constexpr NumberRange kFusionIterations = NumberRange::closed(1, 100);
 constexpr NumberRange kFusionErrorM = NumberRange::above(0, 10);
@@ -340,6 +343,8 @@ void read_fusion(FieldReader& top, FusionTaskConfig& f) {
                 format_number(f.motion_min_probability), "(0, 1)");
   }
   reader.read_number("disagreement_gate_sigma", f.disagreement_gate_sigma, kFusionGateSigma);
+  reader.read_whole_number("disagreement_window_intervals", f.disagreement_window_intervals,
+                           kFusionDisagreementWindow);
   reader.read_whole_number("readmit_intervals", f.readmit_intervals, kFusionReadmitIntervals);
   reader.read_flag("visual_weak_is_failure", f.visual_weak_is_failure);
   reader.read_number("visual_covariance_scale", f.visual_covariance_scale, kFusionCovarianceScale);

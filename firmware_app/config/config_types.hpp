@@ -295,6 +295,7 @@ struct FusionTaskConfig {
   double motion_sigma_yaw_deg = 1.5;      // (0, 90]; eq. 17 sigma on yaw per node interval
   double motion_min_probability = 0.75;   // (0, 1); eq. 17: p(S) below this is a failure
   double disagreement_gate_sigma = 3.09;  // (0, 20]; chi-square gate at this normal quantile
+  int disagreement_window_intervals = 10; // [0, 32]; the gate over this many intervals (0 = off)
   int readmit_intervals = 5;              // [1, 1000]; passing intervals before re-admission
   bool visual_weak_is_failure = true;     // visual odometry "weak" leaves the camera out
   double visual_covariance_scale = 1.0;   // (0, 1e6]; on the visual odometry's covariances

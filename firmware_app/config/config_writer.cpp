@@ -260,6 +260,7 @@ void put_fusion(YAML::Emitter& out, const FusionTaskConfig& f) {
   put_number(out, "motion_sigma_yaw_deg", f.motion_sigma_yaw_deg);
   put_number(out, "motion_min_probability", f.motion_min_probability);
   put_number(out, "disagreement_gate_sigma", f.disagreement_gate_sigma);
+  put_number(out, "disagreement_window_intervals", f.disagreement_window_intervals);
   put_number(out, "readmit_intervals", f.readmit_intervals);
   put_flag(out, "visual_weak_is_failure", f.visual_weak_is_failure);
   put_number(out, "visual_covariance_scale", f.visual_covariance_scale);

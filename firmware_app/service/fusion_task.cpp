@@ -39,6 +39,7 @@ fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
   c.motion_model.sigma_yaw_rad = t.motion_sigma_yaw_deg * kDegreesToRadians;
   c.motion_model.min_probability = t.motion_min_probability;
   c.disagreement_gate_z = t.disagreement_gate_sigma;
+  c.disagreement_window_intervals = t.disagreement_window_intervals;
   c.readmit_intervals = t.readmit_intervals;
   c.visual_weak_is_failure = t.visual_weak_is_failure;
   c.visual_covariance_scale = t.visual_covariance_scale;
@@ -231,9 +232,13 @@ class FusionRunner {
     h.stamp = stamp;
     h.state = state;
     char text[150];  // shorter than the reason field, which always ends in a terminator
-    std::snprintf(text, sizeof text, "camera %s: %s (p %.2f, chi2 %.1f/%.1f); lidar %s: %s (p %.2f)",
+    // The window test's chi-square when it is what left a sensor out, else the interval's.
+    const bool windowed = camera.verdict == fu::SensorVerdict::kWindowDisagreement ||
+                          lidar.verdict == fu::SensorVerdict::kWindowDisagreement;
+    std::snprintf(text, sizeof text, "camera %s: %s (p %.2f, %s %.1f/%.1f); lidar %s: %s (p %.2f)",
                   camera.admitted ? "in" : "out", fu::to_string(camera.verdict), camera.motion_probability,
-                  camera.disagreement_chi2, camera.chi2_threshold, lidar.admitted ? "in" : "out",
+                  windowed ? "window chi2" : "chi2", windowed ? camera.window_chi2 : camera.disagreement_chi2,
+                  windowed ? camera.window_chi2_threshold : camera.chi2_threshold, lidar.admitted ? "in" : "out",
                   fu::to_string(lidar.verdict), lidar.motion_probability);
     h.reason.assign(text);
     p_.send_output(h);

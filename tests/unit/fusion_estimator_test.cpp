@@ -87,8 +87,10 @@ TEST(FusionEstimator, OdometriesWithWhiteNoiseAroundADriftFuseOverAMinuteToLower
     vo_mse += vo_rmse * vo_rmse / kSeeds;
     lo_mse += lo_rmse * lo_rmse / kSeeds;
     fused_mse += std::pow(fused_rmse(fused), 2) / kSeeds;
-    // The chi-square gate is at 99.9 %: over 600 intervals a false alarm or two may leave a
-    // sensor out (each for the re-admission hysteresis); more would say the error model is off.
+    // The chi-square gates are at 99.9 %: over 600 intervals a false alarm or two of each (the
+    // interval's and the window's) may leave a sensor out (each for the re-admission hysteresis);
+    // more would say the error model is off. (Seeds 1-3: 2, 2, 2 of the interval's gate, 1, 2, 0
+    // of the window's.)
     int exclusions = 0;
     for (std::size_t i = 8; i < fused.size(); ++i) {
       for (const int s : {kCamera, kLidar}) {
@@ -96,7 +98,7 @@ TEST(FusionEstimator, OdometriesWithWhiteNoiseAroundADriftFuseOverAMinuteToLower
                       fused[i - 1].sensors[s].verdict == fu::SensorVerdict::kUsed;
       }
     }
-    EXPECT_LE(exclusions, 2) << "seed " << seed;
+    EXPECT_LE(exclusions, 4) << "seed " << seed;
   }
   EXPECT_LT(fused_mse, 0.75 * std::min(vo_mse, lo_mse)) << "vo " << vo_mse << ", lo " << lo_mse << ", fused " << fused_mse;
 }
