@@ -231,5 +231,14 @@ TEST(ConfigFusion, DeckContactIsReadAndRangeChecked) {
                            {"fusion.deck_contact", "sigma_height"}));
 }
 
+TEST(ConfigFusion, DisagreementWindowIsReadAndBoundedByItsStorage) {
+  EXPECT_EQ(load_config_from_string(kMinimalConfig, "test.yaml", {}).fusion.disagreement_window_intervals, 10);
+  EXPECT_EQ(load_minimal_with("fusion:\n  disagreement_window_intervals: 0\n").fusion.disagreement_window_intervals, 0);
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  disagreement_window_intervals: 33\n"),
+                           {"fusion.disagreement_window_intervals: out of range", "got '33'", "[0, 32]"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  disagreement_window_intervals: 2.5\n"),
+                           {"fusion.disagreement_window_intervals", "2.5"}));
+}
+
 }  // namespace
 }  // namespace deckloc::app
