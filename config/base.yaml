@@ -141,6 +141,14 @@ fusion:
   motion_min_probability: 0.75  # the paper's threshold on p(S)
   disagreement_gate_sigma: 3.09 # chi-square gate on the two sensors' disagreement: 99.9 %
   disagreement_window_intervals: 10 # the same gate on their motions over this many intervals (0 = off)
+  # When the two disagree over an interval, the gyro's rotation over it (sensors.imu) picks the one
+  # that turned wrong; its error against the deck is the ship's roll and pitch rate (rough_sea:
+  # 3 / 2 mrad per 0.1 s about body x / y, 0.2 mrad about z). A camera it blames has its mount's
+  # step followed: the camera's motion there against the lidar's, kept if it fits the next 2 s.
+  gyro_arbiter: true
+  gyro_rate_error_horizontal_deg_s: 2.0
+  gyro_rate_error_vertical_deg_s: 0.3
+  camera_mount_step: true
   readmit_intervals: 5          # consecutive passing intervals before a failed sensor is used again
   visual_weak_is_failure: true  # visual odometry "weak" (few features) leaves the camera out
   visual_covariance_scale: 1.0  # scale on the visual odometry's reported covariances

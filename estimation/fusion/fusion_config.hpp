@@ -1,6 +1,8 @@
 #pragma once
 // Parameters of the sliding-window fusion (paper §4, Algorithm 1 and eq. 17). Every default is the
 // value the service uses when its `fusion:` section omits the key (config/base.yaml states them).
+#include <cstddef>
+
 namespace deckloc::est::fusion {
 
 struct MotionModelTestConfig {
@@ -39,6 +41,36 @@ struct DeckContactConfig {
   double sigma_tilt_rad = 0.0087;  // 0.5 degrees
 };
 
+// The gyro as the third witness of a disagreement (gyro_rotation_buffer.hpp): when the two
+// sensors fail the chi-square gate on an interval, each one's rotation is tested against the
+// gyro's over the same interval (3-dof chi-square, the same gate). When exactly one fails that
+// test it is the one left out; otherwise the covariance rule decides as without a gyro. The gyro
+// turns with the ship as well as with the aircraft on its deck, which the odometries do not see:
+// its rate error against the deck is the ship's roll and pitch rate, about horizontal axes.
+// Measured per 0.1 s interval against the camera's rotation (full size): nominal 1.0 / 0.7 mrad
+// RMS about body x / y and 0.15 mrad about z, rough_sea 3.0 / 2.0 / 0.2 mrad.
+struct GyroArbiterConfig {
+  bool enabled = true;
+  double deck_rate_error_horizontal_radps = 0.035;  // 1 sigma about body x and y (2 degrees/s)
+  double deck_rate_error_vertical_radps = 0.005;    // about body z
+  std::size_t capacity = 256;                       // samples held (2.5 s at 100 Hz)
+  double max_gap_s = 0.05;                          // longer between samples: rotation unknown
+};
+
+// A step of the camera's mount found by the gyro (camera_mount_step.hpp): the camera's motion
+// over the intervals the gyro blamed it on, against the lidar's, is the step; the mount moves by
+// it, and from then on the camera's composed motion is compared with the lidar's through the new
+// mount and the old until one fits clearly better: if the old, the step is undone.
+struct CameraMountStepConfig {
+  bool enabled = true;
+  int max_step_intervals = 5;        // a longer run of blamed intervals is a failure, not a knock
+  double max_rotation_rad = 0.17;    // larger steps (10 degrees, 0.3 m) are not taken
+  double max_translation_m = 0.3;
+  int min_trial_intervals = 20;      // 2 s at 10 Hz before the first verdict
+  int max_trial_intervals = 150;     // 15 s: still undecided, the step stays
+  double trial_chi2_margin = 9.0;    // one mount fits better by this (3 sigma on 1 dof)
+};
+
 struct FusionConfig {
   // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
   // prior on the next one. Fixed at start-up: nothing grows with run length.
@@ -74,6 +106,8 @@ struct FusionConfig {
   // inside the per-interval gate adds up over the window. When it fires, the sensor whose own
   // covariance explains the disagreement best is left out.
   int disagreement_window_intervals = 10;
+  GyroArbiterConfig gyro;
+  CameraMountStepConfig camera_mount_step;
   // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
   // intervals in which all its tests pass.
   int readmit_intervals = 5;

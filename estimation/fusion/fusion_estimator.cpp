@@ -34,6 +34,7 @@ const char* to_string(SensorVerdict v) {
     case SensorVerdict::kOwnHealth: return "its odometry reports lost or weak";
     case SensorVerdict::kMotionModel: return "motion-model test failed (eq. 17)";
     case SensorVerdict::kDisagreement: return "disagrees with the other sensor (chi-square gate)";
+    case SensorVerdict::kGyroDisagreement: return "disagrees with the other sensor and the gyro";
     case SensorVerdict::kWindowDisagreement: return "disagrees with the other sensor over a window";
     case SensorVerdict::kRecovering: return "passing again, waiting out the re-admission hysteresis";
     case SensorVerdict::kUsedAlone: return "used alone although it failed the motion model";
@@ -53,11 +54,14 @@ FusionEstimator::FusionEstimator(const FusionConfig& config, const Eigen::Isomet
       visual_(kVisualIncrements, config.stamp_tolerance_s),
       gates_{SensorGate(config.readmit_intervals), SensorGate(config.readmit_intervals)},
       window_(config.disagreement_window_intervals, config.disagreement_gate_z, 0.1 * config.degenerate_variance,
-              config.visual_error, config.lidar_error) {}
+              config.visual_error, config.lidar_error),
+      gyro_(config.gyro.capacity, config.gyro.max_gap_s),
+      mount_step_(config.camera_mount_step) {}
 
 void FusionEstimator::set_extrinsics(const Eigen::Isometry3d& T_body_camera, const Eigen::Isometry3d& T_body_lidar) {
   T_body_camera_ = T_body_camera;
   T_body_lidar_ = T_body_lidar;
+  mount_step_.reset();
 }
 
 void FusionEstimator::restart_at(const Eigen::Isometry3d& T_deck_body) {
@@ -90,6 +94,10 @@ void FusionEstimator::add(const OdometryMeasurement& m) {
     add_lidar(m);
   }
   process_ready();
+}
+
+void FusionEstimator::add_gyro(const GyroSample& sample) {
+  if (config_.gyro.enabled) gyro_.add(sample);
 }
 
 void FusionEstimator::add_visual(const OdometryMeasurement& m) {
@@ -213,7 +221,36 @@ void FusionEstimator::process_ready() {
   while (next_ready(node)) finalise(node);
 }
 
-void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double dt, FusedPose& out) {
+std::optional<bool> FusionEstimator::gyro_blames_visual(const Candidate& visual, const Candidate& lidar, double t0,
+                                                        double t1, SensorStatus& vs, SensorStatus& ls) const {
+  if (!config_.gyro.enabled) return std::nullopt;
+  const std::optional<Eigen::Matrix3d> R_gyro = gyro_.rotation_between(t0, t1);
+  if (!R_gyro) return std::nullopt;
+  // The gyro's error over the interval: the ship's rate, which is steady over it, times its length.
+  const double dt = t1 - t0;
+  const Eigen::Vector3d gyro_sigma(config_.gyro.deck_rate_error_horizontal_radps * dt,
+                                   config_.gyro.deck_rate_error_horizontal_radps * dt,
+                                   config_.gyro.deck_rate_error_vertical_radps * dt);
+  const Eigen::Matrix3d gyro_covariance = gyro_sigma.cwiseProduct(gyro_sigma).asDiagonal();
+  const double threshold = chi_square_quantile(3, config_.disagreement_gate_z);
+  auto chi2_of = [&](const Candidate& c) {
+    // Right perturbation: R_sensor = R_gyro Exp(r), as the sensor's rotation covariance is.
+    const Eigen::AngleAxisd r(R_gyro->transpose() * c.motion.linear());
+    const Eigen::Vector3d v = r.angle() * r.axis();
+    const Eigen::Matrix3d cov = c.tested_covariance.bottomRightCorner<3, 3>() + gyro_covariance;
+    return v.dot(cov.ldlt().solve(v));
+  };
+  vs.gyro_chi2 = chi2_of(visual);
+  ls.gyro_chi2 = chi2_of(lidar);
+  vs.gyro_chi2_threshold = ls.gyro_chi2_threshold = threshold;
+  const bool visual_off = vs.gyro_chi2 > threshold, lidar_off = ls.gyro_chi2 > threshold;
+  if (visual_off == lidar_off) return std::nullopt;  // both or neither: the gyro does not tell
+  return visual_off;
+}
+
+void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double t0, double t1,
+                             FusedPose& out) {
+  const double dt = t1 - t0;
   SensorStatus& vs = out.sensors[static_cast<int>(Sensor::kCamera)];
   SensorStatus& ls = out.sensors[static_cast<int>(Sensor::kLidar)];
   const double min_p = config_.motion_model.min_probability;
@@ -242,22 +279,29 @@ void FusionEstimator::decide(Candidate& visual, Candidate& lidar, bool lidar_deg
       visual_pass = lidar_pass = true;
       vs.verdict = ls.verdict = SensorVerdict::kUsed;
     } else if (d.chi2 > threshold && visual_pass && lidar_pass) {
-      // They disagree although both fit the model. The one that fits it clearly worse is left
-      // out; when they fit it alike, the one whose own covariance explains the disagreement best
+      // They disagree although both fit the model. When the gyro's rotation over the interval
+      // sides with one, the other is left out: at extrinsic_shift's knock of the camera mount
+      // (2 degrees in 0.2 s) the camera's small covariance put the blame on the lidar and the
+      // knock into the fused pose. Else the one that fits the model clearly worse is left out;
+      // when they fit it alike, the one whose own covariance explains the disagreement best
       // (the smaller Mahalanobis distance under its own covariance: the noisier along it).
+      const std::optional<bool> gyro_says = gyro_blames_visual(visual, lidar, t0, t1, vs, ls);
       bool blame_visual = visual.probability < lidar.probability;
-      if (std::abs(visual.probability - lidar.probability) <= config_.disagreement_probability_margin) {
+      if (gyro_says) {
+        blame_visual = *gyro_says;
+      } else if (std::abs(visual.probability - lidar.probability) <= config_.disagreement_probability_margin) {
         const Vector6d diff = log_of(visual.motion.inverse() * lidar.motion);
         const double visual_own = diff.dot(visual.tested_covariance.ldlt().solve(diff));
         const double lidar_own = diff.dot(lidar.tested_covariance.ldlt().solve(diff));
         blame_visual = visual_own < lidar_own;
       }
+      const SensorVerdict why = gyro_says ? SensorVerdict::kGyroDisagreement : SensorVerdict::kDisagreement;
       if (blame_visual) {
         visual_pass = false;
-        vs.verdict = SensorVerdict::kDisagreement;
+        vs.verdict = why;
       } else {
         lidar_pass = false;
-        ls.verdict = SensorVerdict::kDisagreement;
+        ls.verdict = why;
       }
     }
   }
@@ -365,7 +409,19 @@ void FusionEstimator::finalise(const PendingNode& node) {
     out.sensors[i].motion = candidates[i]->motion;
     out.sensors[i].covariance = candidates[i]->tested_covariance;
   }
-  decide(visual, lidar, interval.degenerate, dt, out);
+  decide(visual, lidar, interval.degenerate, t_prev, node.stamp_s, out);
+  // The camera's mount, when the gyro showed it stepped (its motion there is out of the graph).
+  const bool lidar_whole = out.sensors[1].measured && !interval.degenerate;
+  if (const std::optional<Eigen::Isometry3d> correction =
+          mount_step_.update(out.sensors[0].verdict == SensorVerdict::kGyroDisagreement,
+                             out.sensors[0].measured ? &out.sensors[0].motion : nullptr,
+                             lidar_whole ? &out.sensors[1].motion : nullptr, out.sensors[0].covariance,
+                             out.sensors[1].covariance, out.camera_mount_event)) {
+    T_body_camera_ = *correction * T_body_camera_;
+  }
+  if (out.camera_mount_event == MountStepEvent::kStepApplied) ++counters_.camera_mount_steps;
+  if (out.camera_mount_event == MountStepEvent::kStepUndone) ++counters_.camera_mount_steps_undone;
+  out.T_body_camera = T_body_camera_;
 
   const Eigen::Isometry3d step = visual.present ? visual.motion : lidar.present ? lidar.motion : predicted;
   const NodeId id = graph_.add_node(node.stamp_s, graph_.pose_of(prev) * step);

@@ -11,7 +11,9 @@
 // lidar direction is left out alone), the motion model (eq. 17) against the fused motion of the
 // interval before, the chi-square disagreement with the other sensor, and the same over the last
 // disagreement_window_intervals intervals (window_disagreement_test.hpp: a small bias of every
-// interval adds up there); a sensor that fails is left out and comes back only after passing for
+// interval adds up there); when the two disagree over an interval and the gyro's rotation over it
+// sides with one of them (gyro_rotation_buffer.hpp), the other is the one left out; a sensor
+// that fails is left out (a camera the gyro blamed has its mount followed: camera_mount_step.hpp) and comes back only after passing for
 // readmit_intervals intervals. When either sensor fails the motion model but the two agree with
 // each other, the motion changed and both are kept.
 // Each sensor enters the graph as its trajectory, a pose per node that walks by its motions and
@@ -25,9 +27,11 @@
 #include <cstdint>
 #include <optional>
 
+#include "estimation/fusion/camera_mount_step.hpp"
 #include "estimation/fusion/failure_tests.hpp"
 #include "estimation/fusion/fusion_config.hpp"
 #include "estimation/fusion/fusion_types.hpp"
+#include "estimation/fusion/gyro_rotation_buffer.hpp"
 #include "estimation/fusion/sliding_window_graph.hpp"
 #include "estimation/fusion/visual_interval_composer.hpp"
 #include "estimation/fusion/window_disagreement_test.hpp"
@@ -42,6 +46,8 @@ struct FusionCounters {
   std::uint64_t pending_overflow = 0;        // more waiting nodes than the pending storage holds
   std::uint64_t solves_not_converged = 0;
   std::uint64_t restarts = 0;                // restart_at() calls
+  std::uint64_t camera_mount_steps = 0;      // steps of the camera's mount applied (mount_step_)
+  std::uint64_t camera_mount_steps_undone = 0;
 };
 
 class FusionEstimator {
@@ -52,7 +58,8 @@ class FusionEstimator {
                   bool lidar_expected);
 
   // The mounts that map each sensor's motions into the body frame; the calibration may update
-  // the camera's at any time (it applies to measurements added afterwards).
+  // the camera's at any time (it applies to measurements added afterwards), which ends any mount
+  // step the fusion itself is following.
   void set_extrinsics(const Eigen::Isometry3d& T_body_camera, const Eigen::Isometry3d& T_body_lidar);
 
   // Starts the fused trajectory afresh at T_deck_body, the pose at the latest node (or at the
@@ -80,6 +87,10 @@ class FusionEstimator {
 
   // Takes one measurement and solves every node it completes; their poses queue for pop_fused().
   void add(const OdometryMeasurement& m);
+  // Takes one gyro sample (body frame), in time order. Samples should reach the estimator before
+  // the odometry measurements of the same time; a node whose interval they do not cover is
+  // decided without the gyro.
+  void add_gyro(const GyroSample& sample);
   bool pop_fused(FusedPose& out);
 
   // The latest fused node carried forward by the visual increments since (when the visual
@@ -145,7 +156,11 @@ class FusionEstimator {
   void process_ready();
   bool next_ready(PendingNode& node);
   void finalise(const PendingNode& node);
-  void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double dt, FusedPose& out);
+  void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double t0, double t1, FusedPose& out);
+  // Each sensor's rotation over [t0, t1] against the gyro's (3-dof chi-square into the statuses);
+  // when exactly one fails, whether it is the camera. nullopt: no gyro, or it decides nothing.
+  std::optional<bool> gyro_blames_visual(const Candidate& visual, const Candidate& lidar, double t0, double t1,
+                                         SensorStatus& vs, SensorStatus& ls) const;
   void push_output(const FusedPose& pose);
   // Puts sensor s's motion over prev -> id into the graph as a pose of its trajectory.
   void add_trajectory_pose(int s, const Candidate& c, NodeId prev, NodeId id, double dt,
@@ -161,6 +176,8 @@ class FusionEstimator {
   VisualIntervalComposer visual_;
   std::array<SensorGate, kSensorCount> gates_;
   WindowDisagreementTest window_;
+  GyroRotationBuffer gyro_;
+  CameraMountStepTracker mount_step_;
   std::array<Trajectory, kSensorCount> trajectories_{};
 
   std::array<PendingNode, 8> pending_{};  // nodes from the lidar waiting for the visual frames

@@ -41,12 +41,17 @@ enum class SensorVerdict {
   kOwnHealth,          // its odometry says lost or weak
   kMotionModel,        // eq. 17: p(S) below the threshold
   kDisagreement,       // chi-square gate against the other sensor
+  kGyroDisagreement,   // the same, and its rotation alone disagrees with the gyro's
   kWindowDisagreement, // the same gate on the motions composed over the last intervals
   kRecovering,         // passes again, waiting out the re-admission hysteresis
   kUsedAlone,          // failed the motion model, but used: no other sensor was left
 };
 const char* to_string(SensorVerdict v);
 const char* to_string(Sensor s);
+
+// What the camera-mount step tracker (camera_mount_step.hpp) did at a node.
+enum class MountStepEvent { kNone, kStepApplied, kStepConfirmed, kStepUndone };
+const char* to_string(MountStepEvent e);
 
 struct SensorStatus {
   bool admitted = true;  // the gate's state after this interval
@@ -56,6 +61,8 @@ struct SensorStatus {
   double chi2_threshold = 0.0;
   double window_chi2 = 0.0;  // the window disagreement test's (0 when not tested)
   double window_chi2_threshold = 0.0;
+  double gyro_chi2 = 0.0;  // its rotation against the gyro's, when the sensors disagreed (else 0)
+  double gyro_chi2_threshold = 0.0;
   // The sensor's motion over the interval in the body frame and its covariance, as tested
   // (measured = false when it had none): for diagnostics and the run report.
   bool measured = false;
@@ -71,6 +78,10 @@ struct FusedPose {
   Matrix6d covariance = Matrix6d::Identity();
   SensorStatus sensors[kSensorCount];
   bool coasted = false;  // no sensor passed: the motion model carried the node
+  // The camera's mount as fusion maps its motions with after this node, and what the mount-step
+  // tracker did (a step applied, confirmed or undone) at it.
+  MountStepEvent camera_mount_event = MountStepEvent::kNone;
+  Eigen::Isometry3d T_body_camera = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace deckloc::est::fusion

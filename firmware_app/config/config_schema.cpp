@@ -84,6 +84,7 @@ constexpr NumberRange kCalibOverlayAtS = NumberRange::closed(0, 86400);
 constexpr NumberRange kFusionWindowNodes = NumberRange::closed(3, 200);
 constexpr NumberRange kFusionSigmaXyM = NumberRange::above(0, 10);
 constexpr NumberRange kFusionSigmaYawDeg = NumberRange::above(0, 90);
+constexpr NumberRange kFusionGyroRateErrorDegS = NumberRange::above(0, 90);
 constexpr NumberRange kFusionProbability = NumberRange::above(0, 1);
 constexpr NumberRange kFusionGateSigma = NumberRange::above(0, 20);
 constexpr NumberRange kFusionReadmitIntervals = NumberRange::closed(1, 1000);
@@ -345,6 +346,10 @@ void read_fusion(FieldReader& top, FusionTaskConfig& f) {
   reader.read_number("disagreement_gate_sigma", f.disagreement_gate_sigma, kFusionGateSigma);
   reader.read_whole_number("disagreement_window_intervals", f.disagreement_window_intervals,
                            kFusionDisagreementWindow);
+  reader.read_flag("gyro_arbiter", f.gyro_arbiter);
+  reader.read_number("gyro_rate_error_horizontal_deg_s", f.gyro_rate_error_horizontal_deg_s, kFusionGyroRateErrorDegS);
+  reader.read_number("gyro_rate_error_vertical_deg_s", f.gyro_rate_error_vertical_deg_s, kFusionGyroRateErrorDegS);
+  reader.read_flag("camera_mount_step", f.camera_mount_step);
   reader.read_whole_number("readmit_intervals", f.readmit_intervals, kFusionReadmitIntervals);
   reader.read_flag("visual_weak_is_failure", f.visual_weak_is_failure);
   reader.read_number("visual_covariance_scale", f.visual_covariance_scale, kFusionCovarianceScale);

@@ -296,6 +296,12 @@ struct FusionTaskConfig {
   double motion_min_probability = 0.75;   // (0, 1); eq. 17: p(S) below this is a failure
   double disagreement_gate_sigma = 3.09;  // (0, 20]; chi-square gate at this normal quantile
   int disagreement_window_intervals = 10; // [0, 32]; the gate over this many intervals (0 = off)
+  // The gyro as the third witness when the two disagree, and the camera mount's step it shows
+  // (fusion_config.hpp GyroArbiterConfig, CameraMountStepConfig); used when sensors.imu is on.
+  bool gyro_arbiter = true;
+  double gyro_rate_error_horizontal_deg_s = 2.0;  // (0, 90]; the ship's roll/pitch rate, 1 sigma
+  double gyro_rate_error_vertical_deg_s = 0.3;    // (0, 90]; about the body's z axis
+  bool camera_mount_step = true;
   int readmit_intervals = 5;              // [1, 1000]; passing intervals before re-admission
   bool visual_weak_is_failure = true;     // visual odometry "weak" leaves the camera out
   double visual_covariance_scale = 1.0;   // (0, 1e6]; on the visual odometry's covariances

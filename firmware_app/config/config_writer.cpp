@@ -261,6 +261,10 @@ void put_fusion(YAML::Emitter& out, const FusionTaskConfig& f) {
   put_number(out, "motion_min_probability", f.motion_min_probability);
   put_number(out, "disagreement_gate_sigma", f.disagreement_gate_sigma);
   put_number(out, "disagreement_window_intervals", f.disagreement_window_intervals);
+  put_flag(out, "gyro_arbiter", f.gyro_arbiter);
+  put_number(out, "gyro_rate_error_horizontal_deg_s", f.gyro_rate_error_horizontal_deg_s);
+  put_number(out, "gyro_rate_error_vertical_deg_s", f.gyro_rate_error_vertical_deg_s);
+  put_flag(out, "camera_mount_step", f.camera_mount_step);
   put_number(out, "readmit_intervals", f.readmit_intervals);
   put_flag(out, "visual_weak_is_failure", f.visual_weak_is_failure);
   put_number(out, "visual_covariance_scale", f.visual_covariance_scale);

@@ -22,6 +22,7 @@ AcquisitionTask::AcquisitionTask(Pipeline& pipeline, hal::Backend& backend,
   if (!cfg.sensors.lidar.enabled) result_.sensors[1].ended = true;
   if (!cfg.sensors.imu.enabled) result_.sensors[2].ended = true;
   imu_consumed_ = imu_aids_lidar_odometry(cfg);
+  imu_to_fusion_ = gyro_aids_fusion(cfg);
   const auto pixels = static_cast<std::size_t>(cfg.sensors.camera.max_width) *
                       static_cast<std::size_t>(cfg.sensors.camera.max_height);
   scratch_frame_.left = hal::ImageBuffer(pixels);
@@ -170,6 +171,7 @@ void AcquisitionTask::read_imu(TimeNs stamp) {
   if (st != hal::ReadStatus::kOk) return;
   note_sample(SensorId::kImu, stamp);
   if (imu_consumed_) p_.send(p_.imu_queue, sample, TaskId::kLidarOdometry);  // its prediction between scans
+  if (imu_to_fusion_) p_.send(p_.fusion_imu_queue, sample, TaskId::kFusion);  // the gyro's arbitration
 }
 
 void AcquisitionTask::read_ground_truth(TimeNs stamp) {

@@ -71,6 +71,7 @@ class AcquisitionTask {
   // The samples go to the lidar odometry only when its prediction takes them: otherwise its task
   // would be woken 100 times a second to drop them.
   bool imu_consumed_ = false;
+  bool imu_to_fusion_ = false;
   hal::StereoFrame scratch_frame_;  // reads a frame to discard when the pool is exhausted
   hal::LidarScan scratch_scan_;
 };

@@ -5,11 +5,13 @@
 #include "firmware_app/service/processing_tasks.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 
 #include "estimation/fusion/fusion_estimator.hpp"
+#include "estimation/geometry/rigid_transform.hpp"
 #include "firmware_app/config/transform_config.hpp"
 #include "firmware_app/service/task_loop.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
@@ -40,6 +42,13 @@ fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
   c.motion_model.min_probability = t.motion_min_probability;
   c.disagreement_gate_z = t.disagreement_gate_sigma;
   c.disagreement_window_intervals = t.disagreement_window_intervals;
+  c.gyro.enabled = t.gyro_arbiter && cfg.sensors.imu.enabled;
+  c.gyro.deck_rate_error_horizontal_radps = t.gyro_rate_error_horizontal_deg_s * kDegreesToRadians;
+  c.gyro.deck_rate_error_vertical_radps = t.gyro_rate_error_vertical_deg_s * kDegreesToRadians;
+  // Samples held: 2.5 s of the IMU's, at most the configured IMU queue's worth.
+  c.gyro.capacity = static_cast<std::size_t>(std::ceil(2.5 * cfg.sensors.imu.rate_hz));
+  c.gyro.max_gap_s = 5.0 / cfg.sensors.imu.rate_hz;  // five samples missed
+  c.camera_mount_step.enabled = t.camera_mount_step;
   c.readmit_intervals = t.readmit_intervals;
   c.visual_weak_is_failure = t.visual_weak_is_failure;
   c.visual_covariance_scale = t.visual_covariance_scale;
@@ -106,6 +115,13 @@ class FusionRunner {
     // The configured camera mount until the calibration task hands over its estimate.
     fusion_.set_extrinsics(sim::isometry_from_pose(to_pose(p.config.sensors.camera.T_body_camera)),
                            T_body_lidar_);
+  }
+
+  void take_gyro(const hal::ImuSample& s) {
+    fu::GyroSample g;
+    g.t_s = to_seconds(s.stamp);
+    g.rate_body_radps = R_body_imu_ * Eigen::Vector3d(s.angular_rate[0], s.angular_rate[1], s.angular_rate[2]);
+    fusion_.add_gyro(g);
   }
 
   void process(const OdometryMessage& msg) {
@@ -198,6 +214,21 @@ class FusionRunner {
     pose.pose.pose = sim::pose_from_isometry(f.T_deck_body);
     p_.send_output(pose);
     publish_health(pose.pose.stamp, f);
+    if (f.camera_mount_event != fu::MountStepEvent::kNone) publish_mount_event(pose.pose.stamp, f);
+  }
+
+  // The camera mount the fusion follows after a step the gyro showed (camera_mount_step.hpp).
+  void publish_mount_event(TimeNs stamp, const fu::FusedPose& f) {
+    const Eigen::Vector3d at = f.T_body_camera.translation();
+    const Eigen::Vector3d rpy = est::rpy_from_rotation(f.T_body_camera.linear()) / kDegreesToRadians;
+    char text[150];
+    std::snprintf(text, sizeof text, "%s: T_body_camera now xyz %.3f %.3f %.3f m, rpy %.2f %.2f %.2f deg",
+                  fu::to_string(f.camera_mount_event), at.x(), at.y(), at.z(), rpy.x(), rpy.y(), rpy.z());
+    FusionHealthSample h;
+    h.stamp = stamp;
+    h.state = last_state_;
+    h.reason.assign(text);
+    p_.send_output(h);
   }
 
   // The forward-predicted pose, at most at output.pose_rate_hz (in data time), whenever the
@@ -246,6 +277,7 @@ class FusionRunner {
 
   Pipeline& p_;
   const Eigen::Isometry3d T_body_lidar_;
+  const Eigen::Matrix3d R_body_imu_ = sim::isometry_from_pose(to_pose(p_.config.sensors.imu.T_body_imu)).linear();
   PauseWatch pause_{p_.mode};
   std::uint64_t calibration_version_ = 0;  // of the last estimate taken from the slot
   fu::FusionEstimator fusion_;
@@ -260,11 +292,21 @@ class FusionRunner {
 
 }  // namespace
 
+bool gyro_aids_fusion(const ServiceConfig& cfg) {
+  return cfg.fusion.enabled && cfg.fusion.gyro_arbiter && cfg.sensors.imu.enabled;
+}
+
 void run_fusion_task(Pipeline& p) {
   // Allocated once, before the first message: the window's nodes and factors.
   std::unique_ptr<FusionRunner> runner;
   if (p.config.fusion.enabled) runner = std::make_unique<FusionRunner>(p);
   run_queue_task(p, TaskId::kFusion, [&p, &runner]() -> std::optional<TimeNs> {
+    // Gyro samples first: every one sent before an odometry message is then taken before it.
+    hal::ImuSample imu;
+    if (p.fusion_imu_queue.pop(imu)) {
+      if (runner) runner->take_gyro(imu);
+      return imu.stamp;
+    }
     OdometryMessage odo;
     if (p.odometry_queue.pop(odo)) {
       if (runner) runner->process(odo);

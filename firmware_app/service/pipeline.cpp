@@ -59,6 +59,7 @@ Pipeline::Pipeline(const ServiceConfig& cfg, const hal::RigDescription& rig_at_s
       camera_queue("camera", static_cast<std::size_t>(cfg.capacity.camera_queue)),
       lidar_queue("lidar", static_cast<std::size_t>(cfg.capacity.lidar_queue)),
       imu_queue("imu", static_cast<std::size_t>(cfg.capacity.imu_queue)),
+      fusion_imu_queue("fusion_imu", static_cast<std::size_t>(cfg.capacity.imu_queue)),
       odometry_queue("odometry", static_cast<std::size_t>(cfg.capacity.odometry_queue)),
       output_queue("output", static_cast<std::size_t>(cfg.capacity.output_queue)),
       calibration_queue("calibration", static_cast<std::size_t>(cfg.capacity.calibration_queue)),

@@ -54,6 +54,9 @@ struct Pipeline {
   DropOldestQueue<CameraMessage> camera_queue;
   DropOldestQueue<LidarMessage> lidar_queue;
   DropOldestQueue<hal::ImuSample> imu_queue;
+  // The same IMU samples to the fusion task: the gyro that arbitrates when the odometries
+  // disagree (fusion.gyro_arbiter). Same capacity as imu_queue.
+  DropOldestQueue<hal::ImuSample> fusion_imu_queue;
   DropOldestQueue<OdometryMessage> odometry_queue;
   DropOldestQueue<OutputRecord> output_queue;
   // The odometries' motions to the calibration task (issue 6). Not a wake-up queue: the periodic

@@ -35,6 +35,8 @@ est::lo::InertialSample inertial_sample_of(const hal::ImuSample& s);
 // Whether the lidar odometry's prediction takes the IMU samples (the acquisition sends them to it
 // only then).
 bool imu_aids_lidar_odometry(const ServiceConfig& cfg);
+// Whether the fusion task takes the IMU's gyro (fusion.gyro_arbiter with an IMU).
+bool gyro_aids_fusion(const ServiceConfig& cfg);
 
 // An odometry's health row for health.csv (through the output queue).
 inline void send_estimator_health(Pipeline& p, TimeNs stamp, EstimatorId estimator, EstimatorState state,

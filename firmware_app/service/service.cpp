@@ -140,10 +140,10 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
   report.tasks.push_back(p.local_ba_stats.summary());
   report.queues = {p.camera_queue.counters(), p.lidar_queue.counters(), p.imu_queue.counters(),
                    p.odometry_queue.counters(), p.output_queue.counters(), p.calibration_queue.counters(),
-                   p.command_queue.counters()};
+                   p.command_queue.counters(), p.fusion_imu_queue.counters()};
   report.queue_names = {p.camera_queue.name(), p.lidar_queue.name(), p.imu_queue.name(),
                         p.odometry_queue.name(), p.output_queue.name(), p.calibration_queue.name(),
-                        p.command_queue.name()};
+                        p.command_queue.name(), p.fusion_imu_queue.name()};
   report.output_records = output.records_written();
   report.task_errors = errors.take();
   return report;

@@ -1,0 +1,57 @@
+#pragma once
+// Follows a sudden step of the camera's mount (a knock) from the intervals in which the gyro
+// blamed the camera (FusionEstimator::decide). Over such a run of intervals the camera, mapped
+// into the body frame through the old mount X, reports M = B·X'·X⁻¹ for a true body motion B and
+// new mount X' (the frames' motions telescope: C = X⁻¹·B·X'; the run is taken with the interval
+// after it, where the frame that straddles its end may carry the knock's rest); the lidar
+// measures B. So the step is
+//   S = X'·X⁻¹ = B⁻¹·M,   X' = S·X,
+// and afterwards the camera's motions through X' are right again. A camera whose rotation was
+// wrong for another reason (a bad frame) would be "corrected" wrongly, so the step is on trial:
+// over the next trial_intervals intervals the camera's motions, composed, are compared with the
+// lidar's under both mounts (through X the camera would report S⁻¹·M'·S), on the translation's
+// Mahalanobis distance under both composed covariances, until one fits clearly better (by
+// trial_chi2_margin): the old one, and the step is undone. Pure and fixed-size.
+#include <optional>
+
+#include <Eigen/Geometry>
+
+#include "estimation/fusion/fusion_config.hpp"
+#include "estimation/fusion/fusion_types.hpp"
+#include "estimation/fusion/se3_tangent.hpp"
+
+namespace deckloc::est::fusion {
+
+class CameraMountStepTracker {
+ public:
+  explicit CameraMountStepTracker(const CameraMountStepConfig& config) : config_(config) {}
+
+  // One node interval. camera / lidar: their body-frame motions over it (the camera's through
+  // the mount in use; nullptr when a sensor has none, or the lidar's is degenerate) and their
+  // covariances;
+  // camera_blamed_by_gyro: the gyro sided with the lidar against the camera on it. Returns the
+  // correction C to apply to the mount (T_body_camera ← C·T_body_camera) and sets `event`.
+  std::optional<Eigen::Isometry3d> update(bool camera_blamed_by_gyro, const Eigen::Isometry3d* camera,
+                                          const Eigen::Isometry3d* lidar, const Matrix6d& camera_covariance,
+                                          const Matrix6d& lidar_covariance, MountStepEvent& event);
+  // Forgets any step in progress or on trial (the mount was set from outside).
+  void reset() { state_ = State::kIdle; }
+  // The step last applied (body frame, left-multiplied onto the mount).
+  const Eigen::Isometry3d& last_step() const { return step_; }
+  // The last trial's chi-square of the camera against the lidar through the new and the old mount.
+  double trial_chi2_with_step() const { return trial_chi2_with_; }
+  double trial_chi2_without_step() const { return trial_chi2_without_; }
+
+ private:
+  // kTooLong: blamed for longer than a knock lasts; nothing is taken until the blame ends.
+  enum class State { kIdle, kCollecting, kTrial, kTooLong };
+  CameraMountStepConfig config_;
+  State state_ = State::kIdle;
+  int intervals_ = 0;
+  Eigen::Isometry3d camera_run_ = Eigen::Isometry3d::Identity(), lidar_run_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d step_ = Eigen::Isometry3d::Identity();
+  Matrix6d camera_covariance_ = Matrix6d::Zero(), lidar_covariance_ = Matrix6d::Zero();
+  double trial_chi2_with_ = 0, trial_chi2_without_ = 0;
+};
+
+}  // namespace deckloc::est::fusion

@@ -1,0 +1,249 @@
+// The gyro as the third witness (gyro_rotation_buffer.hpp) and the camera-mount step it shows
+// (camera_mount_step.hpp): alone, and inside the fusion on streams whose camera mount is knocked.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "estimation/fusion/camera_mount_step.hpp"
+#include "estimation/fusion/gyro_rotation_buffer.hpp"
+#include "tests/unit/fusion_test_streams.hpp"
+
+namespace deckloc::test {
+namespace {
+
+constexpr int kCamera = static_cast<int>(fu::Sensor::kCamera);
+constexpr int kLidar = static_cast<int>(fu::Sensor::kLidar);
+constexpr double kGyroRateHz = 100.0;
+// Per-interval covariances for the tracker alone: the camera's 2 mm and 0.1 mrad, the lidar's
+// 1 cm and 0.1 mrad (its rotation error, composed, is what limits how soon a mount is told apart).
+const fu::Matrix6d kCameraCovariance = (fu::Vector6d() << 4e-6, 4e-6, 4e-6, 1e-8, 1e-8, 1e-8).finished().asDiagonal();
+const fu::Matrix6d kLidarCovariance = (fu::Vector6d() << 1e-4, 1e-4, 1e-4, 1e-8, 1e-8, 1e-8).finished().asDiagonal();
+
+double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle();
+}
+
+// Samples whose zero-order hold integrates to the truth at every sample time: each holds the
+// rate that turns the body from its stamp to the next one's.
+std::vector<fu::GyroSample> gyro_of_truth(double duration_s) {
+  std::vector<fu::GyroSample> out;
+  const double dt = 1.0 / kGyroRateHz;
+  for (int k = 0; k * dt <= duration_s + 1.0; ++k) {
+    const double t = k * dt;
+    const Eigen::AngleAxisd step(truth_at(t).linear().transpose() * truth_at(t + dt).linear());
+    out.push_back({t, step.axis() * step.angle() / dt});
+  }
+  return out;
+}
+
+TEST(GyroRotationBuffer, ComposesTheHeldRatesOverAnInterval) {
+  fu::GyroRotationBuffer b(256, 0.05);
+  for (const fu::GyroSample& s : gyro_of_truth(2.0)) b.add(s);
+  const std::optional<Eigen::Matrix3d> R = b.rotation_between(0.5, 0.9);
+  ASSERT_TRUE(R);
+  const Eigen::Matrix3d truth = truth_at(0.5).linear().transpose() * truth_at(0.9).linear();
+  EXPECT_LT(angle_between(*R, truth), 1e-9);
+  // Between sample times the last rate is held: close, not exact.
+  const std::optional<Eigen::Matrix3d> between = b.rotation_between(0.505, 0.905);
+  ASSERT_TRUE(between);
+  EXPECT_LT(angle_between(*between, truth_at(0.505).linear().transpose() * truth_at(0.905).linear()), 1e-5);
+}
+
+TEST(GyroRotationBuffer, SaysNothingAcrossAGapOrBeyondItsSamples) {
+  fu::GyroRotationBuffer b(256, 0.05);
+  for (const fu::GyroSample& s : gyro_of_truth(2.0)) {
+    if (s.t_s > 1.0 && s.t_s < 1.2) continue;  // 0.2 s without samples
+    b.add(s);
+  }
+  EXPECT_TRUE(b.rotation_between(0.8, 0.95));
+  EXPECT_FALSE(b.rotation_between(0.9, 1.3)) << "across the gap";
+  EXPECT_FALSE(b.rotation_between(2.5, 3.5)) << "after the latest sample";
+  b.add({0.3, Eigen::Vector3d::Zero()});
+  EXPECT_EQ(b.out_of_order(), 1u);
+  // Fixed capacity: the oldest samples go.
+  fu::GyroRotationBuffer small(20, 0.05);
+  for (const fu::GyroSample& s : gyro_of_truth(2.0)) small.add(s);
+  EXPECT_EQ(small.size(), 20u);
+  EXPECT_FALSE(small.rotation_between(0.5, 0.6));
+}
+
+// The tracker on exact motions: the body drives forward and turns; the camera (mount X) is knocked
+// to X' = X·Δ over two intervals.
+struct KnockCase {
+  Eigen::Isometry3d X = camera_mount();
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  KnockCase() {
+    delta.linear() = est::rotation_from_rpy(0.021, -0.017, 0.021);  // 1.2, -1.0, 1.2 degrees
+    delta.translation() = Eigen::Vector3d(0.03, -0.03, 0.028);
+  }
+  Eigen::Isometry3d mount_at(double t) const { return t >= 10.2 ? X * delta : t > 10.0 ? X * fu::exp_of(0.5 * fu::log_of(delta)) : X; }
+  // The camera's motion over [t0, t1] in the body frame through the mount `assumed`.
+  Eigen::Isometry3d camera_motion(double t0, double t1, const Eigen::Isometry3d& assumed) const {
+    const Eigen::Isometry3d C = mount_at(t0).inverse() * truth_at(t0).inverse() * truth_at(t1) * mount_at(t1);
+    return assumed * C * assumed.inverse();
+  }
+  static Eigen::Isometry3d body_motion(double t0, double t1) { return truth_at(t0).inverse() * truth_at(t1); }
+};
+
+TEST(CameraMountStepTracker, TakesTheStepFromTheKnockAndConfirmsIt) {
+  const KnockCase k;
+  fu::CameraMountStepTracker tracker{fu::CameraMountStepConfig{}};
+  Eigen::Isometry3d mount = k.X;
+  std::vector<fu::MountStepEvent> events;
+  for (int i = 90; i < 300; ++i) {
+    const double t0 = 0.1 * i, t1 = 0.1 * (i + 1);
+    const bool knock = t1 > 10.0 + 1e-9 && t0 < 10.2 - 1e-9;
+    const Eigen::Isometry3d cam = k.camera_motion(t0, t1, mount), lidar = KnockCase::body_motion(t0, t1);
+    fu::MountStepEvent e;
+    if (const std::optional<Eigen::Isometry3d> c = tracker.update(knock, &cam, &lidar, kCameraCovariance, kLidarCovariance, e)) mount = *c * mount;
+    if (e != fu::MountStepEvent::kNone) events.push_back(e);
+  }
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0], fu::MountStepEvent::kStepApplied);
+  EXPECT_EQ(events[1], fu::MountStepEvent::kStepConfirmed);
+  const Eigen::Isometry3d truth = k.X * k.delta;
+  EXPECT_LT((mount.translation() - truth.translation()).norm(), 1e-9);
+  EXPECT_LT(angle_between(mount.linear(), truth.linear()), 1e-9);
+}
+
+TEST(CameraMountStepTracker, UndoesAStepTheNextMotionsRefute) {
+  // One bad visual interval (1 degree of yaw too much) that the gyro blamed, the mount untouched:
+  // the step it suggests makes the following motions fit worse, and is undone.
+  const KnockCase k;
+  fu::CameraMountStepTracker tracker{fu::CameraMountStepConfig{}};
+  Eigen::Isometry3d mount = k.X;
+  std::vector<fu::MountStepEvent> events;
+  for (int i = 0; i < 200; ++i) {
+    const double t0 = 0.1 * i, t1 = 0.1 * (i + 1);
+    const bool bad = i == 5;
+    const Eigen::Isometry3d body = KnockCase::body_motion(t0, t1);
+    Eigen::Isometry3d cam = mount * k.X.inverse() * body * k.X * mount.inverse();  // through `mount`
+    if (bad) cam = cam * fu::exp_of((fu::Vector6d() << 0, 0, 0, 0, 0, 0.0175).finished());
+    fu::MountStepEvent e;
+    if (const std::optional<Eigen::Isometry3d> c = tracker.update(bad, &cam, &body, kCameraCovariance, kLidarCovariance, e)) mount = *c * mount;
+    if (e != fu::MountStepEvent::kNone) events.push_back(e);
+  }
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0], fu::MountStepEvent::kStepApplied);
+  EXPECT_EQ(events[1], fu::MountStepEvent::kStepUndone);
+  EXPECT_LT((mount.translation() - k.X.translation()).norm(), 1e-9);
+  EXPECT_LT(angle_between(mount.linear(), k.X.linear()), 1e-9);
+}
+
+TEST(CameraMountStepTracker, ACameraAtOddsForLongerIsNotAKnock) {
+  const KnockCase k;
+  fu::CameraMountStepTracker tracker{fu::CameraMountStepConfig{}};
+  for (int i = 0; i < 30; ++i) {
+    const double t0 = 0.1 * i, t1 = 0.1 * (i + 1);
+    const Eigen::Isometry3d body = KnockCase::body_motion(t0, t1);
+    const Eigen::Isometry3d cam = body * fu::exp_of((fu::Vector6d() << 0, 0, 0, 0, 0, 0.02).finished());
+    fu::MountStepEvent e;
+    EXPECT_FALSE(tracker.update(i < 8, &cam, &body, kCameraCovariance, kLidarCovariance, e)) << i;
+    EXPECT_EQ(e, fu::MountStepEvent::kNone);
+  }
+}
+
+// The fusion on the test streams, with the camera's frames re-made through a mount knocked by
+// 5 cm and 2 degrees over 10.0-10.2 s, and the gyro of the truth.
+std::vector<fu::FusedPose> run_knocked(fu::FusionEstimator& f, bool with_gyro, bool knocked = true) {
+  const KnockCase k;
+  StreamOptions o;
+  o.duration_s = 25.0;
+  o.lidar.sigma_translation_m = 0.01;
+  o.lidar.sigma_rotation_rad = 0.001;
+  std::vector<StreamEvent> events = make_streams(o);
+  for (StreamEvent& e : events) {
+    if (e.m.kind != fu::MeasurementKind::kVisualFrame || !knocked) continue;
+    // The frame's noisy motion through the fixed mount, moved to the knocked mount's ends.
+    e.m.motion = k.mount_at(e.m.from_s).inverse() * k.X * e.m.motion * k.X.inverse() * k.mount_at(e.m.to_s);
+  }
+  const std::vector<fu::GyroSample> gyro = gyro_of_truth(o.duration_s);
+  std::size_t g = 0;
+  std::vector<fu::FusedPose> out;
+  for (const StreamEvent& e : events) {
+    while (with_gyro && g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) out.push_back(p);
+  }
+  return out;
+}
+
+TEST(FusionEstimator, TheGyroBlamesAKnockedCameraAndItsMountIsFollowed) {
+  fu::FusionEstimator f = make_estimator();
+  const std::vector<fu::FusedPose> fused = run_knocked(f, true);
+  fu::FusionEstimator blind = make_estimator();
+  const std::vector<fu::FusedPose> without = run_knocked(blind, false);
+  int gyro_blamed = 0, lidar_blamed = 0;
+  for (const fu::FusedPose& p : fused) {
+    if (p.sensors[kCamera].verdict == fu::SensorVerdict::kGyroDisagreement) {
+      ++gyro_blamed;
+      EXPECT_GT(p.sensors[kCamera].gyro_chi2, p.sensors[kCamera].gyro_chi2_threshold);
+      EXPECT_LT(p.sensors[kLidar].gyro_chi2, p.sensors[kLidar].gyro_chi2_threshold);
+      EXPECT_GT(p.stamp_s, 9.95) << "the interval before holds part of the frame the knock began in";
+      EXPECT_LT(p.stamp_s, 10.35);
+    }
+    if (p.sensors[kLidar].verdict == fu::SensorVerdict::kDisagreement) ++lidar_blamed;
+  }
+  EXPECT_GE(gyro_blamed, 1);
+  EXPECT_EQ(lidar_blamed, 0);
+  EXPECT_EQ(f.counters().camera_mount_steps, 1u);
+  EXPECT_EQ(f.counters().camera_mount_steps_undone, 0u);
+  const KnockCase k;
+  const Eigen::Isometry3d truth = k.X * k.delta;
+  const Eigen::Isometry3d& followed = fused.back().T_body_camera;
+  EXPECT_LT((followed.translation() - truth.translation()).norm(), 0.03);
+  // From the lidar's motion over the knock's five intervals (1 mrad each per axis, composed).
+  EXPECT_LT(angle_between(followed.linear(), truth.linear()), 0.008) << "within 0.45 degrees";
+  // Without the gyro the camera's small covariance puts the blame on the lidar, the knock enters
+  // the fused pose and the camera stays on its old mount.
+  int blind_lidar_blamed = 0;
+  for (const fu::FusedPose& p : without) {
+    if (p.sensors[kLidar].verdict == fu::SensorVerdict::kDisagreement) ++blind_lidar_blamed;
+  }
+  EXPECT_GE(blind_lidar_blamed, 1);
+  EXPECT_EQ(blind.counters().camera_mount_steps, 0u);
+  // The knock itself (5 cm and 2 degrees 7 m ahead: 0.13 m) does not enter the fused pose: against
+  // the same fusion on the streams without the knock, over the two seconds after it.
+  fu::FusionEstimator clean_f = make_estimator(), clean_blind_f = make_estimator();
+  const std::vector<fu::FusedPose> clean = run_knocked(clean_f, true, false);
+  const std::vector<fu::FusedPose> clean_blind = run_knocked(clean_blind_f, false, false);
+  auto moved_by_knock = [](const std::vector<fu::FusedPose>& a, const std::vector<fu::FusedPose>& b) {
+    double worst = 0;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+      EXPECT_NEAR(a[i].stamp_s, b[i].stamp_s, 1e-9);
+      if (a[i].stamp_s > 9.5 && a[i].stamp_s < 12.0) {
+        worst = std::max(worst, (a[i].T_deck_body.translation() - b[i].T_deck_body.translation()).norm());
+      }
+    }
+    return worst;
+  };
+  const double moved = moved_by_knock(fused, clean), moved_blind = moved_by_knock(without, clean_blind);
+  EXPECT_GT(moved_blind, 0.08);
+  EXPECT_LT(moved, 0.3 * moved_blind)
+      << "with the gyro " << moved << " m, without " << moved_blind << " m";
+}
+
+TEST(FusionEstimator, TheGyroDecidesNothingWhenTheOdometriesAgree) {
+  fu::FusionEstimator f = make_estimator();
+  StreamOptions o;
+  o.duration_s = 25.0;
+  const std::vector<StreamEvent> events = make_streams(o);
+  const std::vector<fu::GyroSample> gyro = gyro_of_truth(o.duration_s);
+  std::size_t g = 0;
+  for (const StreamEvent& e : events) {
+    while (g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) {
+      EXPECT_NE(p.sensors[kCamera].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
+      EXPECT_NE(p.sensors[kLidar].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
+      EXPECT_EQ(p.camera_mount_event, fu::MountStepEvent::kNone) << p.stamp_s;
+    }
+  }
+  EXPECT_EQ(f.counters().camera_mount_steps, 0u);
+}
+
+}  // namespace
+}  // namespace deckloc::test
