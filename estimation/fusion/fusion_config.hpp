@@ -52,7 +52,7 @@ struct DeckContactConfig {
 struct GyroArbiterConfig {
   bool enabled = true;
   double deck_rate_error_horizontal_radps = 0.035;  // 1 sigma about body x and y (2 degrees/s)
-  double deck_rate_error_vertical_radps = 0.005;    // about body z
+  double deck_rate_error_vertical_radps = 0.0052;   // about body z (0.3 degrees/s)
   std::size_t capacity = 256;                       // samples held (2.5 s at 100 Hz)
   double max_gap_s = 0.05;                          // longer between samples: rotation unknown
 };

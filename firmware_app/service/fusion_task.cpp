@@ -45,7 +45,8 @@ fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
   c.gyro.enabled = t.gyro_arbiter && cfg.sensors.imu.enabled;
   c.gyro.deck_rate_error_horizontal_radps = t.gyro_rate_error_horizontal_deg_s * kDegreesToRadians;
   c.gyro.deck_rate_error_vertical_radps = t.gyro_rate_error_vertical_deg_s * kDegreesToRadians;
-  // Samples held: 2.5 s of the IMU's, at most the configured IMU queue's worth.
+  // Samples held: 2.5 s of the IMU's (a node is decided at most visual_wait_s plus the pending
+  // nodes' span after its stamp).
   c.gyro.capacity = static_cast<std::size_t>(std::ceil(2.5 * cfg.sensors.imu.rate_hz));
   c.gyro.max_gap_s = 5.0 / cfg.sensors.imu.rate_hz;  // five samples missed
   c.camera_mount_step.enabled = t.camera_mount_step;

@@ -240,5 +240,24 @@ TEST(ConfigFusion, DisagreementWindowIsReadAndBoundedByItsStorage) {
                            {"fusion.disagreement_window_intervals", "2.5"}));
 }
 
+TEST(ConfigFusion, GyroArbiterKeysAreReadAndRangeChecked) {
+  const FusionTaskConfig defaults = load_config_from_string(kMinimalConfig, "test.yaml", {}).fusion;
+  EXPECT_TRUE(defaults.gyro_arbiter);
+  EXPECT_TRUE(defaults.camera_mount_step);
+  EXPECT_DOUBLE_EQ(defaults.gyro_rate_error_horizontal_deg_s, 2.0);
+  EXPECT_DOUBLE_EQ(defaults.gyro_rate_error_vertical_deg_s, 0.3);
+  const FusionTaskConfig set = load_minimal_with(
+      "fusion:\n  gyro_arbiter: false\n  camera_mount_step: false\n  gyro_rate_error_horizontal_deg_s: 5\n"
+      "  gyro_rate_error_vertical_deg_s: 1\n").fusion;
+  EXPECT_FALSE(set.gyro_arbiter);
+  EXPECT_FALSE(set.camera_mount_step);
+  EXPECT_DOUBLE_EQ(set.gyro_rate_error_horizontal_deg_s, 5.0);
+  EXPECT_DOUBLE_EQ(set.gyro_rate_error_vertical_deg_s, 1.0);
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  gyro_rate_error_vertical_deg_s: 0\n"),
+                           {"fusion.gyro_rate_error_vertical_deg_s: out of range", "got '0'", "(0, 90]"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  gyro_rate_error_horizontal_deg_s: -2\n"),
+                           {"fusion.gyro_rate_error_horizontal_deg_s: out of range", "got '-2'"}));
+}
+
 }  // namespace
 }  // namespace deckloc::app
