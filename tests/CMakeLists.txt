@@ -30,8 +30,11 @@ if(DECKLOC_BUILD_UNIT_TESTS)
     set(shards 4)
     math(EXPR last "${shards} - 1")
     foreach(i RANGE ${last})
+      # sanitized_shard.sh runs a shard again only when LeakSanitizer's tracer crashed after every
+      # test passed (an intermittent fault of the runtime, see there).
       add_test(NAME unit_sanitized_shard_${i}
-        COMMAND deckloc_unit_tests --gtest_filter=-SimOrbRealism.* --gtest_brief=1)
+        COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitized_shard.sh $<TARGET_FILE:deckloc_unit_tests>
+                --gtest_filter=-SimOrbRealism.* --gtest_brief=1)
       set_tests_properties(unit_sanitized_shard_${i} PROPERTIES LABELS unit
         ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${i}")
     endforeach()
