@@ -85,6 +85,8 @@ void FusionEstimator::restart_after_pause(const Eigen::Isometry3d& T_deck_body) 
   pending_head_ = pending_count_ = 0;
   visual_.discard_until(visual_latest_s_);
   have_motion_model_ = false;
+  // A mount step on trial keeps its mount; its trial does not span the pause.
+  mount_step_.reset();
 }
 
 void FusionEstimator::add(const OdometryMeasurement& m) {
