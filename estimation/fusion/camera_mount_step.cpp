@@ -78,7 +78,7 @@ std::optional<Eigen::Isometry3d> CameraMountStepTracker::update(bool camera_blam
     if (++intervals_ < config_.min_trial_intervals) return std::nullopt;
     // Through the old mount the camera would have reported S⁻¹·M·S.
     const Eigen::Isometry3d camera_old = step_.inverse() * camera_run_ * step_;
-    // The old mount's covariance is the new one's, turned by S (its rotation alone matters here).
+    // One covariance for both: the two mounts differ by a rotation of a few degrees.
     const Matrix6d sum = camera_covariance_ + lidar_covariance_;
     const double with_step = translation_chi2(camera_run_, lidar_run_, sum);
     const double without = translation_chi2(camera_old, lidar_run_, sum);

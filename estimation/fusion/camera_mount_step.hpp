@@ -8,10 +8,11 @@
 //   S = X'·X⁻¹ = B⁻¹·M,   X' = S·X,
 // and afterwards the camera's motions through X' are right again. A camera whose rotation was
 // wrong for another reason (a bad frame) would be "corrected" wrongly, so the step is on trial:
-// over the next trial_intervals intervals the camera's motions, composed, are compared with the
-// lidar's under both mounts (through X the camera would report S⁻¹·M'·S), on the translation's
-// Mahalanobis distance under both composed covariances, until one fits clearly better (by
-// trial_chi2_margin): the old one, and the step is undone. Pure and fixed-size.
+// from min_trial_intervals on, the camera's motions since the step, composed, are compared with
+// the lidar's under both mounts (through X the camera would report S⁻¹·M'·S), on the
+// translation's Mahalanobis distance under both composed covariances, until one fits clearly
+// better (by trial_chi2_margin): the old one, and the step is undone; undecided after
+// max_trial_intervals, it stays. Pure and fixed-size.
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -36,8 +37,6 @@ class CameraMountStepTracker {
                                           const Matrix6d& lidar_covariance, MountStepEvent& event);
   // Forgets any step in progress or on trial (the mount was set from outside).
   void reset() { state_ = State::kIdle; }
-  // The step last applied (body frame, left-multiplied onto the mount).
-  const Eigen::Isometry3d& last_step() const { return step_; }
   // The last trial's chi-square of the camera against the lidar through the new and the old mount.
   double trial_chi2_with_step() const { return trial_chi2_with_; }
   double trial_chi2_without_step() const { return trial_chi2_without_; }

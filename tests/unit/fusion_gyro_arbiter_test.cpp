@@ -102,6 +102,8 @@ TEST(CameraMountStepTracker, TakesTheStepFromTheKnockAndConfirmsIt) {
   ASSERT_EQ(events.size(), 2u);
   EXPECT_EQ(events[0], fu::MountStepEvent::kStepApplied);
   EXPECT_EQ(events[1], fu::MountStepEvent::kStepConfirmed);
+  EXPECT_NEAR(tracker.trial_chi2_with_step(), 0.0, 1e-9) << "exact motions through the exact mount";
+  EXPECT_GT(tracker.trial_chi2_without_step(), fu::CameraMountStepConfig{}.trial_chi2_margin);
   const Eigen::Isometry3d truth = k.X * k.delta;
   EXPECT_LT((mount.translation() - truth.translation()).norm(), 1e-9);
   EXPECT_LT(angle_between(mount.linear(), truth.linear()), 1e-9);
@@ -127,6 +129,7 @@ TEST(CameraMountStepTracker, UndoesAStepTheNextMotionsRefute) {
   ASSERT_EQ(events.size(), 2u);
   EXPECT_EQ(events[0], fu::MountStepEvent::kStepApplied);
   EXPECT_EQ(events[1], fu::MountStepEvent::kStepUndone);
+  EXPECT_NEAR(tracker.trial_chi2_without_step(), 0.0, 1e-9) << "the mount was never moved";
   EXPECT_LT((mount.translation() - k.X.translation()).norm(), 1e-9);
   EXPECT_LT(angle_between(mount.linear(), k.X.linear()), 1e-9);
 }
