@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 namespace deckloc::est::fusion {
@@ -45,6 +46,12 @@ Disagreement disagreement_of(const Eigen::Isometry3d& A, const Matrix6d& cov_a, 
     ++result.dof;
   }
   return result;
+}
+
+bool first_likelier_in_error(const Eigen::Isometry3d& A, const Matrix6d& cov_a, const Eigen::Isometry3d& B,
+                             const Matrix6d& cov_b) {
+  const Vector6d diff = log_of(A.inverse() * B);
+  return diff.dot(cov_a.ldlt().solve(diff)) < diff.dot(cov_b.ldlt().solve(diff));
 }
 
 bool SensorGate::update(bool passed) {

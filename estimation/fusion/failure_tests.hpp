@@ -29,6 +29,12 @@ struct Disagreement {
 Disagreement disagreement_of(const Eigen::Isometry3d& A, const Matrix6d& cov_a, const Eigen::Isometry3d& B,
                              const Matrix6d& cov_b, double unobserved_variance);
 
+// Which of two disagreeing motions is the likelier one in error: the one whose own covariance
+// explains their difference Log(A⁻¹·B) best (the smaller Mahalanobis distance under it: the
+// noisier along it). True for A.
+bool first_likelier_in_error(const Eigen::Isometry3d& A, const Matrix6d& cov_a, const Eigen::Isometry3d& B,
+                             const Matrix6d& cov_b);
+
 // A sensor's admission: out at once when a test fails; in again only after `readmit_intervals`
 // consecutive intervals in which every test passed.
 class SensorGate {

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 
 #include "estimation/fusion/failure_tests.hpp"
+#include "estimation/fusion/odometry_error_model.hpp"
 
 namespace deckloc::est::fusion {
 
@@ -29,17 +30,6 @@ void WindowDisagreementTest::add(double dt_s, const Eigen::Isometry3d& visual, c
   count_ = std::min(count_ + 1, kCapacity);
 }
 
-Matrix6d WindowDisagreementTest::model_noise(const OdometryErrorConfig& e, double span_s) const {
-  // White pose noise at both ends of the window, and the random walk over its span.
-  const double white_t = e.pose_sigma_translation_m * e.pose_sigma_translation_m;
-  const double white_r = e.pose_sigma_rotation_rad * e.pose_sigma_rotation_rad;
-  const double walk_t = e.drift_translation_m_per_sqrt_s * e.drift_translation_m_per_sqrt_s * span_s;
-  const double walk_r = e.drift_rotation_rad_per_sqrt_s * e.drift_rotation_rad_per_sqrt_s * span_s;
-  Matrix6d c = Matrix6d::Zero();
-  c.diagonal() << Eigen::Vector3d::Constant(2.0 * white_t + walk_t), Eigen::Vector3d::Constant(2.0 * white_r + walk_r);
-  return c;
-}
-
 WindowDisagreement WindowDisagreementTest::test() const {
   WindowDisagreement r;
   if (intervals_ == 0 || count_ < intervals_) return r;
@@ -55,16 +45,16 @@ WindowDisagreement WindowDisagreementTest::test() const {
       composed[s] = composed[s] * i.motion[s];
     }
   }
-  for (int s = 0; s < 2; ++s) covariance[s] += model_noise(error_[s], span_s);
+  // White pose noise at both ends of the window, and the random walk over its span.
+  for (int s = 0; s < 2; ++s) {
+    covariance[s] += 2.0 * white_pose_covariance(error_[s]) + drift_covariance(error_[s], span_s);
+  }
   const Disagreement d = disagreement_of(composed[0], covariance[0], composed[1], covariance[1], unobserved_variance_);
   r.tested = true;
   r.chi2 = d.chi2;
   r.dof = d.dof;
   r.threshold = chi_square_quantile(std::max(d.dof, 1), gate_z_);
-  const Vector6d diff = log_of(composed[0].inverse() * composed[1]);
-  const double visual_own = diff.dot(covariance[0].ldlt().solve(diff));
-  const double lidar_own = diff.dot(covariance[1].ldlt().solve(diff));
-  r.visual_likelier = visual_own < lidar_own;
+  r.visual_likelier = first_likelier_in_error(composed[0], covariance[0], composed[1], covariance[1]);
   return r;
 }
 

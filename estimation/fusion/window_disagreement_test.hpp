@@ -54,7 +54,6 @@ class WindowDisagreementTest {
     Eigen::Isometry3d motion[2];
     Matrix6d covariance[2];
   };
-  Matrix6d model_noise(const OdometryErrorConfig& e, double span_s) const;
 
   std::size_t intervals_;
   double gate_z_;

@@ -86,52 +86,59 @@ struct KnockCase {
   static Eigen::Isometry3d body_motion(double t0, double t1) { return truth_at(t0).inverse() * truth_at(t1); }
 };
 
+// The tracker with the mount it moves and the events it reported, fed one interval at a time.
+struct TrackedMount {
+  fu::CameraMountStepTracker tracker{fu::CameraMountStepConfig{}};
+  Eigen::Isometry3d mount;
+  std::vector<fu::MountStepEvent> events;
+  explicit TrackedMount(const Eigen::Isometry3d& start) : mount(start) {}
+  void feed(bool blamed, const Eigen::Isometry3d& camera, const Eigen::Isometry3d& lidar) {
+    fu::MountStepEvent e;
+    if (const std::optional<Eigen::Isometry3d> c =
+            tracker.update(blamed, &camera, &lidar, kCameraCovariance, kLidarCovariance, e)) {
+      mount = *c * mount;
+    }
+    if (e != fu::MountStepEvent::kNone) events.push_back(e);
+  }
+};
+
 TEST(CameraMountStepTracker, TakesTheStepFromTheKnockAndConfirmsIt) {
   const KnockCase k;
-  fu::CameraMountStepTracker tracker{fu::CameraMountStepConfig{}};
-  Eigen::Isometry3d mount = k.X;
-  std::vector<fu::MountStepEvent> events;
+  TrackedMount t(k.X);
   for (int i = 90; i < 300; ++i) {
     const double t0 = 0.1 * i, t1 = 0.1 * (i + 1);
     const bool knock = t1 > 10.0 + 1e-9 && t0 < 10.2 - 1e-9;
-    const Eigen::Isometry3d cam = k.camera_motion(t0, t1, mount), lidar = KnockCase::body_motion(t0, t1);
-    fu::MountStepEvent e;
-    if (const std::optional<Eigen::Isometry3d> c = tracker.update(knock, &cam, &lidar, kCameraCovariance, kLidarCovariance, e)) mount = *c * mount;
-    if (e != fu::MountStepEvent::kNone) events.push_back(e);
+    t.feed(knock, k.camera_motion(t0, t1, t.mount), KnockCase::body_motion(t0, t1));
   }
-  ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(events[0], fu::MountStepEvent::kStepApplied);
-  EXPECT_EQ(events[1], fu::MountStepEvent::kStepConfirmed);
-  EXPECT_NEAR(tracker.trial_chi2_with_step(), 0.0, 1e-9) << "exact motions through the exact mount";
-  EXPECT_GT(tracker.trial_chi2_without_step(), fu::CameraMountStepConfig{}.trial_chi2_margin);
+  ASSERT_EQ(t.events.size(), 2u);
+  EXPECT_EQ(t.events[0], fu::MountStepEvent::kStepApplied);
+  EXPECT_EQ(t.events[1], fu::MountStepEvent::kStepConfirmed);
+  EXPECT_NEAR(t.tracker.trial_chi2_with_step(), 0.0, 1e-9) << "exact motions through the exact mount";
+  EXPECT_GT(t.tracker.trial_chi2_without_step(), fu::CameraMountStepConfig{}.trial_chi2_margin);
   const Eigen::Isometry3d truth = k.X * k.delta;
-  EXPECT_LT((mount.translation() - truth.translation()).norm(), 1e-9);
-  EXPECT_LT(angle_between(mount.linear(), truth.linear()), 1e-9);
+  EXPECT_LT((t.mount.translation() - truth.translation()).norm(), 1e-9);
+  EXPECT_LT(angle_between(t.mount.linear(), truth.linear()), 1e-9);
 }
 
 TEST(CameraMountStepTracker, UndoesAStepTheNextMotionsRefute) {
   // One bad visual interval (1 degree of yaw too much) that the gyro blamed, the mount untouched:
   // the step it suggests makes the following motions fit worse, and is undone.
   const KnockCase k;
-  fu::CameraMountStepTracker tracker{fu::CameraMountStepConfig{}};
-  Eigen::Isometry3d mount = k.X;
-  std::vector<fu::MountStepEvent> events;
+  TrackedMount t(k.X);
   for (int i = 0; i < 200; ++i) {
     const double t0 = 0.1 * i, t1 = 0.1 * (i + 1);
     const bool bad = i == 5;
     const Eigen::Isometry3d body = KnockCase::body_motion(t0, t1);
-    Eigen::Isometry3d cam = mount * k.X.inverse() * body * k.X * mount.inverse();  // through `mount`
+    Eigen::Isometry3d cam = t.mount * k.X.inverse() * body * k.X * t.mount.inverse();  // through t.mount
     if (bad) cam = cam * fu::exp_of((fu::Vector6d() << 0, 0, 0, 0, 0, 0.0175).finished());
-    fu::MountStepEvent e;
-    if (const std::optional<Eigen::Isometry3d> c = tracker.update(bad, &cam, &body, kCameraCovariance, kLidarCovariance, e)) mount = *c * mount;
-    if (e != fu::MountStepEvent::kNone) events.push_back(e);
+    t.feed(bad, cam, body);
   }
-  ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(events[0], fu::MountStepEvent::kStepApplied);
-  EXPECT_EQ(events[1], fu::MountStepEvent::kStepUndone);
-  EXPECT_NEAR(tracker.trial_chi2_without_step(), 0.0, 1e-9) << "the mount was never moved";
-  EXPECT_LT((mount.translation() - k.X.translation()).norm(), 1e-9);
-  EXPECT_LT(angle_between(mount.linear(), k.X.linear()), 1e-9);
+  ASSERT_EQ(t.events.size(), 2u);
+  EXPECT_EQ(t.events[0], fu::MountStepEvent::kStepApplied);
+  EXPECT_EQ(t.events[1], fu::MountStepEvent::kStepUndone);
+  EXPECT_NEAR(t.tracker.trial_chi2_without_step(), 0.0, 1e-9) << "the mount was never moved";
+  EXPECT_LT((t.mount.translation() - k.X.translation()).norm(), 1e-9);
+  EXPECT_LT(angle_between(t.mount.linear(), k.X.linear()), 1e-9);
 }
 
 TEST(CameraMountStepTracker, ACameraAtOddsForLongerIsNotAKnock) {
@@ -145,6 +152,21 @@ TEST(CameraMountStepTracker, ACameraAtOddsForLongerIsNotAKnock) {
     EXPECT_FALSE(tracker.update(i < 8, &cam, &body, kCameraCovariance, kLidarCovariance, e)) << i;
     EXPECT_EQ(e, fu::MountStepEvent::kNone);
   }
+}
+
+// run_fusion, with the gyro of the truth fed before each measurement as the service does.
+std::vector<fu::FusedPose> run_fusion_with_gyro(fu::FusionEstimator& f, const std::vector<StreamEvent>& events,
+                                                double duration_s) {
+  const std::vector<fu::GyroSample> gyro = gyro_of_truth(duration_s);
+  std::size_t g = 0;
+  std::vector<fu::FusedPose> out;
+  for (const StreamEvent& e : events) {
+    while (g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) out.push_back(p);
+  }
+  return out;
 }
 
 // The fusion on the test streams, with the camera's frames re-made through a mount knocked by
@@ -161,16 +183,7 @@ std::vector<fu::FusedPose> run_knocked(fu::FusionEstimator& f, bool with_gyro, b
     // The frame's noisy motion through the fixed mount, moved to the knocked mount's ends.
     e.m.motion = k.mount_at(e.m.from_s).inverse() * k.X * e.m.motion * k.X.inverse() * k.mount_at(e.m.to_s);
   }
-  const std::vector<fu::GyroSample> gyro = gyro_of_truth(o.duration_s);
-  std::size_t g = 0;
-  std::vector<fu::FusedPose> out;
-  for (const StreamEvent& e : events) {
-    while (with_gyro && g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
-    f.add(e.m);
-    fu::FusedPose p;
-    while (f.pop_fused(p)) out.push_back(p);
-  }
-  return out;
+  return with_gyro ? run_fusion_with_gyro(f, events, o.duration_s) : run_fusion(f, events);
 }
 
 TEST(FusionEstimator, TheGyroBlamesAKnockedCameraAndItsMountIsFollowed) {
@@ -232,18 +245,10 @@ TEST(FusionEstimator, TheGyroDecidesNothingWhenTheOdometriesAgree) {
   fu::FusionEstimator f = make_estimator();
   StreamOptions o;
   o.duration_s = 25.0;
-  const std::vector<StreamEvent> events = make_streams(o);
-  const std::vector<fu::GyroSample> gyro = gyro_of_truth(o.duration_s);
-  std::size_t g = 0;
-  for (const StreamEvent& e : events) {
-    while (g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
-    f.add(e.m);
-    fu::FusedPose p;
-    while (f.pop_fused(p)) {
-      EXPECT_NE(p.sensors[kCamera].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
-      EXPECT_NE(p.sensors[kLidar].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
-      EXPECT_EQ(p.camera_mount_event, fu::MountStepEvent::kNone) << p.stamp_s;
-    }
+  for (const fu::FusedPose& p : run_fusion_with_gyro(f, make_streams(o), o.duration_s)) {
+    EXPECT_NE(p.sensors[kCamera].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
+    EXPECT_NE(p.sensors[kLidar].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
+    EXPECT_EQ(p.camera_mount_event, fu::MountStepEvent::kNone) << p.stamp_s;
   }
   EXPECT_EQ(f.counters().camera_mount_steps, 0u);
 }
