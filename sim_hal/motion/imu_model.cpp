@@ -1,6 +1,7 @@
 #include "sim_hal/motion/imu_model.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -14,13 +15,15 @@ namespace {
 const ImuConfig& validated(const ImuConfig& c) {
   const bool ok = c.rate_hz > 0.0 && std::isfinite(c.rate_hz) && c.accel_noise_density >= 0.0 &&
                   c.accel_bias_random_walk >= 0.0 && c.gyro_noise_density >= 0.0 &&
-                  c.gyro_bias_random_walk >= 0.0 && c.initial_accel_bias_mps2.allFinite() &&
+                  c.gyro_bias_random_walk >= 0.0 && c.turn_on_accel_bias_sigma_mps2 >= 0.0 &&
+                  c.turn_on_gyro_bias_sigma_radps >= 0.0 && c.initial_accel_bias_mps2.allFinite() &&
                   c.initial_gyro_bias_radps.allFinite() && std::isfinite(c.gravity_mps2);
   if (!ok) {
     std::ostringstream message;
     message << "imu model: rate must be > 0 and densities >= 0, got " << c.rate_hz << " Hz, accel "
             << c.accel_noise_density << " / " << c.accel_bias_random_walk << ", gyro "
-            << c.gyro_noise_density << " / " << c.gyro_bias_random_walk;
+            << c.gyro_noise_density << " / " << c.gyro_bias_random_walk << ", turn-on bias sigmas accel "
+            << c.turn_on_accel_bias_sigma_mps2 << " gyro " << c.turn_on_gyro_bias_sigma_radps;
     throw std::invalid_argument(message.str());
   }
   return c;
@@ -45,6 +48,10 @@ ImuModel::ImuModel(const ImuConfig& config, BodyMotion body_in_world)
       accel_bias_mps2_(config.initial_accel_bias_mps2),
       gyro_bias_radps_(config.initial_gyro_bias_radps) {
   if (!body_in_world_) throw std::invalid_argument("imu model: no body motion given");
+  // Its own stream of the seed: no sample index reaches it.
+  SplitMix64 rng(derive_seed(config_.seed, std::numeric_limits<std::uint64_t>::max()));
+  accel_bias_mps2_ += config_.turn_on_accel_bias_sigma_mps2 * gaussian3(rng);
+  gyro_bias_radps_ += config_.turn_on_gyro_bias_sigma_radps * gaussian3(rng);
 }
 
 ImuSample ImuModel::next() {

@@ -27,6 +27,11 @@ struct ImuConfig {
   double gyro_bias_random_walk = 2e-6;          // >= 0, rad/s^2/sqrt(Hz)
   Eigen::Vector3d initial_accel_bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d initial_gyro_bias_radps = Eigen::Vector3d::Zero();
+  // Turn-on bias: a unit's bias differs from one power-up to the next by more than its in-run
+  // walk, and no factory calibration removes it. Drawn once from the seed per axis (1 sigma,
+  // >= 0) and added to the initial biases above. Tactical-grade MEMS: 2 mg, 10 degrees/hour.
+  double turn_on_accel_bias_sigma_mps2 = 0.02;
+  double turn_on_gyro_bias_sigma_radps = 4.8e-5;
   double gravity_mps2 = kStandardGravity_mps2;  // g_W = (0, 0, -gravity)
   std::uint64_t seed = 1;
 };

@@ -17,6 +17,7 @@ ImuConfig noiseless() {
   ImuConfig config;
   config.accel_noise_density = config.accel_bias_random_walk = 0.0;
   config.gyro_noise_density = config.gyro_bias_random_walk = 0.0;
+  config.turn_on_accel_bias_sigma_mps2 = config.turn_on_gyro_bias_sigma_radps = 0.0;
   return config;
 }
 
@@ -28,6 +29,7 @@ std::vector<ImuSample> run(ImuModel& imu, int count) {
 
 TEST(MotionImu, AtRestReadsGravityUpAndGyroBias) {
   ImuConfig config;
+  config.turn_on_accel_bias_sigma_mps2 = config.turn_on_gyro_bias_sigma_radps = 0.0;  // the bias is the one given
   config.initial_gyro_bias_radps = {0.001, -0.002, 0.0005};
   ImuModel imu(config, at_rest_on_level_deck());
   constexpr int kSamples = 2000;
@@ -77,6 +79,7 @@ TEST(MotionImu, TimestampsAreExactMultiplesOfThePeriod) {
 TEST(MotionImu, WhiteNoiseStdMatchesDensityTimesSqrtRate) {
   ImuConfig config;
   config.accel_bias_random_walk = config.gyro_bias_random_walk = 0.0;  // white noise only
+  config.turn_on_accel_bias_sigma_mps2 = config.turn_on_gyro_bias_sigma_radps = 0.0;
   ImuModel imu(config, at_rest_on_level_deck());
   constexpr int kSamples = 20000;
   Eigen::Vector3d force_sq = Eigen::Vector3d::Zero(), rate_sq = Eigen::Vector3d::Zero();
@@ -101,10 +104,38 @@ TEST(MotionImu, BiasRandomWalkGrowsWithSqrtTime) {
     config.seed = static_cast<std::uint64_t>(run_index) + 100;
     ImuModel imu(config, at_rest_on_level_deck());
     const std::vector<ImuSample> samples = run(imu, kSamples + 1);
-    sum_sq += samples.back().gyro_bias_radps.squaredNorm() / 3.0;
+    sum_sq += (samples.back().gyro_bias_radps - samples.front().gyro_bias_radps).squaredNorm() / 3.0;
   }
   const double expected_std = config.gyro_bias_random_walk * std::sqrt(kSamples / config.rate_hz);
   EXPECT_NEAR(std::sqrt(sum_sq / kRuns), expected_std, 0.1 * expected_std);
+}
+
+TEST(MotionImu, TurnOnBiasIsDrawnPerSeedWithItsSigma) {
+  // Across seeds the bias at the first sample spreads by the turn-on sigma around the initial
+  // bias; the same seed powers up with the same bias.
+  constexpr int kRuns = 400;
+  ImuConfig config;
+  config.initial_accel_bias_mps2 = {0.01, 0.0, -0.01};
+  Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero(), gyro_mean = Eigen::Vector3d::Zero();
+  double accel_sq = 0.0, gyro_sq = 0.0;
+  for (int run_index = 0; run_index < kRuns; ++run_index) {
+    config.seed = static_cast<std::uint64_t>(run_index) + 7;
+    ImuModel imu(config, at_rest_on_level_deck());
+    const ImuSample first = imu.next();
+    const Eigen::Vector3d da = first.accel_bias_mps2 - config.initial_accel_bias_mps2;
+    const Eigen::Vector3d dg = first.gyro_bias_radps - config.initial_gyro_bias_radps;
+    accel_mean += da / kRuns;
+    gyro_mean += dg / kRuns;
+    accel_sq += da.squaredNorm() / 3.0;
+    gyro_sq += dg.squaredNorm() / 3.0;
+  }
+  // 3-axis RMS over 400 runs: within 10 % of sigma; the mean within 4 sigma / sqrt(400).
+  EXPECT_NEAR(std::sqrt(accel_sq / kRuns), config.turn_on_accel_bias_sigma_mps2, 0.1 * config.turn_on_accel_bias_sigma_mps2);
+  EXPECT_NEAR(std::sqrt(gyro_sq / kRuns), config.turn_on_gyro_bias_sigma_radps, 0.1 * config.turn_on_gyro_bias_sigma_radps);
+  EXPECT_LT(accel_mean.cwiseAbs().maxCoeff(), 0.2 * config.turn_on_accel_bias_sigma_mps2);
+  EXPECT_LT(gyro_mean.cwiseAbs().maxCoeff(), 0.2 * config.turn_on_gyro_bias_sigma_radps);
+  ImuModel a(config, at_rest_on_level_deck()), b(config, at_rest_on_level_deck());
+  EXPECT_EQ(a.next().gyro_bias_radps, b.next().gyro_bias_radps);
 }
 
 TEST(MotionImu, SameSeedIdenticalDifferentSeedDifferent) {
