@@ -149,6 +149,13 @@ fusion:
   gyro_rate_error_horizontal_deg_s: 2.0
   gyro_rate_error_vertical_deg_s: 0.3
   camera_mount_step: true
+  # The gyro's rotation between nodes as a factor too: it holds the heading while one odometry
+  # carries the pose alone (camera_freeze, visual_degraded). About z it errs against the deck by
+  # the ship's yaw and its own bias (simulator, nominal / rough_sea: 0.4 / 1.0 mrad over 1 s, 0.7 /
+  # 1.7 mrad over 10 s); weighed as white noise of this rate, which gives the rough sea's 1 s
+  # figure. About x and y by the ship's rate above.
+  gyro_factor: true
+  gyro_factor_rate_error_vertical_deg_s: 0.2
   readmit_intervals: 5          # consecutive passing intervals before a failed sensor is used again
   visual_weak_is_failure: true  # visual odometry "weak" (few features) leaves the camera out
   visual_covariance_scale: 1.0  # scale on the visual odometry's reported covariances
@@ -161,8 +168,11 @@ fusion:
   # on nominal: the camera's interval motions err by ~7 mm and 0.2 mrad, the lidar's by ~21 mm and
   # 2.5 mrad (constant-velocity deskew does not follow the airframe's shake within a sweep); the
   # camera's heading wanders ~0.2 deg over 40 s, the lidar's +-0.5 deg within 10 s.
-  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.025, drift_deg_per_sqrt_s: 0.029}
-  lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.035, drift_deg_per_sqrt_s: 0.15}
+  # The walk over an interval also takes the reported covariance times reported_walk_scale: the
+  # lidar's per-sweep errors are as large as it reports but persist (along the deck, lag-1
+  # correlation 0.65-0.74; over 10 sweeps 3-5 times the variance of independent errors).
+  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.025, drift_deg_per_sqrt_s: 0.029, reported_walk_scale: 1}
+  lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.035, drift_deg_per_sqrt_s: 0.15, reported_walk_scale: 4}
   # The aircraft on the deck: each node's height (that of initial_pose) and tilt held softly.
   # Nothing else observes them; without it the fused pitch once stepped 1.2 deg on nominal and the
   # height fell 1.2 m. The simulated body stays within 3 mm and 0.2 deg of it.

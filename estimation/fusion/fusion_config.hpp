@@ -30,6 +30,12 @@ struct OdometryErrorConfig {
   double pose_sigma_rotation_rad = 0.0003;
   double drift_translation_m_per_sqrt_s = 0.025;
   double drift_rotation_rad_per_sqrt_s = 0.0005;
+  // The trajectory's walk over an interval takes the odometry's reported covariance times this.
+  // An odometry whose errors persist from one interval to the next walks by more than their
+  // independent sum: the lidar's per-sweep translation errors, each as large as it reports, are
+  // correlated along the deck (lag-1 coefficient 0.65-0.74 on nominal and rough_sea), and their
+  // sum over 10 sweeps has 3-5 times the variance of independent ones (1.7-2.5 across the deck).
+  double reported_walk_scale = 1.0;
 };
 
 // The body on the deck (deck_contact_factor.hpp): a soft prior on every node's height (that of
@@ -71,6 +77,21 @@ struct CameraMountStepConfig {
   double trial_chi2_margin = 9.0;    // one mount fits better by this (3 sigma on 1 dof)
 };
 
+// The gyro's rotation between consecutive nodes as a factor of its own, besides its part as a
+// witness. The odometries' headings wander (the lidar's +-0.5 degrees within 10 s, the camera's
+// ~0.2 degrees over 40 s); the gyro's, against the deck, by the ship's yaw and its own bias and
+// noise. Measured on the simulator (10 degrees/hour bias), nominal / rough sea: 0.11 / 0.15 mrad
+// per 0.1 s, 0.4 / 1.0 mrad over 1 s, 0.7 / 1.7 mrad over 10 s — not white: the rough sea's ship
+// yaws +-0.2 degrees over ~25 s. The vertical sigma is the white noise that gives the rough sea's
+// 1 s figure; the nominal deck's errors are smaller, the ship's slow yaw over 10 s larger. About
+// the body's horizontal axes the ship's roll and pitch are in it (2-3 mrad per 0.1 s), which the
+// deck does not show: weighed by that, it adds little there.
+struct GyroFactorConfig {
+  bool enabled = true;
+  double rate_error_horizontal_radps = 0.035;  // 1 sigma about body x and y (2 degrees/s)
+  double rate_error_vertical_radps = 0.0035;   // about body z (0.2 degrees/s)
+};
+
 struct FusionConfig {
   // Nodes kept in the window; when a new node would exceed it, the oldest is marginalised into a
   // prior on the next one. Fixed at start-up: nothing grows with run length.
@@ -107,6 +128,7 @@ struct FusionConfig {
   // covariance explains the disagreement best is left out.
   int disagreement_window_intervals = 10;
   GyroArbiterConfig gyro;
+  GyroFactorConfig gyro_factor;
   CameraMountStepConfig camera_mount_step;
   // Re-admission hysteresis: a failed sensor is admitted again after this many consecutive node
   // intervals in which all its tests pass.
@@ -135,7 +157,7 @@ struct FusionConfig {
   // The drifts from nominal's whole run: the camera's heading wanders by ~0.2 degrees over 40 s,
   // the lidar's by ±0.5 degrees within 10 s; both positions by 0.15-0.25 m over 45 s.
   OdometryErrorConfig visual_error{0.005, 0.0003, 0.025, 0.0005};
-  OdometryErrorConfig lidar_error{0.015, 0.002, 0.035, 0.0026};
+  OdometryErrorConfig lidar_error{0.015, 0.002, 0.035, 0.0026, 4.0};
   // A sensor's trajectory starts (first use, or use again after it was left out) at the fused
   // pose this loosely: its own pose factors then place it.
   double trajectory_open_sigma_translation_m = 1.0;

@@ -94,7 +94,7 @@ void FusionEstimator::add(const OdometryMeasurement& m) {
 }
 
 void FusionEstimator::add_gyro(const GyroSample& sample) {
-  if (config_.gyro.enabled) gyro_.add(sample);
+  if (config_.gyro.enabled || config_.gyro_factor.enabled) gyro_.add(sample);
 }
 
 void FusionEstimator::add_visual(const OdometryMeasurement& m) {
@@ -301,6 +301,7 @@ void FusionEstimator::finalise(const PendingNode& node) {
   }
   add_trajectory_pose(0, visual, prev, id, dt, nullptr);
   add_trajectory_pose(1, lidar, prev, id, dt, lidar_from);
+  if (config_.gyro_factor.enabled) add_gyro_rotation(prev, id, t_prev, node.stamp_s);
   // With no sensor, or only a lidar degenerate along a direction, the motion model carries the
   // node (along that direction): without it the solver is free to wander there.
   // Before any interval is fused there is no motion model; a degenerate lidar's own motion is
@@ -367,10 +368,29 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
   }
   tr.Z = Z_override ? *Z_override : tr.Z * c.motion;
   tr.remember(id);
-  // The trajectory drifts over the interval by the motion's reported uncertainty and the
-  // configured random walk (body frame at the node).
-  const Matrix6d drift = drift_covariance(s == 0 ? config_.visual_error : config_.lidar_error, dt);
-  graph_.add_pose(s, id, tr.Z, white, c.reported_covariance + drift);
+  // The trajectory drifts over the interval by the motion's reported uncertainty (scaled for the
+  // persistence of its errors) and the configured random walk (body frame at the node).
+  graph_.add_pose(s, id, tr.Z, white,
+                  walk_covariance(s == 0 ? config_.visual_error : config_.lidar_error, c.reported_covariance, dt));
+}
+
+void FusionEstimator::add_gyro_rotation(NodeId prev, NodeId id, double t_prev, double t) {
+  const std::optional<Eigen::Matrix3d> R = gyro_.rotation_between(t_prev, t);
+  if (!R) {
+    ++counters_.gyro_intervals_uncovered;
+    return;
+  }
+  // A between factor on the rotation alone: the gyro says nothing of the translation, which gets
+  // the variance of an unobserved direction.
+  Eigen::Isometry3d rotation = Eigen::Isometry3d::Identity();
+  rotation.linear() = *R;
+  const double dt = t - t_prev;
+  const double horizontal = config_.gyro_factor.rate_error_horizontal_radps * dt;
+  const double vertical = config_.gyro_factor.rate_error_vertical_radps * dt;
+  Vector6d variance;
+  variance << Eigen::Vector3d::Constant(config_.degenerate_variance), horizontal * horizontal, horizontal * horizontal,
+      vertical * vertical;
+  if (graph_.add_between(prev, id, rotation, variance.asDiagonal())) ++counters_.gyro_factors;
 }
 
 void FusionEstimator::push_output(const FusedPose& pose) {

@@ -48,6 +48,8 @@ struct FusionCounters {
   std::uint64_t restarts = 0;                // restart_at() calls
   std::uint64_t camera_mount_steps = 0;      // steps of the camera's mount applied (mount_step_)
   std::uint64_t camera_mount_steps_undone = 0;
+  std::uint64_t gyro_factors = 0;            // node intervals the gyro's rotation tied (config_.gyro_factor)
+  std::uint64_t gyro_intervals_uncovered = 0;  // ones its samples did not cover (a gap, none yet)
 };
 
 class FusionEstimator {
@@ -166,6 +168,8 @@ class FusionEstimator {
   void add_trajectory_pose(int s, const Candidate& c, NodeId prev, NodeId id, double dt,
                            const Eigen::Isometry3d* Z_override);
   Matrix6d pose_noise_of(int s) const;
+  // The gyro's rotation over prev -> id as a factor between the two nodes, when its samples cover it.
+  void add_gyro_rotation(NodeId prev, NodeId id, double t_prev, double t);
 
   FusionConfig config_;
   Eigen::Isometry3d initial_pose_;

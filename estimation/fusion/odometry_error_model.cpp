@@ -19,4 +19,8 @@ Matrix6d drift_covariance(const OdometryErrorConfig& e, double span_s) {
   return diagonal_covariance(e.drift_translation_m_per_sqrt_s * root, e.drift_rotation_rad_per_sqrt_s * root);
 }
 
+Matrix6d walk_covariance(const OdometryErrorConfig& e, const Matrix6d& reported, double span_s) {
+  return e.reported_walk_scale * reported + drift_covariance(e, span_s);
+}
+
 }  // namespace deckloc::est::fusion

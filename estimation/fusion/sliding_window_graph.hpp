@@ -58,8 +58,9 @@ struct GraphSolveSummary {
 
 class SlidingWindowGraph {
  public:
-  // Between factors per node the storage is sized for (coasting, lidar motions over intervals).
-  static constexpr int kFactorsPerNode = 4;
+  // Between factors per node the storage is sized for: coasting, a degenerate lidar's motion, a
+  // lidar motion over several intervals, the gyro's rotation, and one spare.
+  static constexpr int kFactorsPerNode = 5;
 
   explicit SlidingWindowGraph(const FusionConfig& config);
 

@@ -45,7 +45,11 @@ WindowDisagreement WindowDisagreementTest::test() const {
       composed[s] = composed[s] * i.motion[s];
     }
   }
-  // White pose noise at both ends of the window, and the random walk over its span.
+  // White pose noise at both ends of the window, and the random walk over its span. The reported
+  // covariances are summed as if independent, without the walk's scale for their persistence
+  // (OdometryErrorConfig::reported_walk_scale): such a persistent error is what this gate is for.
+  // With the scale it left the lidar's 0.38 m along the deck within one second (nominal, 94-95 s)
+  // in, and the fused maximum there rose from 0.065 to 0.080 m.
   for (int s = 0; s < 2; ++s) {
     covariance[s] += 2.0 * white_pose_covariance(error_[s]) + drift_covariance(error_[s], span_s);
   }

@@ -320,6 +320,7 @@ void read_odometry_error(FieldReader& fusion, const char* key, OdometryErrorTask
   reader.read_number("pose_sigma_deg", e.pose_sigma_deg, kFusionErrorDeg);
   reader.read_number("drift_m_per_sqrt_s", e.drift_m_per_sqrt_s, kFusionErrorM);
   reader.read_number("drift_deg_per_sqrt_s", e.drift_deg_per_sqrt_s, kFusionErrorDeg);
+  reader.read_number("reported_walk_scale", e.reported_walk_scale, kFusionCovarianceScale);
   reader.finish();
 }
 
@@ -350,6 +351,9 @@ void read_fusion(FieldReader& top, FusionTaskConfig& f) {
   reader.read_number("gyro_rate_error_horizontal_deg_s", f.gyro_rate_error_horizontal_deg_s, kFusionGyroRateErrorDegS);
   reader.read_number("gyro_rate_error_vertical_deg_s", f.gyro_rate_error_vertical_deg_s, kFusionGyroRateErrorDegS);
   reader.read_flag("camera_mount_step", f.camera_mount_step);
+  reader.read_flag("gyro_factor", f.gyro_factor);
+  reader.read_number("gyro_factor_rate_error_vertical_deg_s", f.gyro_factor_rate_error_vertical_deg_s,
+                     kFusionGyroRateErrorDegS);
   reader.read_whole_number("readmit_intervals", f.readmit_intervals, kFusionReadmitIntervals);
   reader.read_flag("visual_weak_is_failure", f.visual_weak_is_failure);
   reader.read_number("visual_covariance_scale", f.visual_covariance_scale, kFusionCovarianceScale);

@@ -275,6 +275,7 @@ struct OdometryErrorTaskConfig {
   double pose_sigma_deg = 0.017;         // (0, 90]; white attitude noise per node
   double drift_m_per_sqrt_s = 0.025;     // (0, 10]; random walk of the trajectory's frame
   double drift_deg_per_sqrt_s = 0.029;   // (0, 90]
+  double reported_walk_scale = 1.0;      // (0, 1e6]; on the reported covariance in the walk
 };
 
 // The body on the deck, for fusion (estimation/fusion/fusion_config.hpp DeckContactConfig).
@@ -302,13 +303,18 @@ struct FusionTaskConfig {
   double gyro_rate_error_horizontal_deg_s = 2.0;  // (0, 90]; the ship's roll/pitch rate, 1 sigma
   double gyro_rate_error_vertical_deg_s = 0.3;    // (0, 90]; about the body's z axis
   bool camera_mount_step = true;
+  // The gyro's rotation between nodes as a factor (fusion_config.hpp GyroFactorConfig): about the
+  // body's x and y weighed by gyro_rate_error_horizontal_deg_s, about z by this (an RMS, where the
+  // arbiter's vertical error bounds a gate).
+  bool gyro_factor = true;
+  double gyro_factor_rate_error_vertical_deg_s = 0.2;  // (0, 90]
   int readmit_intervals = 5;              // [1, 1000]; passing intervals before re-admission
   bool visual_weak_is_failure = true;     // visual odometry "weak" leaves the camera out
   double visual_covariance_scale = 1.0;   // (0, 1e6]; on the visual odometry's covariances
   double lidar_covariance_scale = 1.0;    // (0, 1e6]; on the lidar odometry's covariances
   bool lidar_map_factors = true;          // scan-to-map motions as factors (fusion_config.hpp)
   OdometryErrorTaskConfig visual_error;   // measured on nominal (fusion_config.hpp)
-  OdometryErrorTaskConfig lidar_error{0.015, 0.115, 0.035, 0.15};
+  OdometryErrorTaskConfig lidar_error{0.015, 0.115, 0.035, 0.15, 4.0};
   DeckContactTaskConfig deck_contact;
   int max_iterations = 10;                // [1, 100]; Ceres iterations per node
 };

@@ -248,6 +248,7 @@ void put_odometry_error(YAML::Emitter& out, const char* key, const OdometryError
   put_number(out, "pose_sigma_deg", e.pose_sigma_deg);
   put_number(out, "drift_m_per_sqrt_s", e.drift_m_per_sqrt_s);
   put_number(out, "drift_deg_per_sqrt_s", e.drift_deg_per_sqrt_s);
+  put_number(out, "reported_walk_scale", e.reported_walk_scale);
   out << YAML::EndMap;
 }
 
@@ -265,6 +266,8 @@ void put_fusion(YAML::Emitter& out, const FusionTaskConfig& f) {
   put_number(out, "gyro_rate_error_horizontal_deg_s", f.gyro_rate_error_horizontal_deg_s);
   put_number(out, "gyro_rate_error_vertical_deg_s", f.gyro_rate_error_vertical_deg_s);
   put_flag(out, "camera_mount_step", f.camera_mount_step);
+  put_flag(out, "gyro_factor", f.gyro_factor);
+  put_number(out, "gyro_factor_rate_error_vertical_deg_s", f.gyro_factor_rate_error_vertical_deg_s);
   put_number(out, "readmit_intervals", f.readmit_intervals);
   put_flag(out, "visual_weak_is_failure", f.visual_weak_is_failure);
   put_number(out, "visual_covariance_scale", f.visual_covariance_scale);

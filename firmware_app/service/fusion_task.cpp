@@ -29,6 +29,7 @@ fu::OdometryErrorConfig error_model_of(const OdometryErrorTaskConfig& e) {
   c.pose_sigma_rotation_rad = e.pose_sigma_deg * kDegreesToRadians;
   c.drift_translation_m_per_sqrt_s = e.drift_m_per_sqrt_s;
   c.drift_rotation_rad_per_sqrt_s = e.drift_deg_per_sqrt_s * kDegreesToRadians;
+  c.reported_walk_scale = e.reported_walk_scale;
   return c;
 }
 
@@ -50,6 +51,9 @@ fu::FusionConfig fusion_config_of(const ServiceConfig& cfg) {
   c.gyro.capacity = static_cast<std::size_t>(std::ceil(2.5 * cfg.sensors.imu.rate_hz));
   c.gyro.max_gap_s = 5.0 / cfg.sensors.imu.rate_hz;  // five samples missed
   c.camera_mount_step.enabled = t.camera_mount_step;
+  c.gyro_factor.enabled = t.gyro_factor && cfg.sensors.imu.enabled;
+  c.gyro_factor.rate_error_horizontal_radps = t.gyro_rate_error_horizontal_deg_s * kDegreesToRadians;
+  c.gyro_factor.rate_error_vertical_radps = t.gyro_factor_rate_error_vertical_deg_s * kDegreesToRadians;
   c.readmit_intervals = t.readmit_intervals;
   c.visual_weak_is_failure = t.visual_weak_is_failure;
   c.visual_covariance_scale = t.visual_covariance_scale;
@@ -294,7 +298,7 @@ class FusionRunner {
 }  // namespace
 
 bool gyro_aids_fusion(const ServiceConfig& cfg) {
-  return cfg.fusion.enabled && cfg.fusion.gyro_arbiter && cfg.sensors.imu.enabled;
+  return cfg.fusion.enabled && (cfg.fusion.gyro_arbiter || cfg.fusion.gyro_factor) && cfg.sensors.imu.enabled;
 }
 
 void run_fusion_task(Pipeline& p) {

@@ -246,11 +246,17 @@ TEST(ConfigFusion, GyroArbiterKeysAreReadAndRangeChecked) {
   EXPECT_TRUE(defaults.camera_mount_step);
   EXPECT_DOUBLE_EQ(defaults.gyro_rate_error_horizontal_deg_s, 2.0);
   EXPECT_DOUBLE_EQ(defaults.gyro_rate_error_vertical_deg_s, 0.3);
+  EXPECT_TRUE(defaults.gyro_factor);
+  EXPECT_DOUBLE_EQ(defaults.gyro_factor_rate_error_vertical_deg_s, 0.2);
   const FusionTaskConfig set = load_minimal_with(
       "fusion:\n  gyro_arbiter: false\n  camera_mount_step: false\n  gyro_rate_error_horizontal_deg_s: 5\n"
-      "  gyro_rate_error_vertical_deg_s: 1\n").fusion;
+      "  gyro_rate_error_vertical_deg_s: 1\n  gyro_factor: false\n  gyro_factor_rate_error_vertical_deg_s: 0.5\n").fusion;
   EXPECT_FALSE(set.gyro_arbiter);
   EXPECT_FALSE(set.camera_mount_step);
+  EXPECT_FALSE(set.gyro_factor);
+  EXPECT_DOUBLE_EQ(set.gyro_factor_rate_error_vertical_deg_s, 0.5);
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  gyro_factor_rate_error_vertical_deg_s: 91\n"),
+                           {"fusion.gyro_factor_rate_error_vertical_deg_s: out of range", "got '91'", "(0, 90]"}));
   EXPECT_DOUBLE_EQ(set.gyro_rate_error_horizontal_deg_s, 5.0);
   EXPECT_DOUBLE_EQ(set.gyro_rate_error_vertical_deg_s, 1.0);
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "fusion:\n  gyro_rate_error_vertical_deg_s: 0\n"),

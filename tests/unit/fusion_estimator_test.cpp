@@ -73,6 +73,7 @@ TEST(FusionEstimator, OdometriesWithWhiteNoiseAroundADriftFuseOverAMinuteToLower
     for (fu::OdometryErrorConfig* e : {&config.visual_error, &config.lidar_error}) {
       e->drift_translation_m_per_sqrt_s = 1e-4;  // the reported covariances are the whole walk
       e->drift_rotation_rad_per_sqrt_s = 1e-6;
+      e->reported_walk_scale = 1.0;  // the streams' interval errors are independent
     }
     config.visual_error.pose_sigma_translation_m = 0.006;  // with the camera's 7 m lever arm
     config.visual_error.pose_sigma_rotation_rad = 0.0003;

@@ -14,7 +14,6 @@ namespace {
 
 constexpr int kCamera = static_cast<int>(fu::Sensor::kCamera);
 constexpr int kLidar = static_cast<int>(fu::Sensor::kLidar);
-constexpr double kGyroRateHz = 100.0;
 // Per-interval covariances for the tracker alone: the camera's 2 mm and 0.1 mrad, the lidar's
 // 1 cm and 0.1 mrad (its rotation error, composed, is what limits how soon a mount is told apart).
 const fu::Matrix6d kCameraCovariance = (fu::Vector6d() << 4e-6, 4e-6, 4e-6, 1e-8, 1e-8, 1e-8).finished().asDiagonal();
@@ -22,19 +21,6 @@ const fu::Matrix6d kLidarCovariance = (fu::Vector6d() << 1e-4, 1e-4, 1e-4, 1e-8,
 
 double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
-}
-
-// Samples whose zero-order hold integrates to the truth at every sample time: each holds the
-// rate that turns the body from its stamp to the next one's.
-std::vector<fu::GyroSample> gyro_of_truth(double duration_s) {
-  std::vector<fu::GyroSample> out;
-  const double dt = 1.0 / kGyroRateHz;
-  for (int k = 0; k * dt <= duration_s + 1.0; ++k) {
-    const double t = k * dt;
-    const Eigen::AngleAxisd step(truth_at(t).linear().transpose() * truth_at(t + dt).linear());
-    out.push_back({t, step.axis() * step.angle() / dt});
-  }
-  return out;
 }
 
 TEST(GyroRotationBuffer, ComposesTheHeldRatesOverAnInterval) {
@@ -154,21 +140,6 @@ TEST(CameraMountStepTracker, ACameraAtOddsForLongerIsNotAKnock) {
   }
 }
 
-// run_fusion, with the gyro of the truth fed before each measurement as the service does.
-std::vector<fu::FusedPose> run_fusion_with_gyro(fu::FusionEstimator& f, const std::vector<StreamEvent>& events,
-                                                double duration_s) {
-  const std::vector<fu::GyroSample> gyro = gyro_of_truth(duration_s);
-  std::size_t g = 0;
-  std::vector<fu::FusedPose> out;
-  for (const StreamEvent& e : events) {
-    while (g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
-    f.add(e.m);
-    fu::FusedPose p;
-    while (f.pop_fused(p)) out.push_back(p);
-  }
-  return out;
-}
-
 // The fusion on the test streams, with the camera's frames re-made through a mount knocked by
 // 5 cm and 2 degrees over 10.0-10.2 s, and the gyro of the truth.
 std::vector<fu::FusedPose> run_knocked(fu::FusionEstimator& f, bool with_gyro, bool knocked = true) {
@@ -183,7 +154,7 @@ std::vector<fu::FusedPose> run_knocked(fu::FusionEstimator& f, bool with_gyro, b
     // The frame's noisy motion through the fixed mount, moved to the knocked mount's ends.
     e.m.motion = k.mount_at(e.m.from_s).inverse() * k.X * e.m.motion * k.X.inverse() * k.mount_at(e.m.to_s);
   }
-  return with_gyro ? run_fusion_with_gyro(f, events, o.duration_s) : run_fusion(f, events);
+  return with_gyro ? run_fusion_with_gyro(f, events, gyro_of_truth(o.duration_s)) : run_fusion(f, events);
 }
 
 TEST(FusionEstimator, TheGyroBlamesAKnockedCameraAndItsMountIsFollowed) {
@@ -245,7 +216,7 @@ TEST(FusionEstimator, TheGyroDecidesNothingWhenTheOdometriesAgree) {
   fu::FusionEstimator f = make_estimator();
   StreamOptions o;
   o.duration_s = 25.0;
-  for (const fu::FusedPose& p : run_fusion_with_gyro(f, make_streams(o), o.duration_s)) {
+  for (const fu::FusedPose& p : run_fusion_with_gyro(f, make_streams(o), gyro_of_truth(o.duration_s))) {
     EXPECT_NE(p.sensors[kCamera].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
     EXPECT_NE(p.sensors[kLidar].verdict, fu::SensorVerdict::kGyroDisagreement) << p.stamp_s;
     EXPECT_EQ(p.camera_mount_event, fu::MountStepEvent::kNone) << p.stamp_s;

@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "estimation/fusion/fusion_estimator.hpp"
 #include "estimation/geometry/rigid_transform.hpp"
 
@@ -135,6 +137,7 @@ inline fu::FusionConfig stream_fusion_config() {
     e->pose_sigma_rotation_rad = 0.0001;
     e->drift_translation_m_per_sqrt_s = 1e-4;
     e->drift_rotation_rad_per_sqrt_s = 1e-5;
+    e->reported_walk_scale = 1.0;  // the streams' interval errors are independent
   }
   return c;
 }
@@ -184,6 +187,36 @@ inline double position_rmse(const std::vector<double>& stamps, const std::vector
 inline std::vector<fu::FusedPose> run_fusion(fu::FusionEstimator& f, const std::vector<StreamEvent>& events) {
   std::vector<fu::FusedPose> out;
   for (const StreamEvent& e : events) {
+    f.add(e.m);
+    fu::FusedPose p;
+    while (f.pop_fused(p)) out.push_back(p);
+  }
+  return out;
+}
+
+// Gyro samples of the truth in the body frame at `rate_hz`, plus `bias`: without it, their
+// zero-order hold integrates to the truth at every sample time (each holds the rate that turns
+// the body from its stamp to the next one's). They run a second past `duration_s`.
+inline std::vector<fu::GyroSample> gyro_of_truth(double duration_s, double rate_hz = 100.0,
+                                                 const Eigen::Vector3d& bias = Eigen::Vector3d::Zero()) {
+  std::vector<fu::GyroSample> out;
+  const double dt = 1.0 / rate_hz;
+  for (int k = 0; k * dt <= duration_s + 1.0; ++k) {
+    const double t = k * dt;
+    const Eigen::AngleAxisd step(truth_at(t).linear().transpose() * truth_at(t + dt).linear());
+    out.push_back({t, step.axis() * step.angle() / dt + bias});
+  }
+  return out;
+}
+
+// run_fusion, with the gyro's samples up to each measurement's stamp fed before it, as the
+// service does.
+inline std::vector<fu::FusedPose> run_fusion_with_gyro(fu::FusionEstimator& f, const std::vector<StreamEvent>& events,
+                                                       const std::vector<fu::GyroSample>& gyro) {
+  std::size_t g = 0;
+  std::vector<fu::FusedPose> out;
+  for (const StreamEvent& e : events) {
+    while (g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
     f.add(e.m);
     fu::FusedPose p;
     while (f.pop_fused(p)) out.push_back(p);
