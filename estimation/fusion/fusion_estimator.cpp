@@ -416,6 +416,20 @@ std::optional<FusedPose> FusionEstimator::predicted() const {
   if (!ahead) return std::nullopt;
   FusedPose p = latest_;
   p.stamp_s = ahead->to_s;
+  // The camera's frames since the node, unless they turned where the gyro did not (a knocked
+  // mount, a bad frame: the node after decides, but the prediction would carry it until then).
+  // Then the node's last motion goes on at its velocity, turned by the gyro.
+  const Matrix6d visual_covariance = ahead->covariance + 2.0 * pose_noise_of(0);
+  const std::optional<GyroCheck> g =
+      gyro_check(ahead->motion.linear(), visual_covariance.bottomRightCorner<3, 3>(), latest_.stamp_s, ahead->to_s);
+  if (g && g->chi2 > chi_square_quantile(3, config_.disagreement_gate_z)) {
+    Eigen::Isometry3d M = rescaled(last_interval_motion_, last_interval_s_, ahead->to_s - latest_.stamp_s);
+    M.linear() = g->R_gyro;
+    p.T_deck_body = latest_.T_deck_body * M;
+    p.covariance = compose_covariance(latest_.covariance, M,
+                                      diagonal_covariance(config_.coast_sigma_translation_m, config_.coast_sigma_rotation_rad));
+    return p;
+  }
   p.T_deck_body = latest_.T_deck_body * ahead->motion;
   p.covariance = compose_covariance(latest_.covariance, ahead->motion, ahead->covariance);
   return p;

@@ -97,6 +97,8 @@ class FusionEstimator {
 
   // The latest fused node carried forward by the visual increments since (when the visual
   // odometry is admitted and covers that time): T_deck_body at `stamp_s` with its covariance.
+  // Where the gyro's rotation over that time refutes theirs (the arbiter's gate), the node's last
+  // motion carried on at its velocity and turned by the gyro instead.
   std::optional<FusedPose> predicted() const;
 
   const SlidingWindowGraph& graph() const { return graph_; }
@@ -161,6 +163,15 @@ class FusionEstimator {
   void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double t0, double t1, FusedPose& out);
   // Each sensor's rotation over [t0, t1] against the gyro's (3-dof chi-square into the statuses);
   // when exactly one fails, whether it is the camera. nullopt: no gyro, or it decides nothing.
+  // A rotation over [t0, t1] with its covariance (right perturbation) against the gyro's: the
+  // 3-dof chi-square and the gyro's rotation; nullopt when the arbiter is off or the samples do
+  // not cover the span.
+  struct GyroCheck {
+    double chi2 = 0;
+    Eigen::Matrix3d R_gyro = Eigen::Matrix3d::Identity();
+  };
+  std::optional<GyroCheck> gyro_check(const Eigen::Matrix3d& R, const Eigen::Matrix3d& rotation_covariance, double t0,
+                                      double t1) const;
   std::optional<bool> gyro_blames_visual(const Candidate& visual, const Candidate& lidar, double t0, double t1,
                                          SensorStatus& vs, SensorStatus& ls) const;
   void push_output(const FusedPose& pose);

@@ -9,27 +9,32 @@
 
 namespace deckloc::est::fusion {
 
-std::optional<bool> FusionEstimator::gyro_blames_visual(const Candidate& visual, const Candidate& lidar, double t0,
-                                                        double t1, SensorStatus& vs, SensorStatus& ls) const {
+std::optional<FusionEstimator::GyroCheck> FusionEstimator::gyro_check(const Eigen::Matrix3d& R,
+                                                                      const Eigen::Matrix3d& rotation_covariance,
+                                                                      double t0, double t1) const {
   if (!config_.gyro.enabled) return std::nullopt;
   const std::optional<Eigen::Matrix3d> R_gyro = gyro_.rotation_between(t0, t1);
   if (!R_gyro) return std::nullopt;
-  // The gyro's error over the interval: the ship's rate, which is steady over it, times its length.
+  // The gyro's error over the span: the ship's rate, which is steady over it, times its length.
   const double dt = t1 - t0;
   const Eigen::Vector3d gyro_sigma(config_.gyro.deck_rate_error_horizontal_radps * dt,
                                    config_.gyro.deck_rate_error_horizontal_radps * dt,
                                    config_.gyro.deck_rate_error_vertical_radps * dt);
-  const Eigen::Matrix3d gyro_covariance = gyro_sigma.cwiseProduct(gyro_sigma).asDiagonal();
+  // Right perturbation: R = R_gyro Exp(r), as the sensor's rotation covariance is.
+  const Eigen::AngleAxisd r(R_gyro->transpose() * R);
+  const Eigen::Vector3d v = r.angle() * r.axis();
+  const Eigen::Matrix3d cov = rotation_covariance + Eigen::Matrix3d(gyro_sigma.cwiseProduct(gyro_sigma).asDiagonal());
+  return GyroCheck{v.dot(cov.ldlt().solve(v)), *R_gyro};
+}
+
+std::optional<bool> FusionEstimator::gyro_blames_visual(const Candidate& visual, const Candidate& lidar, double t0,
+                                                        double t1, SensorStatus& vs, SensorStatus& ls) const {
+  const std::optional<GyroCheck> v = gyro_check(visual.motion.linear(), visual.tested_covariance.bottomRightCorner<3, 3>(), t0, t1);
+  const std::optional<GyroCheck> l = gyro_check(lidar.motion.linear(), lidar.tested_covariance.bottomRightCorner<3, 3>(), t0, t1);
+  if (!v || !l) return std::nullopt;
   const double threshold = chi_square_quantile(3, config_.disagreement_gate_z);
-  auto chi2_of = [&](const Candidate& c) {
-    // Right perturbation: R_sensor = R_gyro Exp(r), as the sensor's rotation covariance is.
-    const Eigen::AngleAxisd r(R_gyro->transpose() * c.motion.linear());
-    const Eigen::Vector3d v = r.angle() * r.axis();
-    const Eigen::Matrix3d cov = c.tested_covariance.bottomRightCorner<3, 3>() + gyro_covariance;
-    return v.dot(cov.ldlt().solve(v));
-  };
-  vs.gyro_chi2 = chi2_of(visual);
-  ls.gyro_chi2 = chi2_of(lidar);
+  vs.gyro_chi2 = v->chi2;
+  ls.gyro_chi2 = l->chi2;
   vs.gyro_chi2_threshold = ls.gyro_chi2_threshold = threshold;
   const bool visual_off = vs.gyro_chi2 > threshold, lidar_off = ls.gyro_chi2 > threshold;
   if (visual_off == lidar_off) return std::nullopt;  // both or neither: the gyro does not tell

@@ -140,12 +140,14 @@ TEST(CameraMountStepTracker, ACameraAtOddsForLongerIsNotAKnock) {
   }
 }
 
-// The fusion on the test streams, with the camera's frames re-made through a mount knocked by
-// 5 cm and 2 degrees over 10.0-10.2 s, and the gyro of the truth.
-std::vector<fu::FusedPose> run_knocked(fu::FusionEstimator& f, bool with_gyro, bool knocked = true) {
+constexpr double kKnockedRunS = 25.0;
+
+// The test streams, with the camera's frames re-made through a mount knocked by 5 cm and 2
+// degrees over 10.0-10.2 s.
+std::vector<StreamEvent> knocked_streams(bool knocked = true) {
   const KnockCase k;
   StreamOptions o;
-  o.duration_s = 25.0;
+  o.duration_s = kKnockedRunS;
   o.lidar.sigma_translation_m = 0.01;
   o.lidar.sigma_rotation_rad = 0.001;
   std::vector<StreamEvent> events = make_streams(o);
@@ -154,7 +156,13 @@ std::vector<fu::FusedPose> run_knocked(fu::FusionEstimator& f, bool with_gyro, b
     // The frame's noisy motion through the fixed mount, moved to the knocked mount's ends.
     e.m.motion = k.mount_at(e.m.from_s).inverse() * k.X * e.m.motion * k.X.inverse() * k.mount_at(e.m.to_s);
   }
-  return with_gyro ? run_fusion_with_gyro(f, events, gyro_of_truth(o.duration_s)) : run_fusion(f, events);
+  return events;
+}
+
+// The fusion on those streams, with the gyro of the truth or without it.
+std::vector<fu::FusedPose> run_knocked(fu::FusionEstimator& f, bool with_gyro, bool knocked = true) {
+  const std::vector<StreamEvent> events = knocked_streams(knocked);
+  return with_gyro ? run_fusion_with_gyro(f, events, gyro_of_truth(kKnockedRunS)) : run_fusion(f, events);
 }
 
 TEST(FusionEstimator, TheGyroBlamesAKnockedCameraAndItsMountIsFollowed) {
@@ -210,6 +218,44 @@ TEST(FusionEstimator, TheGyroBlamesAKnockedCameraAndItsMountIsFollowed) {
   EXPECT_GT(moved_blind, 0.08);
   EXPECT_LT(moved, 0.3 * moved_blind)
       << "with the gyro " << moved << " m, without " << moved_blind << " m";
+}
+
+// The worst error of the forward prediction's own step (after each measurement, as the service
+// publishes it) over [t0, t1] on the knocked streams: the predicted pose seen from the latest fused
+// node against the truth's motion over the same time, in the body frame.
+double worst_prediction_step_error(fu::FusionEstimator& f, bool with_gyro, double t0, double t1) {
+  const std::vector<fu::GyroSample> gyro = with_gyro ? gyro_of_truth(kKnockedRunS) : std::vector<fu::GyroSample>{};
+  std::size_t g = 0;
+  double worst = 0;
+  fu::FusedPose latest;
+  for (const StreamEvent& e : knocked_streams()) {
+    while (g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
+    f.add(e.m);
+    while (f.pop_fused(latest)) {
+    }
+    const std::optional<fu::FusedPose> ahead = f.predicted();
+    if (!ahead || ahead->stamp_s < t0 || ahead->stamp_s > t1) continue;
+    const Eigen::Isometry3d step = latest.T_deck_body.inverse() * ahead->T_deck_body;
+    const Eigen::Isometry3d truth = truth_at(latest.stamp_s).inverse() * truth_at(ahead->stamp_s);
+    worst = std::max(worst, (step.translation() - truth.translation()).norm());
+  }
+  return worst;
+}
+
+TEST(FusionEstimator, TheForwardPredictionDoesNotRideAKnockTheGyroRefutes) {
+  // Between the knock's first frame and the node that leaves the camera out, the prediction would
+  // carry the frames' apparent motion (2 degrees 7 m ahead). Where the gyro refutes their
+  // rotation, the node's motion goes on turned by the gyro. Measured: 6.6 mm worst with the gyro,
+  // 35 mm without.
+  fu::FusionEstimator f = make_estimator(), blind = make_estimator();
+  const double with_gyro = worst_prediction_step_error(f, true, 9.9, 10.6);
+  const double without = worst_prediction_step_error(blind, false, 9.9, 10.6);
+  EXPECT_GT(without, 0.02);
+  EXPECT_LT(with_gyro, 0.3 * without) << "with the gyro " << with_gyro << " m, without " << without << " m";
+  // Before the knock the prediction is the camera's, with or without the gyro.
+  fu::FusionEstimator f_before = make_estimator(), blind_before = make_estimator();
+  EXPECT_NEAR(worst_prediction_step_error(f_before, true, 2.0, 9.9),
+              worst_prediction_step_error(blind_before, false, 2.0, 9.9), 1e-6);
 }
 
 TEST(FusionEstimator, TheGyroDecidesNothingWhenTheOdometriesAgree) {
