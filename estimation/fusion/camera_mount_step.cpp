@@ -14,6 +14,33 @@ double translation_chi2(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, 
 
 }  // namespace
 
+void CameraMountStepTracker::extend_run(const Eigen::Isometry3d& camera, const Eigen::Isometry3d& lidar,
+                                        const Matrix6d& lidar_covariance, const GyroRotation* gyro) {
+  camera_run_ = camera_run_ * camera;
+  lidar_run_ = lidar_run_ * lidar;
+  // Summed in the run's frame: over a knock's half second the body turns by a degree or two.
+  lidar_rotation_covariance_ += lidar_covariance.bottomRightCorner<3, 3>();
+  if (gyro) {
+    gyro_run_ = gyro_run_ * gyro->rotation;
+    gyro_sigma_ += gyro->sigma;
+  } else {
+    gyro_covers_run_ = false;
+  }
+}
+
+Eigen::Isometry3d CameraMountStepTracker::body_run() const {
+  if (!gyro_covers_run_) return lidar_run_;
+  // Two measurements of the rotation: the lidar's (x = 0 about its own) and the gyro's (x = r).
+  const Eigen::AngleAxisd d(lidar_run_.linear().transpose() * gyro_run_);
+  const Eigen::Vector3d r = d.angle() * d.axis();
+  const Eigen::Vector3d gyro_information = gyro_sigma_.cwiseProduct(gyro_sigma_).cwiseInverse();
+  const Eigen::Matrix3d information = lidar_rotation_covariance_.inverse() + Eigen::Matrix3d(gyro_information.asDiagonal());
+  const Eigen::Vector3d x = information.ldlt().solve(gyro_information.cwiseProduct(r));
+  Eigen::Isometry3d body = lidar_run_;
+  body.linear() = lidar_run_.linear() * Eigen::AngleAxisd(x.norm(), x.norm() > 0 ? Eigen::Vector3d(x.normalized()) : Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return body;
+}
+
 const char* to_string(MountStepEvent e) {
   switch (e) {
     case MountStepEvent::kNone: return "none";
@@ -29,7 +56,7 @@ std::optional<Eigen::Isometry3d> CameraMountStepTracker::update(bool camera_blam
                                                                 const Eigen::Isometry3d* lidar,
                                                                 const Matrix6d& camera_covariance,
                                                                 const Matrix6d& lidar_covariance,
-                                                                MountStepEvent& event) {
+                                                                MountStepEvent& event, const GyroRotation* gyro) {
   event = MountStepEvent::kNone;
   if (!config_.enabled) return std::nullopt;
   if (camera_blamed_by_gyro && state_ == State::kTooLong) return std::nullopt;
@@ -39,9 +66,12 @@ std::optional<Eigen::Isometry3d> CameraMountStepTracker::update(bool camera_blam
       state_ = State::kCollecting;
       intervals_ = 0;
       camera_run_ = lidar_run_ = Eigen::Isometry3d::Identity();
+      gyro_run_ = Eigen::Matrix3d::Identity();
+      lidar_rotation_covariance_ = Eigen::Matrix3d::Zero();
+      gyro_sigma_ = Eigen::Vector3d::Zero();
+      gyro_covers_run_ = true;
     }
-    camera_run_ = camera_run_ * *camera;
-    lidar_run_ = lidar_run_ * *lidar;
+    extend_run(*camera, *lidar, lidar_covariance, gyro);
     // A camera at odds with the gyro for longer is failing, not knocked.
     if (++intervals_ > config_.max_step_intervals) state_ = State::kTooLong;
     return std::nullopt;
@@ -53,11 +83,8 @@ std::optional<Eigen::Isometry3d> CameraMountStepTracker::update(bool camera_blam
   if (state_ == State::kCollecting) {
     // The first interval after the run still belongs to it: the visual frame that straddles its
     // start carries the rest of the knock, too little of it for the gyro to blame.
-    if (camera && lidar) {
-      camera_run_ = camera_run_ * *camera;
-      lidar_run_ = lidar_run_ * *lidar;
-    }
-    const Eigen::Isometry3d S = lidar_run_.inverse() * camera_run_;
+    if (camera && lidar) extend_run(*camera, *lidar, lidar_covariance, gyro);
+    const Eigen::Isometry3d S = body_run().inverse() * camera_run_;
     if (angle_of(S) > config_.max_rotation_rad || S.translation().norm() > config_.max_translation_m) {
       state_ = State::kIdle;
       return std::nullopt;

@@ -271,11 +271,20 @@ void FusionEstimator::finalise(const PendingNode& node) {
   decide(visual, lidar, interval.degenerate, t_prev, node.stamp_s, out);
   // The camera's mount, when the gyro showed it stepped (its motion there is out of the graph).
   const bool lidar_whole = out.sensors[1].measured && !interval.degenerate;
+  GyroRotation gyro_interval;
+  const std::optional<Eigen::Matrix3d> R_gyro =
+      config_.gyro.enabled ? gyro_.rotation_between(t_prev, node.stamp_s) : std::nullopt;
+  if (R_gyro) {
+    gyro_interval.rotation = *R_gyro;
+    gyro_interval.sigma = Eigen::Vector3d(config_.gyro.deck_rate_error_horizontal_radps,
+                                          config_.gyro.deck_rate_error_horizontal_radps,
+                                          config_.gyro.deck_rate_error_vertical_radps) * dt;
+  }
   if (const std::optional<Eigen::Isometry3d> correction =
           mount_step_.update(out.sensors[0].verdict == SensorVerdict::kGyroDisagreement,
                              out.sensors[0].measured ? &out.sensors[0].motion : nullptr,
                              lidar_whole ? &out.sensors[1].motion : nullptr, out.sensors[0].covariance,
-                             out.sensors[1].covariance, out.camera_mount_event)) {
+                             out.sensors[1].covariance, out.camera_mount_event, R_gyro ? &gyro_interval : nullptr)) {
     T_body_camera_ = *correction * T_body_camera_;
   }
   if (out.camera_mount_event == MountStepEvent::kStepApplied) ++counters_.camera_mount_steps;

@@ -1,6 +1,7 @@
 // The gyro as the third witness (gyro_rotation_buffer.hpp) and the camera-mount step it shows
 // (camera_mount_step.hpp): alone, and inside the fusion on streams whose camera mount is knocked.
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -78,10 +79,11 @@ struct TrackedMount {
   Eigen::Isometry3d mount;
   std::vector<fu::MountStepEvent> events;
   explicit TrackedMount(const Eigen::Isometry3d& start) : mount(start) {}
-  void feed(bool blamed, const Eigen::Isometry3d& camera, const Eigen::Isometry3d& lidar) {
+  void feed(bool blamed, const Eigen::Isometry3d& camera, const Eigen::Isometry3d& lidar,
+            const fu::GyroRotation* gyro = nullptr, const fu::Matrix6d& lidar_covariance = kLidarCovariance) {
     fu::MountStepEvent e;
     if (const std::optional<Eigen::Isometry3d> c =
-            tracker.update(blamed, &camera, &lidar, kCameraCovariance, kLidarCovariance, e)) {
+            tracker.update(blamed, &camera, &lidar, kCameraCovariance, lidar_covariance, e, gyro)) {
       mount = *c * mount;
     }
     if (e != fu::MountStepEvent::kNone) events.push_back(e);
@@ -104,6 +106,49 @@ TEST(CameraMountStepTracker, TakesTheStepFromTheKnockAndConfirmsIt) {
   const Eigen::Isometry3d truth = k.X * k.delta;
   EXPECT_LT((t.mount.translation() - truth.translation()).norm(), 1e-9);
   EXPECT_LT(angle_between(t.mount.linear(), truth.linear()), 1e-9);
+}
+
+TEST(CameraMountStepTracker, TheGyroSetsTheStepsRotationWhereTheLidarsIsNoisier) {
+  // The lidar's rotation errs by 2 mrad per interval about each axis (as it reports), the gyro's
+  // by the arbiter's 0.6 mrad per interval about z and 3.5 about x and y: the step's yaw, which
+  // turns every later camera translation, comes from the gyro. RMS over 20 draws of the lidar's
+  // noise: without the gyro ~3.5 mrad (three intervals of 2 mrad), with it ~17 % of that
+  // (measured: 3.7 and 0.62 mrad).
+  const KnockCase k;
+  const fu::GyroArbiterConfig g;
+  const fu::Matrix6d lidar_covariance = (fu::Vector6d() << 1e-4, 1e-4, 1e-4, 4e-6, 4e-6, 4e-6).finished().asDiagonal();
+  const Eigen::Matrix3d truth = (k.X * k.delta).linear();
+  // The mount's error about the body's vertical (rotation vector in the body frame, z).
+  auto yaw_error = [&](const Eigen::Isometry3d& mount) {
+    const Eigen::AngleAxisd e(mount.linear() * truth.transpose());
+    return e.angle() * e.axis().z();
+  };
+  constexpr int kDraws = 20;
+  double with_sq = 0, without_sq = 0;
+  for (unsigned seed = 1; seed <= kDraws; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, 0.002);
+    TrackedMount with(k.X), without(k.X);
+    for (int i = 95; i < 106; ++i) {
+      const double t0 = 0.1 * i, t1 = 0.1 * (i + 1);
+      const bool knock = t1 > 10.0 + 1e-9 && t0 < 10.2 - 1e-9;
+      const Eigen::Isometry3d body = KnockCase::body_motion(t0, t1);
+      const Eigen::Isometry3d lidar = body * fu::exp_of((fu::Vector6d() << 0, 0, 0, n(rng), n(rng), n(rng)).finished());
+      fu::GyroRotation gyro;
+      gyro.rotation = body.linear();
+      gyro.sigma = Eigen::Vector3d(g.deck_rate_error_horizontal_radps, g.deck_rate_error_horizontal_radps,
+                                   g.deck_rate_error_vertical_radps) * 0.1;
+      with.feed(knock, k.camera_motion(t0, t1, with.mount), lidar, &gyro, lidar_covariance);
+      without.feed(knock, k.camera_motion(t0, t1, without.mount), lidar, nullptr, lidar_covariance);
+    }
+    ASSERT_EQ(with.events.size(), 1u);
+    ASSERT_EQ(without.events.size(), 1u);
+    with_sq += std::pow(yaw_error(with.mount), 2) / kDraws;
+    without_sq += std::pow(yaw_error(without.mount), 2) / kDraws;
+  }
+  const double with_rms = std::sqrt(with_sq), without_rms = std::sqrt(without_sq);
+  EXPECT_GT(without_rms, 0.002);
+  EXPECT_LT(with_rms, 0.3 * without_rms) << "with the gyro " << with_rms << " rad, without " << without_rms << " rad";
 }
 
 TEST(CameraMountStepTracker, UndoesAStepTheNextMotionsRefute) {
