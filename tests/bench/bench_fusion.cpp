@@ -1,7 +1,8 @@
 // Time per fusion update (one FusionEstimator::add that completes a node: the gates, the Ceres
 // solve of the window and the latest node's covariance) on synthetic visual (30 Hz) and lidar
 // (10 Hz) odometry streams of a weaving taxi (tests/unit/fusion_test_streams.hpp), for several
-// window sizes. Counters: mean, p50, p99 and max of the thread's CPU time per node update
+// window sizes, with the gyro's samples (100 Hz) fed before each measurement as the service does
+// (the arbiter and the gyro's rotation factor at every node). Counters: mean, p50, p99 and max of the thread's CPU time per node update
 // (cpu_*, what the update costs whatever else runs) and of its wall time; the target is
 // p99 <= 2 ms at the configured window (fusion.window_nodes, 10).
 //   build/bin/bench_fusion
@@ -43,6 +44,7 @@ void BM_FusionUpdate(benchmark::State& state) {
   test::StreamOptions o;
   o.duration_s = 60.0;
   const std::vector<test::StreamEvent> events = test::make_streams(o);
+  const std::vector<est::fusion::GyroSample> gyro = test::gyro_of_truth(o.duration_s);
   est::fusion::FusionConfig config = test::stream_fusion_config();
   config.window_nodes = static_cast<int>(state.range(0));
   std::vector<double> cpu, wall;
@@ -50,7 +52,9 @@ void BM_FusionUpdate(benchmark::State& state) {
     est::fusion::FusionEstimator f = test::make_estimator(config);
     cpu.clear();
     wall.clear();
+    std::size_t g = 0;
     for (const test::StreamEvent& e : events) {
+      while (g < gyro.size() && gyro[g].t_s <= e.stamp_s) f.add_gyro(gyro[g++]);
       const std::uint64_t nodes_before = f.counters().nodes;
       const double c0 = thread_cpu_ms(), w0 = wall_ms();
       f.add(e.m);

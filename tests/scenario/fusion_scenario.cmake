@@ -13,11 +13,12 @@ set(CI_DURATION_S 25)
 set(overrides "sim.camera_scale=0.5" "sim.duration_s=${CI_DURATION_S}")
 # Bounds: the issue's targets where this size meets them with margin, else what this size
 # measured (fused ATE / max, metres; the runs are lock-step, so they repeat exactly) plus about
-# a quarter. Measured with the simulated lidar firing at a new phase every sweep: nominal
-# 0.020/0.050, rough_sea 0.029/0.074, visual_degraded 0.041/0.093, lidar_dropout 0.021/0.051,
-# camera_freeze 0.056/0.111 (the lidar alone through the 8 s freeze, its along-track scale; 0.024/
-# 0.078 with the phase fixed, from which its 0.115 came: now 4 mm inside it), extrinsic_shift 0.036/0.075 (the camera's mount change is not
-# followed: the live calibration is not handed to fusion), lidar_degenerate 0.041/0.079.
+# a quarter. Measured with the simulated lidar firing at a new phase every sweep, the IMU's
+# turn-on bias, the gyro factor and the lidar's walk scale: nominal 0.015/0.035, rough_sea
+# 0.037/0.072, visual_degraded 0.038/0.089, lidar_dropout 0.018/0.052, camera_freeze 0.055/0.114
+# (the lidar alone through the 8 s freeze, its along-track scale; 0.024/0.078 with the phase
+# fixed, from which its 0.115 came: now 1 mm inside it), extrinsic_shift 0.035/0.073 (the gyro
+# blames the knocked camera and its mount's step is followed), lidar_degenerate 0.041/0.078.
 set(max_ate_m 0.05)
 set(max_error_m 0.10)
 if(SCENARIO STREQUAL "camera_freeze")
