@@ -161,8 +161,6 @@ class FusionEstimator {
   bool next_ready(PendingNode& node);
   void finalise(const PendingNode& node);
   void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double t0, double t1, FusedPose& out);
-  // Each sensor's rotation over [t0, t1] against the gyro's (3-dof chi-square into the statuses);
-  // when exactly one fails, whether it is the camera. nullopt: no gyro, or it decides nothing.
   // A rotation over [t0, t1] with its covariance (right perturbation) against the gyro's: the
   // 3-dof chi-square and the gyro's rotation; nullopt when the arbiter is off or the samples do
   // not cover the span.
@@ -172,6 +170,8 @@ class FusionEstimator {
   };
   std::optional<GyroCheck> gyro_check(const Eigen::Matrix3d& R, const Eigen::Matrix3d& rotation_covariance, double t0,
                                       double t1) const;
+  // Each sensor's rotation over [t0, t1] against the gyro's (3-dof chi-square into the statuses);
+  // when exactly one fails, whether it is the camera. nullopt: no gyro, or it decides nothing.
   std::optional<bool> gyro_blames_visual(const Candidate& visual, const Candidate& lidar, double t0, double t1,
                                          SensorStatus& vs, SensorStatus& ls) const;
   void push_output(const FusedPose& pose);
