@@ -271,20 +271,19 @@ void FusionEstimator::finalise(const PendingNode& node) {
   decide(visual, lidar, interval.degenerate, t_prev, node.stamp_s, out);
   // The camera's mount, when the gyro showed it stepped (its motion there is out of the graph).
   const bool lidar_whole = out.sensors[1].measured && !interval.degenerate;
+  // The gyro's rotation over the interval, once for the mount step and the rotation factor.
+  const std::optional<Eigen::Matrix3d> R_gyro = gyro_.rotation_between(t_prev, node.stamp_s);
   GyroRotation gyro_interval;
-  const std::optional<Eigen::Matrix3d> R_gyro =
-      config_.gyro.enabled ? gyro_.rotation_between(t_prev, node.stamp_s) : std::nullopt;
   if (R_gyro) {
     gyro_interval.rotation = *R_gyro;
-    gyro_interval.sigma = Eigen::Vector3d(config_.gyro.deck_rate_error_horizontal_radps,
-                                          config_.gyro.deck_rate_error_horizontal_radps,
-                                          config_.gyro.deck_rate_error_vertical_radps) * dt;
+    gyro_interval.sigma = arbiter_gyro_sigma(dt);
   }
+  const bool arbiter_gyro = config_.gyro.enabled && R_gyro;
   if (const std::optional<Eigen::Isometry3d> correction =
           mount_step_.update(out.sensors[0].verdict == SensorVerdict::kGyroDisagreement,
                              out.sensors[0].measured ? &out.sensors[0].motion : nullptr,
                              lidar_whole ? &out.sensors[1].motion : nullptr, out.sensors[0].covariance,
-                             out.sensors[1].covariance, out.camera_mount_event, R_gyro ? &gyro_interval : nullptr)) {
+                             out.sensors[1].covariance, out.camera_mount_event, arbiter_gyro ? &gyro_interval : nullptr)) {
     T_body_camera_ = *correction * T_body_camera_;
   }
   if (out.camera_mount_event == MountStepEvent::kStepApplied) ++counters_.camera_mount_steps;
@@ -310,7 +309,7 @@ void FusionEstimator::finalise(const PendingNode& node) {
   }
   add_trajectory_pose(0, visual, prev, id, dt, nullptr);
   add_trajectory_pose(1, lidar, prev, id, dt, lidar_from);
-  if (config_.gyro_factor.enabled) add_gyro_rotation(prev, id, t_prev, node.stamp_s);
+  if (config_.gyro_factor.enabled) add_gyro_rotation(prev, id, dt, R_gyro);
   // With no sensor, or only a lidar degenerate along a direction, the motion model carries the
   // node (along that direction): without it the solver is free to wander there.
   // Before any interval is fused there is no motion model; a degenerate lidar's own motion is
@@ -383,8 +382,7 @@ void FusionEstimator::add_trajectory_pose(int s, const Candidate& c, NodeId prev
                   walk_covariance(s == 0 ? config_.visual_error : config_.lidar_error, c.reported_covariance, dt));
 }
 
-void FusionEstimator::add_gyro_rotation(NodeId prev, NodeId id, double t_prev, double t) {
-  const std::optional<Eigen::Matrix3d> R = gyro_.rotation_between(t_prev, t);
+void FusionEstimator::add_gyro_rotation(NodeId prev, NodeId id, double dt, const std::optional<Eigen::Matrix3d>& R) {
   if (!R) {
     ++counters_.gyro_intervals_uncovered;
     return;
@@ -393,7 +391,6 @@ void FusionEstimator::add_gyro_rotation(NodeId prev, NodeId id, double t_prev, d
   // the variance of an unobserved direction.
   Eigen::Isometry3d rotation = Eigen::Isometry3d::Identity();
   rotation.linear() = *R;
-  const double dt = t - t_prev;
   const double horizontal = config_.gyro_factor.rate_error_horizontal_radps * dt;
   const double vertical = config_.gyro_factor.rate_error_vertical_radps * dt;
   Vector6d variance;

@@ -179,8 +179,12 @@ class FusionEstimator {
   void add_trajectory_pose(int s, const Candidate& c, NodeId prev, NodeId id, double dt,
                            const Eigen::Isometry3d* Z_override);
   Matrix6d pose_noise_of(int s) const;
-  // The gyro's rotation over prev -> id as a factor between the two nodes, when its samples cover it.
-  void add_gyro_rotation(NodeId prev, NodeId id, double t_prev, double t);
+  // The gyro's rotation R over prev -> id (dt long) as a factor between the two nodes; nullopt:
+  // its samples did not cover the interval.
+  void add_gyro_rotation(NodeId prev, NodeId id, double dt, const std::optional<Eigen::Matrix3d>& R);
+  // The arbiter's error of the gyro against the deck over dt, about body x, y, z (1 sigma): the
+  // ship's rate, steady over it, times its length.
+  Eigen::Vector3d arbiter_gyro_sigma(double dt) const;
 
   FusionConfig config_;
   Eigen::Isometry3d initial_pose_;

@@ -9,17 +9,19 @@
 
 namespace deckloc::est::fusion {
 
+Eigen::Vector3d FusionEstimator::arbiter_gyro_sigma(double dt) const {
+  return Eigen::Vector3d(config_.gyro.deck_rate_error_horizontal_radps, config_.gyro.deck_rate_error_horizontal_radps,
+                         config_.gyro.deck_rate_error_vertical_radps) *
+         dt;
+}
+
 std::optional<FusionEstimator::GyroCheck> FusionEstimator::gyro_check(const Eigen::Matrix3d& R,
                                                                       const Eigen::Matrix3d& rotation_covariance,
                                                                       double t0, double t1) const {
   if (!config_.gyro.enabled) return std::nullopt;
   const std::optional<Eigen::Matrix3d> R_gyro = gyro_.rotation_between(t0, t1);
   if (!R_gyro) return std::nullopt;
-  // The gyro's error over the span: the ship's rate, which is steady over it, times its length.
-  const double dt = t1 - t0;
-  const Eigen::Vector3d gyro_sigma(config_.gyro.deck_rate_error_horizontal_radps * dt,
-                                   config_.gyro.deck_rate_error_horizontal_radps * dt,
-                                   config_.gyro.deck_rate_error_vertical_radps * dt);
+  const Eigen::Vector3d gyro_sigma = arbiter_gyro_sigma(t1 - t0);
   // Right perturbation: R = R_gyro Exp(r), as the sensor's rotation covariance is.
   const Eigen::AngleAxisd r(R_gyro->transpose() * R);
   const Eigen::Vector3d v = r.angle() * r.axis();
