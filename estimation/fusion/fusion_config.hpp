@@ -138,6 +138,11 @@ struct FusionConfig {
   // A node waits at most this long (in data time of the lidar) for the visual increments that
   // cover it; after that it is solved without them.
   double visual_wait_s = 0.15;
+  // A gap in the scans waits at most this long (lidar data time past the node the gap leaves
+  // uncovered) for visual frames to carry nodes across it; after that, or at once when there is
+  // no camera, the scan after the gap is the next node, its motion spanning the gap. Longer than
+  // the visual odometry's lag behind the lidar, so that a camera that is there is waited for.
+  double visual_gap_wait_s = 1.0;
   // A visual motion that spans more than this (the first after a tracking loss or a frozen
   // camera) does not describe one node interval and is not used.
   double max_visual_span_s = 0.25;

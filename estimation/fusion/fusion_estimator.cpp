@@ -205,6 +205,17 @@ bool FusionEstimator::next_ready(PendingNode& node) {
   // deliver the scan (or has delivered a later one).
   const std::optional<double> covered = visual_.covered_until();
   const bool later_scan = pending_count_ > 0;
+  // A gap in the scans that no visual frame fills (no camera, or none covering the next node by
+  // visual_gap_wait_s): the scan after the gap is the next node, its motion spanning the gap.
+  // Waiting for frames that never come stopped the fused output until the pending nodes
+  // overflowed (a lidar-only run's 0.5 s dropout: no pose after it).
+  if (later_scan && (!covered || *covered < next) &&
+      (!visual_expected_ || lidar_latest_s_ - next >= config_.visual_gap_wait_s)) {
+    node = pending_[pending_head_];
+    pending_head_ = (pending_head_ + 1) % pending_.size();
+    --pending_count_;
+    return true;
+  }
   const double wait = lidar_expected_ && !later_scan ? config_.visual_wait_s : 0.0;
   if (!covered || *covered < next + wait) return false;
   if (!later_scan && lidar_latest_s_ >= next - config_.stamp_tolerance_s) return false;

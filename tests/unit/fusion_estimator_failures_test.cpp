@@ -1,6 +1,7 @@
 // Fusion's failure handling on synthetic streams (fusion_test_streams.hpp): corrupted, degenerate,
 // lost and silent sensors are left out by the gates and come back with hysteresis.
 #include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -201,6 +202,79 @@ TEST(FusionEstimator, LidarDropoutKeepsNodesAtTheScanPeriodFromTheVisualOdometry
       EXPECT_EQ(fused[i].sensors[kLidar].verdict, fu::SensorVerdict::kNoData);
       EXPECT_TRUE(fused[i].sensors[kCamera].admitted);
     }
+  }
+}
+
+// The lidar's scans stop for 1 s (3.0-4.0 s); the lidar odometry's first motion after the gap
+// spans it, from its last sweep before. `camera_silent_from_s`: the camera's frames stop there for
+// good (a camera that failed), or never when it is past the end.
+std::vector<StreamEvent> streams_with_a_lidar_gap(double duration_s, bool with_camera, double camera_silent_from_s) {
+  StreamOptions o;
+  o.duration_s = duration_s;
+  std::vector<StreamEvent> events;
+  for (StreamEvent e : make_streams(o)) {
+    if (e.m.kind == fu::MeasurementKind::kVisualFrame && (!with_camera || e.m.to_s > camera_silent_from_s)) continue;
+    if (e.m.kind == fu::MeasurementKind::kLidarScan) {
+      if (e.m.to_s > 3.0 + 1e-9 && e.m.to_s < 4.0 - 1e-9) continue;
+      if (std::abs(e.m.to_s - 4.0) < 1e-9) {
+        e.m.from_s = 3.0;
+        e.m.motion = lidar_mount().inverse() * truth_at(3.0).inverse() * truth_at(4.0) * lidar_mount();
+        e.m.covariance *= 10.0;
+      }
+    }
+    events.push_back(e);
+  }
+  return events;
+}
+
+TEST(FusionEstimator, AGapInTheScansWithoutACameraIsCrossedByTheScanAfterIt) {
+  // Before, the node after the gap waited for visual frames that a rig without a camera never
+  // sends: no fused pose after 3.0 s.
+  fu::FusionEstimator f(stream_fusion_config(), truth_at(0.0), false, true);
+  f.set_extrinsics(camera_mount(), lidar_mount());
+  const std::vector<fu::FusedPose> fused = run_fusion(f, streams_with_a_lidar_gap(8.0, false, 0.0));
+  ASSERT_FALSE(fused.empty());
+  EXPECT_NEAR(fused.back().stamp_s, 8.0, 1e-6);
+  bool across = false;
+  for (std::size_t i = 1; i < fused.size(); ++i) {
+    const double step = fused[i].stamp_s - fused[i - 1].stamp_s;
+    if (std::abs(fused[i].stamp_s - 4.0) < 1e-6) {
+      across = true;
+      EXPECT_NEAR(step, 1.0, 1e-6);  // one node, its motion over the gap
+    } else {
+      EXPECT_NEAR(step, 0.1, 1e-6) << fused[i].stamp_s;
+    }
+    EXPECT_TRUE(fused[i].sensors[kLidar].admitted) << fused[i].stamp_s;
+    EXPECT_LT((fused[i].T_deck_body.translation() - truth_at(fused[i].stamp_s).translation()).norm(), 0.05)
+        << fused[i].stamp_s;
+  }
+  EXPECT_TRUE(across);
+  EXPECT_EQ(f.counters().pending_overflow, 0u);
+}
+
+TEST(FusionEstimator, AGapInTheScansWaitsForTheCameraButNotForOneThatWentSilent) {
+  const auto nodes_between = [](const std::vector<fu::FusedPose>& fused, double t0, double t1) {
+    return std::count_if(fused.begin(), fused.end(), [&](const fu::FusedPose& p) { return p.stamp_s > t0 && p.stamp_s < t1; });
+  };
+  // A camera that runs carries the nodes across the gap at the scan period, as in a dropout.
+  fu::FusionEstimator running = make_estimator();
+  const std::vector<fu::FusedPose> carried = run_fusion(running, streams_with_a_lidar_gap(8.0, true, 100.0));
+  EXPECT_EQ(nodes_between(carried, 3.05, 3.95), 9);
+  // One that stopped before the gap cannot: the scan after it is taken once the lidar is
+  // visual_gap_wait_s past the node the gap leaves uncovered, and the scans go on as nodes, each
+  // solved once the lidar is visual_wait_s past it.
+  fu::FusionEstimator silent = make_estimator();
+  const fu::FusionConfig& config = silent.config();
+  const std::vector<fu::FusedPose> crossed = run_fusion(silent, streams_with_a_lidar_gap(8.0, true, 2.5));
+  ASSERT_FALSE(crossed.empty());
+  EXPECT_EQ(nodes_between(crossed, 3.05, 3.95), 0);
+  EXPECT_EQ(nodes_between(crossed, 3.95, 4.05), 1);
+  EXPECT_NEAR(crossed.back().stamp_s, std::floor((8.0 - config.visual_wait_s) * 10.0 + 1e-9) / 10.0, 1e-6);
+  // Not by the pending nodes' overflow, which forces the oldest through whatever it waits for.
+  EXPECT_EQ(silent.counters().pending_overflow, 0u);
+  EXPECT_EQ(running.counters().pending_overflow, 0u);
+  for (const fu::FusedPose& p : crossed) {
+    EXPECT_LT((p.T_deck_body.translation() - truth_at(p.stamp_s).translation()).norm(), 0.05) << p.stamp_s;
   }
 }
 
