@@ -19,6 +19,31 @@ nlohmann::json queue_to_json(const std::string& name, const QueueCounters& q) {
           {"popped", q.popped},   {"dropped", q.dropped},   {"high_water", q.high_water}};
 }
 
+// The fusion's counters and, per sensor, the nodes of each verdict (only the verdicts given).
+nlohmann::json fusion_to_json(const FusionRunSummary& f) {
+  nlohmann::json j = {{"nodes", f.nodes},
+                      {"coasted_nodes", f.coasted_nodes},
+                      {"factors_outside_window", f.factors_outside_window},
+                      {"visual_spans_rejected", f.visual_spans_rejected},
+                      {"pending_overflow", f.pending_overflow},
+                      {"solves_not_converged", f.solves_not_converged},
+                      {"restarts", f.restarts},
+                      {"camera_mount_steps", f.camera_mount_steps},
+                      {"camera_mount_steps_undone", f.camera_mount_steps_undone},
+                      {"gyro_factors", f.gyro_factors},
+                      {"gyro_intervals_uncovered", f.gyro_intervals_uncovered}};
+  nlohmann::json sensors = nlohmann::json::object();
+  for (std::size_t s = 0; s < kFusionSensorCount; ++s) {
+    nlohmann::json verdicts = nlohmann::json::object();
+    for (std::size_t v = 0; v < kFusionVerdictCount; ++v) {
+      if (f.verdict_nodes[s][v] > 0) verdicts[fusion_verdict_key(v)] = f.verdict_nodes[s][v];
+    }
+    sensors[fusion_sensor_key(s)] = {{"excluded_nodes", f.excluded_nodes[s]}, {"verdict_nodes", verdicts}};
+  }
+  j["sensors"] = sensors;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json run_report_to_json(const ServiceConfig& cfg, const std::string& backend_name,
@@ -50,6 +75,7 @@ nlohmann::json run_report_to_json(const ServiceConfig& cfg, const std::string& b
     j["threads"].push_back({{"name", t.config.name}, {"cpu", t.config.cpu}, {"priority", t.config.priority},
                             {"pinned", t.placement.pinned}, {"sched_fifo", t.placement.realtime}});
   }
+  if (r.fusion.ran) j["fusion"] = fusion_to_json(r.fusion);
   j["warnings"] = r.warnings;
   j["task_errors"] = r.task_errors;
   return j;

@@ -87,6 +87,12 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
         << t.wall_mean_ms << " / " << t.wall_p99_ms << " / " << t.deadline_slips;
   }
   print_accuracy(out, accuracy);
+  if (r.fusion.ran) {
+    const FusionRunSummary& f = r.fusion;
+    out << "  fusion: " << f.nodes << " nodes (" << f.coasted_nodes << " coasted); left out at "
+        << f.excluded_nodes[0] << " (camera) and " << f.excluded_nodes[1] << " (lidar); "
+        << f.camera_mount_steps << " camera-mount steps (" << f.camera_mount_steps_undone << " undone)\n";
+  }
   for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
   for (const auto& e : r.task_errors) out << "  error: " << e << "\n";
   if (!r.drained) out << "  error: the pipeline did not drain; some inputs were not processed\n";

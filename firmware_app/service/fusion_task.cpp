@@ -129,6 +129,25 @@ class FusionRunner {
     fusion_.add_gyro(g);
   }
 
+  // The counters and the verdicts given so far.
+  FusionRunSummary summary() const {
+    const fu::FusionCounters& c = fusion_.counters();
+    FusionRunSummary s = summary_;
+    s.ran = true;
+    s.nodes = c.nodes;
+    s.coasted_nodes = c.coasted_nodes;
+    s.factors_outside_window = c.factors_outside_window;
+    s.visual_spans_rejected = c.visual_spans_rejected;
+    s.pending_overflow = c.pending_overflow;
+    s.solves_not_converged = c.solves_not_converged;
+    s.restarts = c.restarts;
+    s.camera_mount_steps = c.camera_mount_steps;
+    s.camera_mount_steps_undone = c.camera_mount_steps_undone;
+    s.gyro_factors = c.gyro_factors;
+    s.gyro_intervals_uncovered = c.gyro_intervals_uncovered;
+    return s;
+  }
+
   void process(const OdometryMessage& msg) {
     if (!follow_mode(msg.to_stamp)) return;
     take_commands(msg.to_stamp);
@@ -213,6 +232,11 @@ class FusionRunner {
   }
 
   void publish(const fu::FusedPose& f) {
+    for (std::size_t s = 0; s < kFusionSensorCount; ++s) {
+      const fu::SensorStatus& status = f.sensors[s];
+      ++summary_.verdict_nodes[s][static_cast<std::size_t>(status.verdict)];
+      if (!status.admitted) ++summary_.excluded_nodes[s];
+    }
     TrajectorySample pose;
     pose.stream = TrajectoryStream::kFused;
     pose.pose.stamp = from_seconds(f.stamp_s);
@@ -293,9 +317,35 @@ class FusionRunner {
   bool reported_ = false;
   FusionState last_state_ = FusionState::kOk;
   fu::SensorVerdict last_camera_ = fu::SensorVerdict::kUsed, last_lidar_ = fu::SensorVerdict::kUsed;
+  FusionRunSummary summary_;  // the verdict counts; summary() adds the estimator's counters
 };
 
 }  // namespace
+
+static_assert(static_cast<std::size_t>(fu::SensorVerdict::kUsedAlone) + 1 == kFusionVerdictCount,
+              "FusionRunSummary counts every SensorVerdict");
+static_assert(static_cast<std::size_t>(fu::kSensorCount) == kFusionSensorCount);
+static_assert(static_cast<int>(fu::Sensor::kCamera) == 0 && static_cast<int>(fu::Sensor::kLidar) == 1,
+              "fusion_sensor_key's order");
+
+const char* fusion_verdict_key(std::size_t v) {
+  if (v >= kFusionVerdictCount) return "?";
+  switch (static_cast<fu::SensorVerdict>(v)) {
+    case fu::SensorVerdict::kUsed: return "used";
+    case fu::SensorVerdict::kUsedPartly: return "used_partly";
+    case fu::SensorVerdict::kNoData: return "no_data";
+    case fu::SensorVerdict::kOwnHealth: return "own_health";
+    case fu::SensorVerdict::kMotionModel: return "motion_model";
+    case fu::SensorVerdict::kDisagreement: return "disagreement";
+    case fu::SensorVerdict::kGyroDisagreement: return "gyro_disagreement";
+    case fu::SensorVerdict::kWindowDisagreement: return "window_disagreement";
+    case fu::SensorVerdict::kRecovering: return "recovering";
+    case fu::SensorVerdict::kUsedAlone: return "used_alone";
+  }
+  return "?";
+}
+
+const char* fusion_sensor_key(std::size_t s) { return s == 0 ? "camera" : s == 1 ? "lidar" : "?"; }
 
 bool gyro_aids_fusion(const ServiceConfig& cfg) {
   return cfg.fusion.enabled && (cfg.fusion.gyro_arbiter || cfg.fusion.gyro_factor) && cfg.sensors.imu.enabled;
@@ -319,6 +369,7 @@ void run_fusion_task(Pipeline& p) {
     }
     return std::nullopt;
   });
+  if (runner) p.fusion_summary = runner->summary();
 }
 
 }  // namespace deckloc::app

@@ -18,6 +18,7 @@
 #include "firmware_app/runtime/service_mode.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
 #include "firmware_app/runtime/task_wakeup.hpp"
+#include "firmware_app/service/fusion_summary.hpp"
 #include "firmware_app/service/overlay_snapshot.hpp"
 #include "hal/clock.hpp"
 #include "hal/devices.hpp"
@@ -77,6 +78,8 @@ struct Pipeline {
   // DL_ModeRequest: the mode the estimation tasks read before each input (service_mode.hpp).
   ServiceModeSwitch mode;
   OverlaySnapshot overlay_snapshot;
+  // Written by the fusion task as it ends, read by the service after joining it.
+  FusionRunSummary fusion_summary;
 
   InFlightTracker in_flight;
   std::array<TaskWakeup, kTaskCount> wakeups;

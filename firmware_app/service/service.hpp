@@ -11,6 +11,7 @@
 #include "firmware_app/runtime/realtime_thread.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
 #include "firmware_app/service/acquisition_task.hpp"
+#include "firmware_app/service/fusion_summary.hpp"
 #include "hal/devices.hpp"
 
 namespace deckloc::app {
@@ -29,6 +30,7 @@ struct RunReport {
   std::vector<std::string> warnings;          // scheduling/memory-lock downgrades
   std::vector<std::string> task_errors;       // a task that failed (e.g. a file write error)
   std::uint64_t output_records = 0;
+  FusionRunSummary fusion;                    // ran false when fusion is off
   double wall_time_s = 0;
   bool stopped_by_request = false;
   bool drained = true;                        // every queued input was processed
