@@ -1,7 +1,10 @@
 #include "estimation/evaluation/absolute_trajectory_error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
+
+#include <Eigen/Eigenvalues>
 
 #include "estimation/geometry/rigid_transform.hpp"
 
@@ -46,6 +49,21 @@ Eigen::Isometry3d align_positions(const std::vector<AssociatedPose>& pairs) {
   return Eigen::Isometry3d(T);
 }
 
+// RMS distance of the ground-truth positions from their principal line (through their centroid).
+double spread_about_principal_line(const std::vector<AssociatedPose>& pairs) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const AssociatedPose& p : pairs) mean += p.gt_pose.translation();
+  mean /= static_cast<double>(pairs.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const AssociatedPose& p : pairs) {
+    const Eigen::Vector3d d = p.gt_pose.translation() - mean;
+    scatter += d * d.transpose();
+  }
+  scatter /= static_cast<double>(pairs.size());
+  const Eigen::Vector3d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues();  // ascending
+  return std::sqrt(std::max(0.0, eigenvalues(0) + eigenvalues(1)));
+}
+
 }  // namespace
 
 AbsoluteTrajectoryError compute_absolute_trajectory_error(
@@ -56,6 +74,10 @@ AbsoluteTrajectoryError compute_absolute_trajectory_error(
     ate.T_gt_est = align_positions(pairs);
     ate.alignment_valid = true;
     ate.aligned = pose_errors(pairs, ate.T_gt_est);
+    const double spread = spread_about_principal_line(pairs);
+    ate.rotation_about_path_determined =
+        spread > 0 && ate.aligned.position_m.rmse <= kMaxAlignmentRollSigmaRad * spread;
+    if (!ate.rotation_about_path_determined) ate.aligned.rotation_deg = ErrorStatistics{};
   }
   return ate;
 }

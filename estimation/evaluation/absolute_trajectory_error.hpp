@@ -17,10 +17,15 @@
 
 namespace deckloc::est {
 
-// Fewer points cannot fix a rotation: Umeyama would return an arbitrary one. Note that collinear
-// points (a straight taxi run) leave the rotation about that line undetermined as well; the aligned
-// position error is still the true minimum, but the aligned rotation error is then not meaningful.
+// Fewer points cannot fix a rotation: Umeyama would return an arbitrary one.
 inline constexpr std::size_t kMinPosesForAlignment = 3;
+// Nearly collinear points (a straight taxi run) leave the alignment's rotation about their line
+// nearly free as well: a roll of d_phi about it moves a point at distance d from the line by
+// d * d_phi, so the positions pin it no better than (aligned position RMSE) / (RMS distance of the
+// ground-truth positions from their principal line). Beyond this the aligned position error is
+// still the true minimum, but the aligned rotation error is the free roll's (5.9 degrees on a 25 s
+// straight run whose unaligned error is 0.09) and is not reported.
+inline constexpr double kMaxAlignmentRollSigmaRad = 0.01;
 
 // One value of a per-pose error series, for plots.
 struct TrajectoryErrorSample {
@@ -39,6 +44,9 @@ struct AbsoluteTrajectoryError {
   // Empty (count 0) when alignment_valid is false.
   AbsolutePoseErrors aligned;
   bool alignment_valid = false;  // at least kMinPosesForAlignment associated poses
+  // The alignment's rotation about the path's principal line is pinned by the positions (see
+  // kMaxAlignmentRollSigmaRad); when false, aligned.rotation_deg is empty (count 0).
+  bool rotation_about_path_determined = false;
   // The alignment: maps points of the estimate's world frame into the ground-truth world frame.
   Eigen::Isometry3d T_gt_est = Eigen::Isometry3d::Identity();
 };

@@ -45,6 +45,9 @@ nlohmann::json alignment_json(const est::AbsoluteTrajectoryError& ate) {
   json["translation_m"] = {t.x(), t.y(), t.z()};
   json["rotation_quaternion_xyzw"] = {q.x(), q.y(), q.z(), q.w()};
   json["rotation_rpy_deg"] = {rpy_deg.x(), rpy_deg.y(), rpy_deg.z()};
+  // False on a nearly straight path: the rotation about it is free, and the aligned rotation
+  // error (null then) would be that free roll's.
+  json["rotation_about_path_determined"] = ate.rotation_about_path_determined;
   return json;
 }
 

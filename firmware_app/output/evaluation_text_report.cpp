@@ -64,7 +64,7 @@ void write_ate_row(std::ostream& out, const char* label, const est::AbsolutePose
       << std::setw(kValueWidth) << fixed_or_na(has_data, p.median, kMetreDecimals)
       << std::setw(kValueWidth) << fixed_or_na(has_data, p.max, kMetreDecimals)
       << std::setw(kWideValueWidth)
-      << fixed_or_na(has_data, errors.rotation_deg.rmse, kDegreeDecimals) << "\n";
+      << fixed_or_na(errors.rotation_deg.count > 0, errors.rotation_deg.rmse, kDegreeDecimals) << "\n";
 }
 
 void write_ate(std::ostream& out, const est::AbsoluteTrajectoryError& ate) {

@@ -272,7 +272,8 @@ void BM_VoTrajectory540p(benchmark::State& state) {
     state.counters["distance_m"] = travelled.norm();
     state.counters["ate_aligned_rmse_m"] = ate.aligned.position_m.rmse;
     state.counters["ate_aligned_max_m"] = ate.aligned.position_m.max;
-    state.counters["rot_aligned_rmse_deg"] = ate.aligned.rotation_deg.rmse;
+    // -1 when the path is too straight to pin the alignment's roll about it (not reported then).
+    state.counters["rot_aligned_rmse_deg"] = ate.aligned.rotation_deg.count > 0 ? ate.aligned.rotation_deg.rmse : -1.0;
     state.counters["end_drift_pct"] =
         100.0 * (end_est.translation() - pairs.back().gt_pose.translation()).norm() / std::max(1e-9, travelled.norm());
     const est::RelativePoseError rpe = est::compute_relative_pose_error(pairs);

@@ -74,7 +74,29 @@ TEST(EvalAte, RigidlyTransformedCopyAlignsToZero) {
   ASSERT_TRUE(ate.alignment_valid);
   EXPECT_NEAR(ate.aligned.position_m.rmse, 0.0, kTolerance);
   EXPECT_NEAR(ate.aligned.rotation_deg.rmse, 0.0, 1e-6);
+  EXPECT_TRUE(ate.rotation_about_path_determined);
   EXPECT_TRUE(ate.T_gt_est.isApprox(T_est_gt.inverse(), kTolerance));
+}
+
+TEST(EvalAte, AStraightRunLeavesTheRollAboutItFreeAndTheAlignedRotationUnreported) {
+  // 20 m along x; the estimate wanders 3 cm across it and up, and is turned 0.5 degrees in yaw.
+  const Trajectory gt = test::make_straight_line(20.0, 0.2, 0.1);
+  const Eigen::Matrix3d yaw = rotation_from_rpy(0.0, 0.0, 0.5 * M_PI / 180.0);
+  const AbsoluteTrajectoryError ate = compute_absolute_trajectory_error(
+      pair_with(gt, [&](std::size_t i, const Eigen::Isometry3d& T) {
+        Eigen::Isometry3d e = T;
+        e.linear() = T.linear() * yaw;
+        e.translation() += Eigen::Vector3d(0.0, 0.03 * std::sin(0.7 * i), 0.03 * std::cos(1.3 * i));
+        return e;
+      }));
+  ASSERT_TRUE(ate.alignment_valid);
+  // Positions on a line say nothing of the roll about it: not reported rather than a free draw.
+  EXPECT_FALSE(ate.rotation_about_path_determined);
+  EXPECT_EQ(ate.aligned.rotation_deg.count, 0u);
+  EXPECT_EQ(ate.aligned.position_m.count, gt.size());
+  EXPECT_LE(ate.aligned.position_m.rmse, ate.unaligned.position_m.rmse + kTolerance);
+  // In the frames as given the rotation error is still the 0.5 degrees.
+  EXPECT_NEAR(ate.unaligned.rotation_deg.rmse, 0.5, 1e-6);
 }
 
 TEST(EvalAte, AlternatingNoiseGivesHandComputedStatistics) {
