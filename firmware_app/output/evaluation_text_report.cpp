@@ -81,6 +81,9 @@ void write_ate(std::ostream& out, const est::AbsoluteTrajectoryError& ate) {
     out << "Alignment T_gt_est: translation "
         << vector_text(ate.T_gt_est.translation(), kMetreDecimals) << " m, roll/pitch/yaw "
         << vector_text(rpy_deg, kDegreeDecimals) << " deg\n";
+    if (!ate.rotation_about_path_determined) {
+      out << "Aligned rotation error: n/a (the path is too straight to pin the alignment's rotation about it)\n";
+    }
   } else {
     out << "Alignment: not computed (fewer than " << est::kMinPosesForAlignment
         << " matched poses)\n";

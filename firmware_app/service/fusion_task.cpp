@@ -325,8 +325,6 @@ class FusionRunner {
 static_assert(static_cast<std::size_t>(fu::SensorVerdict::kUsedAlone) + 1 == kFusionVerdictCount,
               "FusionRunSummary counts every SensorVerdict");
 static_assert(static_cast<std::size_t>(fu::kSensorCount) == kFusionSensorCount);
-static_assert(static_cast<int>(fu::Sensor::kCamera) == 0 && static_cast<int>(fu::Sensor::kLidar) == 1,
-              "fusion_sensor_key's order");
 
 const char* fusion_verdict_key(std::size_t v) {
   if (v >= kFusionVerdictCount) return "?";
@@ -345,7 +343,9 @@ const char* fusion_verdict_key(std::size_t v) {
   return "?";
 }
 
-const char* fusion_sensor_key(std::size_t s) { return s == 0 ? "camera" : s == 1 ? "lidar" : "?"; }
+const char* fusion_sensor_key(std::size_t s) {
+  return s < kFusionSensorCount ? fu::to_string(static_cast<fu::Sensor>(s)) : "?";
+}
 
 bool gyro_aids_fusion(const ServiceConfig& cfg) {
   return cfg.fusion.enabled && (cfg.fusion.gyro_arbiter || cfg.fusion.gyro_factor) && cfg.sensors.imu.enabled;

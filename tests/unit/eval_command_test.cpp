@@ -167,6 +167,10 @@ TEST_F(EvalCommand, GoodRunPrintsTableAndWritesJsonWithHandComputedFigures) {
   EXPECT_NEAR(json["ate"]["unaligned"]["max_m"].get<double>(), unaligned_max, kFileTolerance);
   EXPECT_NEAR(json["ate"]["aligned"]["rmse_m"].get<double>(), aligned_rmse, kFileTolerance);
   EXPECT_TRUE(json["ate"]["alignment"]["valid"].get<bool>());
+  // A straight line: the alignment's rotation about it is free, so no aligned rotation error.
+  EXPECT_FALSE(json["ate"]["alignment"]["rotation_about_path_determined"].get<bool>());
+  EXPECT_TRUE(json["ate"]["aligned"]["rotation_rmse_deg"].is_null());
+  EXPECT_NE(result.out.find("Aligned rotation error: n/a (the path is too straight"), std::string::npos) << result.out;
   const nlohmann::json& segment = json["rpe"]["segments"].at(0);
   EXPECT_EQ(segment["length_m"], 10.0);
   EXPECT_EQ(segment["count"], 21);
