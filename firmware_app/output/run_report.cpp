@@ -83,6 +83,7 @@ RunReportInputs load_run_report_inputs(const std::string& run_dir) {
   in.health = report::read_health_csv((dir / "health.csv").string());
   in.timing = report::read_timing_csv((dir / "timing.csv").string());
   in.extrinsic = report::read_extrinsic_csv((dir / "extrinsic.csv").string());
+  in.fusion = report::read_fusion_account((dir / "metrics.json").string());
   read_overlay(dir / kOverlayPngFile, in);
   return in;
 }
@@ -116,7 +117,7 @@ RunReportResult write_run_report(const std::string& run_dir) {
   try {
     const RunReportInputs inputs = load_run_report_inputs(run_dir);
     for (const auto* problems :
-         {&inputs.health.problems, &inputs.timing.problems, &inputs.extrinsic.problems}) {
+         {&inputs.health.problems, &inputs.timing.problems, &inputs.extrinsic.problems, &inputs.fusion.problems}) {
       result.problems.insert(result.problems.end(), problems->begin(), problems->end());
     }
     if (!inputs.ground_truth.problem.empty()) result.problems.push_back(inputs.ground_truth.problem);

@@ -42,6 +42,7 @@ struct RunReportInputs {
   report::LoadedRows<report::HealthRow> health;
   report::LoadedRows<report::TimingRow> timing;
   report::LoadedRows<report::ExtrinsicRow> extrinsic;
+  report::FusionAccount fusion;  // from metrics.json
   bool overlay_present = false;
   std::string overlay_png;      // the file's bytes when it is a PNG
   std::string overlay_problem;  // why it is not shown, when present but unusable

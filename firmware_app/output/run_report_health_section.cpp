@@ -33,6 +33,24 @@ std::vector<std::string> row_order(const std::vector<HealthInterval>& intervals)
   return rows;
 }
 
+// metrics.json's count of fusion's verdicts: how often each sensor was in the graph, and why not.
+std::string fusion_verdicts(const FusionAccount& fusion) {
+  std::string body;
+  if (fusion.present) {
+    body += paragraph("Fusion's verdicts over the run's " + std::to_string(fusion.nodes) + " nodes (" +
+                      std::to_string(fusion.coasted_nodes) +
+                      " coasted on the motion model), from metrics.json: at how many nodes each sensor "
+                      "was used, or left out and why.");
+    body += "<table class=\"data\"><tr><th>sensor</th><th>verdict</th><th>nodes</th></tr>\n";
+    for (const FusionVerdictRow& r : fusion.verdicts) {
+      body += "<tr><td>" + escape_xml(r.sensor) + "</td><td>" + escape_xml(r.verdict) + "</td><td>" +
+              std::to_string(r.nodes) + "</td></tr>\n";
+    }
+    body += "</table>\n";
+  }
+  return body + problem_list(fusion.problems);
+}
+
 }  // namespace
 
 std::string health_section(const RunReportInputs& inputs,
@@ -108,6 +126,7 @@ std::string health_section(const RunReportInputs& inputs,
     }
   }
   body += problem_list(inputs.health.problems);
+  body += fusion_verdicts(inputs.fusion);
   return section("health", "Health timeline", body);
 }
 

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <map>
 
+#include <nlohmann/json.hpp>
+
 namespace deckloc::app::report {
 namespace {
 
@@ -214,6 +216,29 @@ LoadedRows<ExtrinsicRow> read_extrinsic_csv(const std::string& path) {
     loaded.rows.push_back(std::move(row));
   }
   return loaded;
+}
+
+FusionAccount read_fusion_account(const std::string& metrics_json_path) {
+  FusionAccount account;
+  std::ifstream file(metrics_json_path);
+  if (!file) return account;
+  try {
+    const nlohmann::json metrics = nlohmann::json::parse(file);
+    if (!metrics.contains("fusion")) return account;
+    const nlohmann::json& fusion = metrics.at("fusion");
+    account.nodes = fusion.at("nodes").get<std::uint64_t>();
+    account.coasted_nodes = fusion.at("coasted_nodes").get<std::uint64_t>();
+    for (const auto& [sensor, s] : fusion.at("sensors").items()) {
+      for (const auto& [verdict, nodes] : s.at("verdict_nodes").items()) {
+        account.verdicts.push_back({sensor, verdict, nodes.get<std::uint64_t>()});
+      }
+    }
+    account.present = true;
+  } catch (const nlohmann::json::exception& e) {
+    account.verdicts.clear();
+    account.problems.push_back(metrics_json_path + ": fusion section unreadable: " + e.what());
+  }
+  return account;
 }
 
 }  // namespace deckloc::app::report

@@ -2,6 +2,7 @@
 // Readers of a run directory's CSV outputs for report.html. A missing file is "absent"; a bad line
 // is recorded as a problem "FILE:LINE: what: 'text'" and skipped, so one broken line costs one
 // sample, never the report (the section that uses the file prints the problems).
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,19 @@ struct ExtrinsicRow {
   std::optional<Eigen::Isometry3d> truth;
 };
 
+// metrics.json's fusion section (firmware_app/commands/metrics_json.cpp): the nodes, and per
+// sensor the nodes of each verdict it was given.
+struct FusionVerdictRow {
+  std::string sensor, verdict;
+  std::uint64_t nodes = 0;
+};
+struct FusionAccount {
+  bool present = false;  // metrics.json holds a fusion section
+  std::uint64_t nodes = 0, coasted_nodes = 0;
+  std::vector<FusionVerdictRow> verdicts;  // by sensor, then verdict, as in the file
+  std::vector<std::string> problems;      // an unreadable file or section
+};
+
 // Splits one CSV line into fields; double-quoted fields may hold commas and "" for a quote.
 // Returns false for an unterminated quote.
 bool split_csv_line(const std::string& line, std::vector<std::string>& fields);
@@ -51,5 +65,7 @@ bool split_csv_line(const std::string& line, std::vector<std::string>& fields);
 LoadedRows<HealthRow> read_health_csv(const std::string& path);
 LoadedRows<TimingRow> read_timing_csv(const std::string& path);
 LoadedRows<ExtrinsicRow> read_extrinsic_csv(const std::string& path);
+// Absent file or section: not present, no problem (a run without fusion has none).
+FusionAccount read_fusion_account(const std::string& metrics_json_path);
 
 }  // namespace deckloc::app::report

@@ -62,5 +62,37 @@ TEST(RunReportInputs, ExtrinsicWithoutPoseColumnsIsAProblem) {
   EXPECT_NE(e.problems[0].find("header lacks"), std::string::npos);
 }
 
+TEST(RunReportInputs, FusionAccountIsReadFromMetricsJson) {
+  test::TempDir dir;
+  std::ofstream(dir / "metrics.json")
+      << R"({"fusion": {"nodes": 12, "coasted_nodes": 1, "sensors": {)"
+      << R"("camera": {"excluded_nodes": 3, "verdict_nodes": {"used": 9, "own_health": 3}},)"
+      << R"("lidar": {"excluded_nodes": 0, "verdict_nodes": {"used": 12}}}}})";
+  const FusionAccount f = read_fusion_account((dir / "metrics.json").string());
+  ASSERT_TRUE(f.present);
+  EXPECT_TRUE(f.problems.empty());
+  EXPECT_EQ(f.nodes, 12u);
+  EXPECT_EQ(f.coasted_nodes, 1u);
+  ASSERT_EQ(f.verdicts.size(), 3u);
+  EXPECT_EQ(f.verdicts[0].sensor, "camera");
+  EXPECT_EQ(f.verdicts[0].verdict, "own_health");  // keys in the file's (sorted) order
+  EXPECT_EQ(f.verdicts[0].nodes, 3u);
+  EXPECT_EQ(f.verdicts[2].sensor, "lidar");
+}
+
+TEST(RunReportInputs, FusionAccountAbsentOrUnreadable) {
+  test::TempDir dir;
+  EXPECT_FALSE(read_fusion_account((dir / "metrics.json").string()).present);  // no file
+  std::ofstream(dir / "metrics.json") << R"({"tasks": []})";
+  const FusionAccount none = read_fusion_account((dir / "metrics.json").string());
+  EXPECT_FALSE(none.present);  // a run without fusion
+  EXPECT_TRUE(none.problems.empty());
+  std::ofstream(dir / "metrics.json") << R"({"fusion": {"nodes": "many"}})";
+  const FusionAccount bad = read_fusion_account((dir / "metrics.json").string());
+  EXPECT_FALSE(bad.present);
+  ASSERT_EQ(bad.problems.size(), 1u);
+  EXPECT_NE(bad.problems[0].find("metrics.json: fusion section unreadable"), std::string::npos) << bad.problems[0];
+}
+
 }  // namespace
 }  // namespace deckloc::app::report

@@ -79,6 +79,10 @@ RunReportInputs full_inputs() {
   }
   in.overlay_present = true;
   in.overlay_png = kPngBytes;
+  in.fusion.present = true;
+  in.fusion.nodes = 100;
+  in.fusion.coasted_nodes = 2;
+  in.fusion.verdicts = {{"camera", "used", 80}, {"camera", "own_health", 20}, {"lidar", "used", 100}};
   return in;
 }
 
@@ -141,6 +145,9 @@ TEST(RunReport, EverySectionDrawsItsInput) {
   // Two estimates and the ground truth in the top view, plus the lost stretch of the visual one.
   EXPECT_GE(count_of(section_of(html, "top-view"), "<polyline class=\"data\""), 4u);
   EXPECT_NE(section_of(html, "top-view").find("not ok: lost"), std::string::npos);
+  // Fusion's verdicts from metrics.json, under the timeline.
+  EXPECT_NE(section_of(html, "health").find("<tr><td>camera</td><td>own_health</td><td>20</td></tr>"), std::string::npos);
+  EXPECT_NE(section_of(html, "health").find("100 nodes (2 coasted"), std::string::npos);
   // A histogram (wall and CPU outlines) per task.
   EXPECT_NE(section_of(html, "timing").find("lidar_odometry</b>: 50 activations, 1 deadline slips"),
             std::string::npos);
