@@ -171,7 +171,12 @@ fusion:
   # The walk over an interval also takes the reported covariance times reported_walk_scale: the
   # lidar's per-sweep errors are as large as it reports but persist (along the deck, lag-1
   # correlation 0.65-0.74; over 10 sweeps 3-5 times the variance of independent errors).
-  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.025, drift_deg_per_sqrt_s: 0.029, reported_walk_scale: 1}
+  # The walks' sizes, measured on whole full-size runs (nominal, rough_sea, lidar_degenerate): the
+  # error of each trajectory's motion over 1-16 s, beyond its white noise, grows as 0.005-0.0064
+  # m/sqrt(s) for the camera and 0.035-0.10 for the lidar (0.035 on nominal). The camera's was
+  # 0.025, four times its measured walk: the fused covariance grew to 0.54 m by 90 s of nominal
+  # while the error stayed under 0.1 m, and the fused path leaned on the lidar more than it should.
+  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.006, drift_deg_per_sqrt_s: 0.029, reported_walk_scale: 1}
   lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.035, drift_deg_per_sqrt_s: 0.15, reported_walk_scale: 4}
   # The aircraft on the deck: each node's height (that of initial_pose) and tilt held softly.
   # Nothing else observes them; without it the fused pitch once stepped 1.2 deg on nominal and the

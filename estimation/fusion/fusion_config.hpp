@@ -24,11 +24,13 @@ struct MotionModelTestConfig {
 // (x/y/z) and 0.2 mrad, the lidar's by 21/9/12 mm and 2.5/2.6/1.4 mrad (roll/pitch/yaw) — far
 // more than the lidar's reported covariance (1.5 mm in z): constant-velocity deskew cannot follow
 // the airframe's shake within a sweep. An interval's error is the difference of two pose errors,
-// so the pose sigmas are those figures over √2.
+// so the pose sigmas are those figures over √2. The walk: on whole full-size runs the camera's
+// motion over 1-16 s errs beyond its white noise by 0.005-0.0064 m per √s (nominal, rough_sea,
+// lidar_degenerate), the lidar's by 0.035-0.10.
 struct OdometryErrorConfig {
   double pose_sigma_translation_m = 0.005;
   double pose_sigma_rotation_rad = 0.0003;
-  double drift_translation_m_per_sqrt_s = 0.025;
+  double drift_translation_m_per_sqrt_s = 0.006;
   double drift_rotation_rad_per_sqrt_s = 0.0005;
   // The trajectory's walk over an interval takes the odometry's reported covariance times this.
   // An odometry whose errors persist from one interval to the next walks by more than their

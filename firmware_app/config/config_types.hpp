@@ -273,7 +273,7 @@ struct CalibrationConfig {
 struct OdometryErrorTaskConfig {
   double pose_sigma_m = 0.005;           // (0, 10]; white position noise per node
   double pose_sigma_deg = 0.017;         // (0, 90]; white attitude noise per node
-  double drift_m_per_sqrt_s = 0.025;     // (0, 10]; random walk of the trajectory's frame
+  double drift_m_per_sqrt_s = 0.006;     // (0, 10]; random walk of the trajectory's frame
   double drift_deg_per_sqrt_s = 0.029;   // (0, 90]
   double reported_walk_scale = 1.0;      // (0, 1e6]; on the reported covariance in the walk
 };

@@ -14,17 +14,20 @@ set(overrides "sim.camera_scale=0.5" "sim.duration_s=${CI_DURATION_S}")
 # Bounds: the issue's targets where this size meets them with margin, else what this size
 # measured (fused ATE / max, metres; the runs are lock-step, so they repeat exactly) plus about
 # a quarter. Measured with the simulated lidar firing at a new phase every sweep, the IMU's
-# turn-on bias, the gyro factor and the lidar's walk scale: nominal 0.015/0.035, rough_sea
-# 0.037/0.072, visual_degraded 0.038/0.089, lidar_dropout 0.018/0.052, camera_freeze 0.055/0.114
-# (the lidar alone through the 8 s freeze, its along-track scale; 0.024/0.078 with the phase
-# fixed, from which its 0.115 came: now 1 mm inside it), extrinsic_shift 0.035/0.073 (the gyro
-# blames the knocked camera and its mount's step is followed), lidar_degenerate 0.041/0.078.
+# turn-on bias, the gyro factor, the lidar's walk scale and the camera's measured walk (0.006
+# m/sqrt(s)): nominal 0.014/0.034, rough_sea 0.037/0.066, visual_degraded 0.037/0.088,
+# lidar_dropout 0.016/0.048, camera_freeze 0.056/0.117 (the lidar alone through the 8 s freeze,
+# its along-track scale; 0.024/0.078 with the phase fixed, from which a bound of 0.115 came;
+# 0.055/0.114 with the camera's walk at 0.025, four times the measured; of the 28 CI-size and
+# full-size figures the measured walk makes 25 better and these two and extrinsic_shift's
+# full-size ATE worse), extrinsic_shift 0.033/0.071 (the gyro blames the
+# knocked camera and its mount's step is followed), lidar_degenerate 0.040/0.076.
 set(max_ate_m 0.05)
 set(max_error_m 0.10)
 if(SCENARIO STREQUAL "camera_freeze")
   list(APPEND overrides "sim.faults=[{kind: camera_freeze, start_s: 10, duration_s: 8}]")
   set(max_ate_m 0.07)
-  set(max_error_m 0.115)
+  set(max_error_m 0.12)
 elseif(SCENARIO STREQUAL "lidar_dropout")
   list(APPEND overrides "sim.faults=[{kind: lidar_dropout, start_s: 10, duration_s: 8}]")
   set(max_ate_m 0.07)
