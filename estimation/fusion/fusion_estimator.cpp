@@ -196,9 +196,7 @@ bool FusionEstimator::next_ready(PendingNode& node) {
     const bool visual_done = !visual_expected_ || visual_latest_s_ >= p.stamp_s ||
                              lidar_latest_s_ - p.stamp_s >= config_.visual_wait_s;
     if (!visual_done) return false;
-    node = p;
-    pending_head_ = (pending_head_ + 1) % pending_.size();
-    --pending_count_;
+    pop_pending(node);
     return true;
   }
   // No scan for the next node: one from the visual odometry alone, once the lidar has had time to
@@ -211,9 +209,7 @@ bool FusionEstimator::next_ready(PendingNode& node) {
   // overflowed (a lidar-only run's 0.5 s dropout: no pose after it).
   if (later_scan && (!covered || *covered < next) &&
       (!visual_expected_ || lidar_latest_s_ - next >= config_.visual_gap_wait_s)) {
-    node = pending_[pending_head_];
-    pending_head_ = (pending_head_ + 1) % pending_.size();
-    --pending_count_;
+    pop_pending(node);
     return true;
   }
   const double wait = lidar_expected_ && !later_scan ? config_.visual_wait_s : 0.0;
@@ -222,6 +218,12 @@ bool FusionEstimator::next_ready(PendingNode& node) {
   node = PendingNode{};
   node.stamp_s = next;
   return true;
+}
+
+void FusionEstimator::pop_pending(PendingNode& node) {
+  node = pending_[pending_head_];
+  pending_head_ = (pending_head_ + 1) % pending_.size();
+  --pending_count_;
 }
 
 void FusionEstimator::process_ready() {

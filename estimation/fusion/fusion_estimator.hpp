@@ -38,20 +38,6 @@
 
 namespace deckloc::est::fusion {
 
-struct FusionCounters {
-  std::uint64_t nodes = 0;
-  std::uint64_t coasted_nodes = 0;
-  std::uint64_t factors_outside_window = 0;  // a measurement whose start node has left the window
-  std::uint64_t visual_spans_rejected = 0;   // longer than max_visual_span_s
-  std::uint64_t pending_overflow = 0;        // more waiting nodes than the pending storage holds
-  std::uint64_t solves_not_converged = 0;
-  std::uint64_t restarts = 0;                // restart_at() calls
-  std::uint64_t camera_mount_steps = 0;      // steps of the camera's mount applied (mount_step_)
-  std::uint64_t camera_mount_steps_undone = 0;
-  std::uint64_t gyro_factors = 0;            // node intervals the gyro's rotation tied (config_.gyro_factor)
-  std::uint64_t gyro_intervals_uncovered = 0;  // ones its samples did not cover (a gap, none yet)
-};
-
 class FusionEstimator {
  public:
   // `visual_expected` / `lidar_expected`: whether that odometry runs at all (a node does not wait
@@ -159,6 +145,7 @@ class FusionEstimator {
   LidarCandidate lidar_candidate_of(const OdometryMeasurement& m) const;
   void process_ready();
   bool next_ready(PendingNode& node);
+  void pop_pending(PendingNode& node);  // the oldest pending node, out of the queue
   void finalise(const PendingNode& node);
   void decide(Candidate& visual, Candidate& lidar, bool lidar_degenerate, double t0, double t1, FusedPose& out);
   // A rotation over [t0, t1] with its covariance (right perturbation) against the gyro's: the

@@ -1,6 +1,9 @@
 #pragma once
 // What the fusion library takes in and gives out. Plain values: the service converts its queue
 // messages to these, and a test builds them directly.
+#include <cstddef>
+#include <cstdint>
+
 #include <Eigen/Geometry>
 
 #include "estimation/fusion/se3_tangent.hpp"
@@ -46,6 +49,9 @@ enum class SensorVerdict {
   kRecovering,         // passes again, waiting out the re-admission hysteresis
   kUsedAlone,          // failed the motion model, but used: no other sensor was left
 };
+inline constexpr std::size_t kSensorVerdictCount = 10;
+static_assert(static_cast<std::size_t>(SensorVerdict::kUsedAlone) + 1 == kSensorVerdictCount,
+              "kSensorVerdictCount counts every SensorVerdict");
 const char* to_string(SensorVerdict v);
 const char* to_string(Sensor s);
 
@@ -82,6 +88,21 @@ struct FusedPose {
   // tracker did (a step applied, confirmed or undone) at it.
   MountStepEvent camera_mount_event = MountStepEvent::kNone;
   Eigen::Isometry3d T_body_camera = Eigen::Isometry3d::Identity();
+};
+
+// What the estimator did over its life (FusionEstimator::counters()).
+struct FusionCounters {
+  std::uint64_t nodes = 0;
+  std::uint64_t coasted_nodes = 0;
+  std::uint64_t factors_outside_window = 0;  // a measurement whose start node has left the window
+  std::uint64_t visual_spans_rejected = 0;   // longer than max_visual_span_s
+  std::uint64_t pending_overflow = 0;        // more waiting nodes than the pending storage holds
+  std::uint64_t solves_not_converged = 0;
+  std::uint64_t restarts = 0;                // restart_at() calls
+  std::uint64_t camera_mount_steps = 0;      // steps of the camera's mount applied (mount_step_)
+  std::uint64_t camera_mount_steps_undone = 0;
+  std::uint64_t gyro_factors = 0;            // node intervals the gyro's rotation tied (config_.gyro_factor)
+  std::uint64_t gyro_intervals_uncovered = 0;  // ones its samples did not cover (a gap, none yet)
 };
 
 }  // namespace deckloc::est::fusion

@@ -21,21 +21,22 @@ nlohmann::json queue_to_json(const std::string& name, const QueueCounters& q) {
 
 // The fusion's counters and, per sensor, the nodes of each verdict (only the verdicts given).
 nlohmann::json fusion_to_json(const FusionRunSummary& f) {
-  nlohmann::json j = {{"nodes", f.nodes},
-                      {"coasted_nodes", f.coasted_nodes},
-                      {"factors_outside_window", f.factors_outside_window},
-                      {"visual_spans_rejected", f.visual_spans_rejected},
-                      {"pending_overflow", f.pending_overflow},
-                      {"solves_not_converged", f.solves_not_converged},
-                      {"restarts", f.restarts},
-                      {"camera_mount_steps", f.camera_mount_steps},
-                      {"camera_mount_steps_undone", f.camera_mount_steps_undone},
-                      {"gyro_factors", f.gyro_factors},
-                      {"gyro_intervals_uncovered", f.gyro_intervals_uncovered}};
+  const est::fusion::FusionCounters& c = f.counters;
+  nlohmann::json j = {{"nodes", c.nodes},
+                      {"coasted_nodes", c.coasted_nodes},
+                      {"factors_outside_window", c.factors_outside_window},
+                      {"visual_spans_rejected", c.visual_spans_rejected},
+                      {"pending_overflow", c.pending_overflow},
+                      {"solves_not_converged", c.solves_not_converged},
+                      {"restarts", c.restarts},
+                      {"camera_mount_steps", c.camera_mount_steps},
+                      {"camera_mount_steps_undone", c.camera_mount_steps_undone},
+                      {"gyro_factors", c.gyro_factors},
+                      {"gyro_intervals_uncovered", c.gyro_intervals_uncovered}};
   nlohmann::json sensors = nlohmann::json::object();
   for (std::size_t s = 0; s < kFusionSensorCount; ++s) {
     nlohmann::json verdicts = nlohmann::json::object();
-    for (std::size_t v = 0; v < kFusionVerdictCount; ++v) {
+    for (std::size_t v = 0; v < est::fusion::kSensorVerdictCount; ++v) {
       if (f.verdict_nodes[s][v] > 0) verdicts[fusion_verdict_key(v)] = f.verdict_nodes[s][v];
     }
     sensors[fusion_sensor_key(s)] = {{"excluded_nodes", f.excluded_nodes[s]}, {"verdict_nodes", verdicts}};

@@ -89,9 +89,10 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
   print_accuracy(out, accuracy);
   if (r.fusion.ran) {
     const FusionRunSummary& f = r.fusion;
-    out << "  fusion: " << f.nodes << " nodes (" << f.coasted_nodes << " coasted); left out at "
+    out << "  fusion: " << f.counters.nodes << " nodes (" << f.counters.coasted_nodes << " coasted); left out at "
         << f.excluded_nodes[0] << " (camera) and " << f.excluded_nodes[1] << " (lidar); "
-        << f.camera_mount_steps << " camera-mount steps (" << f.camera_mount_steps_undone << " undone)\n";
+        << f.counters.camera_mount_steps << " camera-mount steps (" << f.counters.camera_mount_steps_undone
+        << " undone)\n";
   }
   for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
   for (const auto& e : r.task_errors) out << "  error: " << e << "\n";

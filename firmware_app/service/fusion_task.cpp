@@ -131,20 +131,9 @@ class FusionRunner {
 
   // The counters and the verdicts given so far.
   FusionRunSummary summary() const {
-    const fu::FusionCounters& c = fusion_.counters();
     FusionRunSummary s = summary_;
     s.ran = true;
-    s.nodes = c.nodes;
-    s.coasted_nodes = c.coasted_nodes;
-    s.factors_outside_window = c.factors_outside_window;
-    s.visual_spans_rejected = c.visual_spans_rejected;
-    s.pending_overflow = c.pending_overflow;
-    s.solves_not_converged = c.solves_not_converged;
-    s.restarts = c.restarts;
-    s.camera_mount_steps = c.camera_mount_steps;
-    s.camera_mount_steps_undone = c.camera_mount_steps_undone;
-    s.gyro_factors = c.gyro_factors;
-    s.gyro_intervals_uncovered = c.gyro_intervals_uncovered;
+    s.counters = fusion_.counters();
     return s;
   }
 
@@ -322,12 +311,9 @@ class FusionRunner {
 
 }  // namespace
 
-static_assert(static_cast<std::size_t>(fu::SensorVerdict::kUsedAlone) + 1 == kFusionVerdictCount,
-              "FusionRunSummary counts every SensorVerdict");
-static_assert(static_cast<std::size_t>(fu::kSensorCount) == kFusionSensorCount);
 
 const char* fusion_verdict_key(std::size_t v) {
-  if (v >= kFusionVerdictCount) return "?";
+  if (v >= fu::kSensorVerdictCount) return "?";
   switch (static_cast<fu::SensorVerdict>(v)) {
     case fu::SensorVerdict::kUsed: return "used";
     case fu::SensorVerdict::kUsedPartly: return "used_partly";
