@@ -445,6 +445,7 @@ std::optional<FusedPose> FusionEstimator::predicted() const {
     Eigen::Isometry3d M = rescaled(last_interval_motion_, last_interval_s_, ahead->to_s - latest_.stamp_s);
     M.linear() = g->R_gyro;
     p.T_deck_body = latest_.T_deck_body * M;
+    p.coasted = true;
     p.covariance = compose_covariance(latest_.covariance, M,
                                       diagonal_covariance(config_.coast_sigma_translation_m, config_.coast_sigma_rotation_rad));
     return p;

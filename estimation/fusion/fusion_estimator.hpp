@@ -84,7 +84,7 @@ class FusionEstimator {
   // The latest fused node carried forward by the visual increments since (when the visual
   // odometry is admitted and covers that time): T_deck_body at `stamp_s` with its covariance.
   // Where the gyro's rotation over that time refutes theirs (the arbiter's gate), the node's last
-  // motion carried on at its velocity and turned by the gyro instead.
+  // motion carried on at its velocity and turned by the gyro instead (coasted set).
   std::optional<FusedPose> predicted() const;
 
   const SlidingWindowGraph& graph() const { return graph_; }

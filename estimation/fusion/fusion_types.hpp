@@ -54,6 +54,10 @@ static_assert(static_cast<std::size_t>(SensorVerdict::kUsedAlone) + 1 == kSensor
               "kSensorVerdictCount counts every SensorVerdict");
 const char* to_string(SensorVerdict v);
 const char* to_string(Sensor s);
+// Whether the sensor's factors entered the node (wholly, partly or alone).
+inline bool factors_used(SensorVerdict v) {
+  return v == SensorVerdict::kUsed || v == SensorVerdict::kUsedPartly || v == SensorVerdict::kUsedAlone;
+}
 
 // What the camera-mount step tracker (camera_mount_step.hpp) did at a node.
 enum class MountStepEvent { kNone, kStepApplied, kStepConfirmed, kStepUndone };
@@ -83,7 +87,9 @@ struct FusedPose {
   Eigen::Isometry3d T_deck_body = Eigen::Isometry3d::Identity();
   Matrix6d covariance = Matrix6d::Identity();
   SensorStatus sensors[kSensorCount];
-  bool coasted = false;  // no sensor passed: the motion model carried the node
+  // No sensor passed: the motion model carried the node. In a prediction (predicted()): the
+  // camera's frames since the node were not taken, the node's motion carried it.
+  bool coasted = false;
   // The camera's mount as fusion maps its motions with after this node, and what the mount-step
   // tracker did (a step applied, confirmed or undone) at it.
   MountStepEvent camera_mount_event = MountStepEvent::kNone;

@@ -174,16 +174,51 @@ void CanPublisher::send_pose_group(const TrajectorySample& s) {
   }
   send(MessageId::kVelocity, vel);
 
-  // No estimator publishes a covariance with its pose yet: the standard deviations say so.
-  const bool fused = stream_ == TrajectoryStream::kFused;
-  const FusionState state = !valid ? FusionState::kLost : fused ? FusionState::kFused : FusionState::kSingleSensor;
-  const bool camera_used = fused ? setup_.visual_odometry : stream_ == TrajectoryStream::kVisual;
-  const bool lidar_used = fused ? setup_.lidar_odometry : stream_ == TrajectoryStream::kLidar;
-  // "Not available" is the top raw value (255), i.e. each signal's maximum.
+  send_pose_quality(s, valid);
+}
+
+// A standard deviation as its signal carries it: the top raw value means "not available", so a
+// larger one goes out one step below it (and is counted as saturated).
+double CanPublisher::std_dev_for(const SignalSpec& signal, double variance) {
+  const double largest = signal.maximum - signal.factor;
+  const double sigma = std::sqrt(std::max(0.0, variance));
+  if (!(sigma <= largest)) {  // NaN and infinity too
+    ++stats_.saturated_signals;
+    return largest;
+  }
+  return sigma;
+}
+
+// DL_PoseQuality. Fusion's poses carry their uncertainty (deck axes) and the sensors each rests
+// on: Fused when every sensor the rig has went into it, Degraded when one it has was left out or
+// none went in (coasted), SingleSensor when the rig has only the one used. The odometries'
+// streams have no absolute covariance: not available, and the one sensor (a fused pose without
+// its quality, which fusion always sends, would say NotAvailable).
+void CanPublisher::send_pose_quality(const TrajectorySample& s, bool valid) {
   const ConstSpan<SignalSpec> q = message(MessageId::kPoseQuality).fields;
   const double na = q[pose_quality::kStdX].maximum, na_yaw = q[pose_quality::kStdYaw].maximum;
-  send(MessageId::kPoseQuality, std::array<double, 6>{na, na, na_yaw, code(state), camera_used ? 1.0 : 0.0,
-                                                      lidar_used ? 1.0 : 0.0});
+  if (stream_ != TrajectoryStream::kFused || !s.quality.known) {
+    const bool camera = stream_ == TrajectoryStream::kVisual, lidar = stream_ == TrajectoryStream::kLidar;
+    const FusionState state = stream_ == TrajectoryStream::kFused ? FusionState::kNotAvailable
+                              : !valid                             ? FusionState::kLost
+                                                                   : FusionState::kSingleSensor;
+    send(MessageId::kPoseQuality,
+         std::array<double, 6>{na, na, na_yaw, code(state), camera ? 1.0 : 0.0, lidar ? 1.0 : 0.0});
+    return;
+  }
+  const PoseQuality& quality = s.quality;
+  const bool camera_missing = setup_.visual_odometry && !quality.camera_used;
+  const bool lidar_missing = setup_.lidar_odometry && !quality.lidar_used;
+  const int used = (quality.camera_used ? 1 : 0) + (quality.lidar_used ? 1 : 0);
+  const FusionState state = quality.coasted || used == 0 || camera_missing || lidar_missing ? FusionState::kDegraded
+                            : used == 2                                                     ? FusionState::kFused
+                                                                                            : FusionState::kSingleSensor;
+  const double yaw_std_deg = std::sqrt(std::max(0.0, quality.yaw_variance)) * kRadToDeg;
+  send(MessageId::kPoseQuality,
+       std::array<double, 6>{std_dev_for(q[pose_quality::kStdX], quality.position_covariance[0]),
+                             std_dev_for(q[pose_quality::kStdY], quality.position_covariance[3]),
+                             std_dev_for(q[pose_quality::kStdYaw], yaw_std_deg * yaw_std_deg), code(state),
+                             quality.camera_used ? 1.0 : 0.0, quality.lidar_used ? 1.0 : 0.0});
 }
 
 void CanPublisher::on_sensor_health(const HealthSample& h) {

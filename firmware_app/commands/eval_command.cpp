@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <locale>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -11,6 +12,7 @@
 
 #include "firmware_app/output/evaluation_json.hpp"
 #include "firmware_app/output/evaluation_text_report.hpp"
+#include "firmware_app/output/pose_uncertainty_csv.hpp"
 #include "firmware_app/output/trajectory_evaluation.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
 
@@ -26,6 +28,7 @@ struct EvalCommandOptions {
   std::string gt_path;
   std::string est_path;
   std::string json_path;  // empty: no JSON file
+  std::string uncertainty_path;  // empty: no reported uncertainty to judge
   OutputFormat format = OutputFormat::kText;
   EvaluationOptions evaluation;
   bool help = false;
@@ -41,10 +44,12 @@ std::string usage() {
   const EvaluationOptions defaults;
   std::ostringstream text;
   text.imbue(std::locale::classic());
-  text << "usage: deckloc eval --gt FILE --est FILE [--json FILE] [--format text|json]\n"
-          "                    [--segment-length M]... [--max-time-diff S]\n"
+  text << "usage: deckloc eval --gt FILE --est FILE [--uncertainty FILE] [--json FILE]\n"
+          "                    [--format text|json] [--segment-length M]... [--max-time-diff S]\n"
           "  --gt FILE           ground-truth trajectory (TUM: t tx ty tz qx qy qz qw)\n"
           "  --est FILE          estimated trajectory (TUM)\n"
+          "  --uncertainty FILE  the estimate's reported uncertainty (a run's fused_uncertainty.csv\n"
+          "                      or predicted_uncertainty.csv): its NEES against the error\n"
           "  --json FILE         also write the results as JSON to FILE\n"
           "  --format text|json  what to print (default text)\n"
           "  --segment-length M  RPE segment length in metres, > 0; repeat for several\n"
@@ -76,7 +81,7 @@ EvalCommandOptions parse_arguments(const std::vector<std::string>& args) {
       options.help = true;
       return options;
     }
-    const bool takes_value = flag == "--gt" || flag == "--est" || flag == "--json" ||
+    const bool takes_value = flag == "--gt" || flag == "--est" || flag == "--json" || flag == "--uncertainty" ||
                              flag == "--format" || flag == "--segment-length" ||
                              flag == "--max-time-diff";
     if (!takes_value) throw UsageError("unknown argument '" + flag + "'");
@@ -87,6 +92,8 @@ EvalCommandOptions parse_arguments(const std::vector<std::string>& args) {
       options.gt_path = value;
     } else if (flag == "--est") {
       options.est_path = value;
+    } else if (flag == "--uncertainty") {
+      options.uncertainty_path = value;
     } else if (flag == "--json") {
       options.json_path = value;
     } else if (flag == "--format") {
@@ -148,14 +155,19 @@ int run_eval_command(const std::vector<std::string>& args, std::ostream& out, st
   try {
     const est::Trajectory gt = read_nonempty_trajectory(options.gt_path);
     const est::Trajectory estimate = read_nonempty_trajectory(options.est_path);
-    const EvaluationSummary summary = evaluate_trajectories(gt, estimate, options.evaluation);
+    std::optional<std::vector<est::ReportedPoseUncertainty>> uncertainty;
+    if (!options.uncertainty_path.empty()) uncertainty = read_pose_uncertainty_csv(options.uncertainty_path);
+    const EvaluationSummary summary =
+        evaluate_trajectories(gt, estimate, options.evaluation, uncertainty ? &*uncertainty : nullptr);
 
     nlohmann::json json = to_json(summary);
     json["inputs"] = {{"ground_truth", options.gt_path}, {"estimate", options.est_path}};
+    if (uncertainty) json["inputs"]["uncertainty"] = options.uncertainty_path;
     if (options.format == OutputFormat::kJson) {
       out << json.dump(kJsonIndent) << '\n';
     } else {
       out << "Ground truth: " << options.gt_path << "\nEstimate:     " << options.est_path << "\n";
+      if (uncertainty) out << "Uncertainty:  " << options.uncertainty_path << "\n";
       write_evaluation_table(out, summary);
     }
     if (!options.json_path.empty()) write_json_file(options.json_path, json);

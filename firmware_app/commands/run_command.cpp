@@ -10,6 +10,7 @@
 #include "firmware_app/commands/stop_signals.hpp"
 #include "firmware_app/config/config_loader.hpp"
 #include "firmware_app/output/evaluation_json.hpp"
+#include "firmware_app/output/pose_uncertainty_csv.hpp"
 #include "firmware_app/output/run_report.hpp"
 #include "firmware_app/output/trajectory_evaluation.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
@@ -41,7 +42,13 @@ std::vector<EstimateAccuracy> evaluate_estimates(const std::string& out_dir) {
     if (!std::filesystem::exists(dir / file)) continue;
     const est::Trajectory estimate = read_tum_trajectory((dir / file).string());
     if (estimate.empty()) continue;
-    result.push_back({file, evaluate_trajectories(gt, estimate)});
+    const std::string uncertainty_file = uncertainty_file_for(file);
+    if (!uncertainty_file.empty() && std::filesystem::exists(dir / uncertainty_file)) {
+      const std::vector<est::ReportedPoseUncertainty> u = read_pose_uncertainty_csv((dir / uncertainty_file).string());
+      result.push_back({file, evaluate_trajectories(gt, estimate, {}, &u)});
+    } else {
+      result.push_back({file, evaluate_trajectories(gt, estimate)});
+    }
   }
   return result;
 }
@@ -62,6 +69,13 @@ void print_accuracy(std::ostream& out, const std::vector<EstimateAccuracy>& accu
       out << "; drift " << std::setprecision(2) << *a.summary.drift_percent_per_10m << " % per 10 m";
     }
     out << "\n";
+    const auto& c = a.summary.covariance_consistency;
+    if (c && c->samples > 0) {
+      out << "    " << std::setw(15) << "" << "its uncertainty: horizontal NEES " << std::setprecision(3)
+          << c->mean_horizontal_nees << " (2 if honest), " << std::setprecision(1) << 100.0 * c->fraction_within_95
+          << " % inside the 95 % ellipse, heading NEES " << std::setprecision(3) << c->mean_yaw_nees
+          << " (1 if honest)\n";
+    }
   }
 }
 
@@ -102,7 +116,7 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
   for (const char* file : kEstimateFiles) {
     if (std::filesystem::exists(std::filesystem::path(out_dir) / file)) out << ", " << file;
   }
-  for (const char* file : {"extrinsic.csv", "overlay.png"}) {
+  for (const char* file : {"fused_uncertainty.csv", "predicted_uncertainty.csv", "extrinsic.csv", "overlay.png"}) {
     if (std::filesystem::exists(std::filesystem::path(out_dir) / file)) out << ", " << file;
   }
   out << ", config.yaml)\n";

@@ -8,6 +8,7 @@
 
 #include "estimation/evaluation/absolute_trajectory_error.hpp"
 #include "estimation/evaluation/association.hpp"
+#include "estimation/evaluation/covariance_consistency.hpp"
 #include "estimation/evaluation/relative_pose_error.hpp"
 #include "estimation/evaluation/trajectory.hpp"
 
@@ -31,11 +32,15 @@ struct EvaluationSummary {
   // Mean RPE translation % over kDriftSegmentLengthM segments; empty when that length was not
   // among the options or the path was too short for one segment.
   std::optional<double> drift_percent_per_10m;
+  // The estimate's reported uncertainty against its unaligned error, when one was given.
+  std::optional<est::CovarianceConsistency> covariance_consistency;
 };
 
 // Throws std::invalid_argument for unordered trajectories or invalid options (see the configs).
+// `uncertainty`, when given: what the estimator reported with its poses (covariance_consistency.hpp).
 EvaluationSummary evaluate_trajectories(const est::Trajectory& ground_truth,
                                         const est::Trajectory& estimate,
-                                        const EvaluationOptions& options = {});
+                                        const EvaluationOptions& options = {},
+                                        const std::vector<est::ReportedPoseUncertainty>* uncertainty = nullptr);
 
 }  // namespace deckloc::app

@@ -61,9 +61,21 @@ struct FixedText {
 // output.pose_rate_hz (fusion_task.cpp).
 enum class TrajectoryStream : std::uint8_t { kGroundTruth, kFused, kVisual, kLidar, kPredicted };
 
+// What fusion knows of one of its poses (kFused, kPredicted): the uncertainty in deck axes
+// (deck_pose_uncertainty.hpp) and which sensors' motions it rests on. The odometries' own
+// trajectories carry none (known = false): they have no absolute covariance.
+struct PoseQuality {
+  bool known = false;
+  std::array<double, 6> position_covariance{};  // deck x, y, z: xx, xy, xz, yy, yz, zz (m²)
+  double yaw_variance = 0;                       // the heading (rad²)
+  bool camera_used = false, lidar_used = false;  // the sensor's motion entered this pose
+  bool coasted = false;                          // no sensor did: the motion model carried it
+};
+
 struct TrajectorySample {
   TrajectoryStream stream = TrajectoryStream::kGroundTruth;
   hal::PoseStamped pose;
+  PoseQuality quality;
 };
 
 enum class SensorId : std::uint8_t { kCamera, kLidar, kImu, kGroundTruth };

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 
+#include "estimation/fusion/deck_pose_uncertainty.hpp"
 #include "estimation/fusion/fusion_estimator.hpp"
 #include "estimation/geometry/rigid_transform.hpp"
 #include "firmware_app/config/transform_config.hpp"
@@ -22,6 +23,24 @@ namespace {
 namespace fu = est::fusion;
 
 constexpr double kDegreesToRadians = 3.14159265358979323846 / 180.0;
+
+// A fused node's or a prediction's uncertainty in deck axes and the sensors it rests on, for
+// the output (the *_uncertainty.csv files and CAN's DL_PoseQuality). A prediction rests on the
+// node's sensors and on the camera's frames since, unless those were not taken (coasted).
+PoseQuality quality_of(const fu::FusedPose& f, bool prediction) {
+  const fu::DeckPoseUncertainty u = fu::deck_pose_uncertainty(f.T_deck_body, f.covariance);
+  const Eigen::Matrix3d& P = u.position_covariance;
+  PoseQuality q;
+  q.known = true;
+  q.position_covariance = {P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2)};
+  q.yaw_variance = u.yaw_variance;
+  q.coasted = f.coasted;
+  const bool camera_in_node = fu::factors_used(f.sensors[static_cast<int>(fu::Sensor::kCamera)].verdict);
+  const bool lidar_in_node = fu::factors_used(f.sensors[static_cast<int>(fu::Sensor::kLidar)].verdict);
+  q.camera_used = prediction ? !f.coasted : camera_in_node;
+  q.lidar_used = lidar_in_node;
+  return q;
+}
 
 fu::OdometryErrorConfig error_model_of(const OdometryErrorTaskConfig& e) {
   fu::OdometryErrorConfig c;
@@ -230,6 +249,7 @@ class FusionRunner {
     pose.stream = TrajectoryStream::kFused;
     pose.pose.stamp = from_seconds(f.stamp_s);
     pose.pose.pose = sim::pose_from_isometry(f.T_deck_body);
+    pose.quality = quality_of(f, false);
     p_.send_output(pose);
     publish_health(pose.pose.stamp, f);
     if (f.camera_mount_event != fu::MountStepEvent::kNone) publish_mount_event(pose.pose.stamp, f);
@@ -263,6 +283,7 @@ class FusionRunner {
     pose.stream = TrajectoryStream::kPredicted;
     pose.pose.stamp = stamp;
     pose.pose.pose = sim::pose_from_isometry(ahead->T_deck_body);
+    pose.quality = quality_of(*ahead, true);
     p_.send_output(pose);
   }
 

@@ -7,6 +7,7 @@
 
 #include "firmware_app/can/can_output.hpp"
 #include "firmware_app/config/transform_config.hpp"
+#include "firmware_app/output/pose_uncertainty_csv.hpp"
 #include "firmware_app/output/run_report_overlay.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
 #include "firmware_app/service/processing_tasks.hpp"
@@ -41,11 +42,13 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
     fused_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/fused.tum", "fusion (factor graph, issue 7): T_deck_body at each lidar-rate node, "
                                 "from fusion.initial_pose");
+    fused_uncertainty_ = std::make_unique<PoseUncertaintyCsvWriter>(out_dir + "/fused_uncertainty.csv");
   }
   if (p_.config.fusion.enabled && p_.config.visual_odometry.enabled && p_.config.sensors.camera.enabled) {
     predicted_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/predicted.tum", "fusion's forward prediction (issue 7): the latest fused node carried forward "
                                     "by the visual increments since, at output.pose_rate_hz");
+    predicted_uncertainty_ = std::make_unique<PoseUncertaintyCsvWriter>(out_dir + "/predicted_uncertainty.csv");
   }
   if (p_.config.lidar_odometry.enabled && p_.config.sensors.lidar.enabled) {
     lidar_odometry_ = std::make_unique<TumTrajectoryWriter>(
@@ -207,8 +210,10 @@ void OutputTask::write_trajectory(const TrajectorySample& s) {
     groundtruth_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kFused && fused_) {
     fused_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
+    fused_uncertainty_->append(s.pose.stamp, s.quality);
   } else if (s.stream == TrajectoryStream::kPredicted && predicted_) {
     predicted_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
+    predicted_uncertainty_->append(s.pose.stamp, s.quality);
   } else if (s.stream == TrajectoryStream::kVisual && visual_odometry_) {
     visual_odometry_->append(est::TimedPose{to_seconds(s.pose.stamp), sim::isometry_from_pose(s.pose.pose)});
   } else if (s.stream == TrajectoryStream::kLidar && lidar_odometry_) {
@@ -245,6 +250,9 @@ void OutputTask::write_timing(const TimingSample& t) {
 void OutputTask::flush() {
   if (groundtruth_) groundtruth_->close();
   if (fused_) fused_->close();
+  if (predicted_) predicted_->close();
+  if (fused_uncertainty_) fused_uncertainty_->close();
+  if (predicted_uncertainty_) predicted_uncertainty_->close();
   if (visual_odometry_) visual_odometry_->close();
   if (lidar_odometry_) lidar_odometry_->close();
   health_csv_.flush();

@@ -13,6 +13,7 @@
 namespace deckloc::app {
 
 class TumTrajectoryWriter;
+class PoseUncertaintyCsvWriter;
 namespace can {
 class CanOutput;
 }
@@ -48,6 +49,8 @@ class OutputTask {
   std::unique_ptr<TumTrajectoryWriter> groundtruth_;
   std::unique_ptr<TumTrajectoryWriter> fused_;  // fused.tum, when fusion runs
   std::unique_ptr<TumTrajectoryWriter> predicted_;  // predicted.tum, when fusion has a camera
+  // fused_uncertainty.csv and predicted_uncertainty.csv beside the two above
+  std::unique_ptr<PoseUncertaintyCsvWriter> fused_uncertainty_, predicted_uncertainty_;
   std::unique_ptr<TumTrajectoryWriter> visual_odometry_;  // vo.tum, when visual odometry runs
   std::unique_ptr<TumTrajectoryWriter> lidar_odometry_;  // lo.tum, when lidar odometry runs
   std::unique_ptr<can::CanOutput> can_;  // when can.enabled: poses and status over SocketCAN

@@ -98,6 +98,70 @@ TEST(CanPublisher, APoseOfTheStreamSendsThePoseGroupThatDecodesToIt) {
   EXPECT_EQ(pub.stats().saturated_signals, 0u);
 }
 
+// A fused pose with its quality: standard deviations of deck x, y and the heading, which
+// sensors it rests on, and the state those make.
+TrajectorySample fused_at(double t, double var_x, double var_y, double yaw_sigma_deg, bool camera, bool lidar) {
+  TrajectorySample p = pose_at(t, 10.0 * t, 0, 0, TrajectoryStream::kFused);
+  p.quality.known = true;
+  p.quality.position_covariance = {var_x, 0.001, 0.0, var_y, 0.0, 1e-4};
+  const double yaw_sigma = yaw_sigma_deg * M_PI / 180.0;
+  p.quality.yaw_variance = yaw_sigma * yaw_sigma;
+  p.quality.camera_used = camera;
+  p.quality.lidar_used = lidar;
+  p.quality.coasted = !camera && !lidar;
+  return p;
+}
+
+TEST(CanPublisher, PoseQualityCarriesTheFusedSigmasAndTheSensorsUsed) {
+  RecordingBus bus;
+  CanConfig cfg = lidar_config();
+  cfg.pose_stream = CanPoseStream::kFused;
+  cfg.pose_rate_hz = 100.0;
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  pub.on_pose(fused_at(1.0, 0.0144, 0.0009, 0.4, true, true));   // 12 cm, 3 cm, 0.4 deg
+  pub.on_pose(fused_at(1.1, 0.0225, 0.0016, 0.5, false, true));  // the camera left out
+  pub.on_pose(fused_at(1.2, 9.0, 16.0, 20.0, false, false));     // coasted, sigmas past the signals
+  const auto q = decoded_with_id(bus, MessageId::kPoseQuality);
+  ASSERT_EQ(q.size(), 3u);
+  EXPECT_NEAR(q[0].values[pose_quality::kStdX], 0.12, 0.005);
+  EXPECT_NEAR(q[0].values[pose_quality::kStdY], 0.03, 0.005);
+  EXPECT_NEAR(q[0].values[pose_quality::kStdYaw], 0.4, 0.025);
+  EXPECT_EQ(q[0].values[pose_quality::kFusionState], 1.0);  // fused
+  EXPECT_EQ(q[0].values[pose_quality::kCameraUsed], 1.0);
+  EXPECT_EQ(q[0].values[pose_quality::kLidarUsed], 1.0);
+  EXPECT_NEAR(q[1].values[pose_quality::kStdX], 0.15, 0.005);
+  EXPECT_EQ(q[1].values[pose_quality::kFusionState], 2.0);  // degraded: the rig's camera left out
+  EXPECT_EQ(q[1].values[pose_quality::kCameraUsed], 0.0);
+  EXPECT_EQ(q[1].values[pose_quality::kLidarUsed], 1.0);
+  // One step below "not available" (2.55 m, 12.75 deg), and counted in the heartbeat.
+  EXPECT_NEAR(q[2].values[pose_quality::kStdX], 2.54, 1e-9);
+  EXPECT_NEAR(q[2].values[pose_quality::kStdY], 2.54, 1e-9);
+  EXPECT_NEAR(q[2].values[pose_quality::kStdYaw], 12.70, 1e-9);
+  EXPECT_EQ(q[2].values[pose_quality::kFusionState], 2.0);
+  EXPECT_EQ(pub.stats().saturated_signals, 3u);
+
+  // A rig without a camera: the lidar alone is all it has.
+  RecordingBus lidar_bus;
+  CanPublisher lidar_rig(cfg, {false, true, true, false, true}, lidar_bus);
+  lidar_rig.on_pose(fused_at(1.0, 0.0144, 0.0009, 0.4, false, true));
+  EXPECT_EQ(decoded_with_id(lidar_bus, MessageId::kPoseQuality).at(0).values[pose_quality::kFusionState], 3.0);
+}
+
+TEST(CanPublisher, PoseQualityOfAnOdometryStreamSaysNotAvailable) {
+  RecordingBus bus;
+  const CanConfig cfg = lidar_config();
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  pub.on_pose(pose_at(1.0, 1, 0, 0));
+  const auto q = decoded_with_id(bus, MessageId::kPoseQuality);
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_NEAR(q[0].values[pose_quality::kStdX], 2.55, 1e-9);  // raw 255
+  EXPECT_NEAR(q[0].values[pose_quality::kStdYaw], 12.75, 1e-9);
+  EXPECT_EQ(q[0].values[pose_quality::kFusionState], 3.0);  // single sensor
+  EXPECT_EQ(q[0].values[pose_quality::kLidarUsed], 1.0);
+  EXPECT_EQ(q[0].values[pose_quality::kCameraUsed], 0.0);
+  EXPECT_EQ(pub.stats().saturated_signals, 0u);
+}
+
 TEST(CanPublisher, PosesAboveTheConfiguredRateAreNotSent) {
   RecordingBus bus;
   CanConfig cfg = lidar_config();

@@ -1,7 +1,8 @@
 // The fusion's account of a run in metrics.json and the printed summary: its counters and, per
 // sensor, the nodes of each verdict. On a rig without a camera whose lidar drops out for half a
 // second, which also shows the fused output going on after the gap (it used to stop there: the
-// node after the gap waited for visual frames that never come).
+// node after the gap waited for visual frames that never come), and the uncertainty it reports
+// with each pose.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cli_runner.hpp"
+#include "firmware_app/output/pose_uncertainty_csv.hpp"
 #include "temp_dir.hpp"
 
 namespace deckloc::app {
@@ -68,6 +70,26 @@ TEST(ServiceFusionSummary, MetricsCountTheNodesAndEachSensorsVerdictsAndTheOutpu
   EXPECT_EQ(count_of(lidar["verdict_nodes"], "used"), stamps.size());
   EXPECT_EQ(lidar["excluded_nodes"].as<std::uint64_t>(), 0u);
   EXPECT_NE(r.out.find("fusion: " + std::to_string(stamps.size()) + " nodes (0 coasted)"), std::string::npos) << r.out;
+
+  // Each fused pose's uncertainty beside it (fused_uncertainty.csv): the same stamps, resting on
+  // the lidar alone, and wider after the gap than before it (one lidar motion over 0.6 s).
+  const std::vector<est::ReportedPoseUncertainty> u = read_pose_uncertainty_csv((out / "fused_uncertainty.csv").string());
+  ASSERT_EQ(u.size(), stamps.size());
+  for (std::size_t i = 0; i < u.size(); ++i) EXPECT_NEAR(u[i].t, stamps[i], 1e-9) << i;
+  std::ifstream rows(out / "fused_uncertainty.csv");
+  std::string row;
+  std::getline(rows, row);  // the header
+  while (std::getline(rows, row)) EXPECT_EQ(row.substr(row.size() - 6), ",0,1,0") << row;
+  const std::size_t before = 6, after = 7;  // the nodes at 0.7 s and 1.3 s
+  ASSERT_NEAR(u[after].t, 1.3, 1e-6);
+  EXPECT_GT(u[after].horizontal_covariance.trace(), u[before].horizontal_covariance.trace());
+  // And judged against the truth in metrics.json and the summary.
+  const YAML::Node consistency =
+      YAML::LoadFile((out / "metrics.json").string())["accuracy"]["fused.tum"]["covariance_consistency"];
+  ASSERT_TRUE(consistency) << "metrics.json has no covariance_consistency for fused.tum";
+  EXPECT_EQ(consistency["samples"].as<std::size_t>(), stamps.size());
+  EXPECT_GT(consistency["mean_horizontal_nees"].as<double>(), 0.0);
+  EXPECT_NE(r.out.find("its uncertainty: horizontal NEES"), std::string::npos) << r.out;
 }
 
 TEST(ServiceFusionSummary, WithoutFusionThereIsNoFusionSection) {
