@@ -128,4 +128,11 @@ void CanOutput::tick() {
   }
 }
 
+CanRunSummary CanOutput::summary() const {
+  CanRunSummary s;
+  s.publisher = publisher_->stats();
+  s.tx_dropped = bus_->tx_dropped();
+  return s;
+}
+
 }  // namespace deckloc::app::can

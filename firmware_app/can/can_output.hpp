@@ -14,6 +14,13 @@ class SocketCanBus;
 
 namespace deckloc::app::can {
 
+// What the CAN output did over a run, for metrics.json: the publisher's counts and the frames the
+// driver dropped (expired, overflowed or failed in its transmit queue).
+struct CanRunSummary {
+  PublisherStats publisher;
+  std::uint64_t tx_dropped = 0;
+};
+
 class CanOutput {
  public:
   // `report(stamp, is_error, text)` writes a row to health.csv (source "can").
@@ -24,6 +31,7 @@ class CanOutput {
   void on_record(const OutputRecord& record);
   void tick();  // after each drain of the output queue
   const PublisherStats& stats() const { return publisher_->stats(); }
+  CanRunSummary summary() const;
 
  private:
   class Figures;

@@ -77,6 +77,20 @@ nlohmann::json run_report_to_json(const ServiceConfig& cfg, const std::string& b
                             {"pinned", t.placement.pinned}, {"sched_fifo", t.placement.realtime}});
   }
   if (r.fusion.ran) j["fusion"] = fusion_to_json(r.fusion);
+  if (r.can) {
+    const can::PublisherStats& c = r.can->publisher;
+    j["can"] = {{"frames_sent", c.frames_sent},
+                {"frames_queued", c.frames_queued},
+                {"frames_refused", c.frames_refused},
+                {"tx_dropped", r.can->tx_dropped},
+                {"poses_published", c.poses_published},
+                {"poses_rate_limited", c.poses_rate_limited},
+                {"poses_withheld_by_mode", c.poses_withheld},
+                {"saturated_signals", c.saturated_signals},
+                {"rx_frames", c.rx_frames},
+                {"rx_rejected", c.rx_rejected},
+                {"rx_counter_gaps", c.rx_counter_gaps}};
+  }
   j["warnings"] = r.warnings;
   j["task_errors"] = r.task_errors;
   return j;

@@ -108,6 +108,13 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
         << f.counters.camera_mount_steps << " camera-mount steps (" << f.counters.camera_mount_steps_undone
         << " undone)\n";
   }
+  if (r.can) {
+    const can::PublisherStats& c = r.can->publisher;
+    out << "  can: " << c.poses_published << " poses published (" << c.poses_withheld << " withheld by the mode, "
+        << c.poses_rate_limited << " over the rate); frames " << c.frames_sent << " sent, " << c.frames_queued
+        << " queued, " << c.frames_refused << " refused, " << r.can->tx_dropped << " dropped; "
+        << c.saturated_signals << " saturated signals\n";
+  }
   for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
   for (const auto& e : r.task_errors) out << "  error: " << e << "\n";
   if (!r.drained) out << "  error: the pipeline did not drain; some inputs were not processed\n";

@@ -86,6 +86,11 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
 
 OutputTask::~OutputTask() = default;
 
+std::optional<can::CanRunSummary> OutputTask::can_summary() const {
+  if (!can_) return std::nullopt;
+  return can_->summary();
+}
+
 void OutputTask::run() {
   TaskWakeup& wakeup = p_.wakeups[index_of(TaskId::kOutput)];
   TaskStats& stats = p_.stats_of(TaskId::kOutput);

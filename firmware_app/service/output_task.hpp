@@ -16,6 +16,7 @@ class TumTrajectoryWriter;
 class PoseUncertaintyCsvWriter;
 namespace can {
 class CanOutput;
+struct CanRunSummary;
 }
 
 // The true T_camera_lidar at a data time, when the input knows it (the simulator): for the true_*
@@ -30,6 +31,8 @@ class OutputTask {
   ~OutputTask();
   void run();
   std::uint64_t records_written() const { return records_written_; }
+  // The CAN output's counts over the run (when can.enabled); read after the task ended.
+  std::optional<can::CanRunSummary> can_summary() const;
 
  private:
   void drain();

@@ -146,6 +146,7 @@ RunReport run_service(const ServiceConfig& cfg, hal::Backend& backend, const std
                         p.command_queue.name(), p.fusion_imu_queue.name()};
   report.output_records = output.records_written();
   report.fusion = p.fusion_summary;
+  report.can = output.can_summary();
   report.task_errors = errors.take();
   return report;
 }

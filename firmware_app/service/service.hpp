@@ -3,9 +3,11 @@
 // the input ends, max_duration_s passes or a stop is requested, drains every queue so nothing
 // read is lost, and reports what happened.
 #include <atomic>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "firmware_app/can/can_output.hpp"
 #include "firmware_app/config/config_types.hpp"
 #include "firmware_app/runtime/drop_oldest_queue.hpp"
 #include "firmware_app/runtime/realtime_thread.hpp"
@@ -31,6 +33,7 @@ struct RunReport {
   std::vector<std::string> task_errors;       // a task that failed (e.g. a file write error)
   std::uint64_t output_records = 0;
   FusionRunSummary fusion;                    // ran false when fusion is off
+  std::optional<can::CanRunSummary> can;      // when can.enabled
   double wall_time_s = 0;
   bool stopped_by_request = false;
   bool drained = true;                        // every queued input was processed

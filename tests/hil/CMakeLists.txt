@@ -26,7 +26,7 @@ set_tests_properties(hil_socketcan PROPERTIES LABELS hil TIMEOUT 900 COST 33 SKI
 
 # The service on vcan: 3 s of the nominal scenario (lidar only, lock-step, so the VM's slowness
 # changes nothing but the wall time), captured with candump, decoded with the DBC and compared
-# with lo.tum; commands sent with cansend meanwhile (service_hil.sh). lock_memory is off: mlockall makes the VM fault in ~400 MB it never uses.
+# with fused.tum and fused_uncertainty.csv; commands sent with cansend meanwhile (service_hil.sh). lock_memory is off: mlockall makes the VM fault in ~400 MB it never uses.
 add_test(NAME hil_service_can
   COMMAND ${DECKLOC_ROOT}/toolchain/vm_run.sh ${CMAKE_BINARY_DIR}/test_output/hil_service_can
           ${CMAKE_CURRENT_SOURCE_DIR}/service_hil.sh $<TARGET_FILE:deckloc> ${DECKLOC_ROOT} lockstep 3 1

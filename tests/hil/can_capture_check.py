@@ -2,10 +2,16 @@
 project's encoder) and holds it against the run's trajectory file.
 
 usage: can_capture_check.py DBC CANDUMP_LOG TUM HEALTH_CSV SUMMARY_JSON [--pose-rate HZ]
+                            [--uncertainty CSV] [--metrics METRICS_JSON]
 
 Checks (exit 1 when one fails): every frame's checksum; every message's rolling counter without a
 gap (frames lost); every pose of the TUM file on the bus once, as a complete pose group, equal to
-the file to the signals' resolution. Measures: cycle-time jitter of DL_PoseTime, latency from a
+the file to the signals' resolution; with --uncertainty (fused_uncertainty.csv), each pose's
+DL_PoseQuality (the frame after its group) equal to the file's standard deviations to their
+resolution (larger ones one step below "not available") and its CameraUsed / LidarUsed to the
+file's. A pose that reached the output after a DL_ModeRequest Standby or Maintenance is rightly
+withheld: with --metrics (the run's metrics.json) as many poses may be missing as its
+can.poses_withheld_by_mode counts, and no more. Measures: cycle-time jitter of DL_PoseTime, latency from a
 pose's stamp to its frame on the bus (when the run was paced in real time: the service reports
 the pacing in health.csv), and bus load at 500 kbit/s and 1 Mbit/s.
 """
@@ -63,6 +69,37 @@ def read_tum(path):
     return rows
 
 
+def read_uncertainty(path):
+    """fused_uncertainty.csv: {stamp in ms: row as a dict of floats}."""
+    rows = {}
+    with open(path, encoding='utf-8') as f:
+        header = f.readline().strip().split(',')
+        for line in f:
+            if line.strip():
+                row = dict(zip(header, (float(v) for v in line.strip().split(','))))
+                rows[int(round(row['stamp_s'] * 1e9)) // 1000000 % (1 << 32)] = row
+    return rows
+
+
+def quality_mismatches(sig, got, row):
+    """What of a decoded DL_PoseQuality differs from its row of the uncertainty file, and the
+    largest difference of a standard deviation (m or deg)."""
+    bad, worst = [], 0.0
+    for name, want in (('StdX', row['std_x_m']), ('StdY', row['std_y_m']),
+                       ('StdYaw', math.degrees(row['std_yaw_rad']))):
+        s = sig[name]
+        largest = s.maximum - s.factor  # the top raw value means "not available"
+        expect = min(want, largest)
+        err = abs(got[name] - expect)
+        worst = max(worst, err)
+        if err > 0.5 * s.factor + 1e-5 * max(1.0, want):  # + the file's six significant digits
+            bad.append(f'{name} {got[name]} for {want:.6g}')
+    for name, column in (('CameraUsed', 'camera_used'), ('LidarUsed', 'lidar_used')):
+        if int(got[name]) != int(row[column]):
+            bad.append(f'{name} {int(got[name])} for {int(row[column])}')
+    return bad, worst
+
+
 def read_pacing(path):
     with open(path, encoding='utf-8') as f:
         for line in f:
@@ -80,6 +117,8 @@ def main():
     ap.add_argument('health_csv')
     ap.add_argument('summary_json')
     ap.add_argument('--pose-rate', type=float, default=10.0)
+    ap.add_argument('--uncertainty', help="the stream's uncertainty file (fused_uncertainty.csv)")
+    ap.add_argument('--metrics', help="the run's metrics.json: the poses its CAN output withheld by the mode")
     ap.add_argument('--playback-speed', type=float, default=1.0,
                     help='replay.playback_speed of a real-time run: data time runs this much faster than wall time')
     args = ap.parse_args()
@@ -97,6 +136,7 @@ def main():
     per_id = {}
     pose_groups = []
     current = {}
+    awaiting_quality = None  # the last complete pose group, until its DL_PoseQuality
     for t, frame_id, data in frames:
         m = messages.get(frame_id)
         if m is None:
@@ -113,10 +153,15 @@ def main():
         last_counter[m.name] = c
         if m.name == 'DL_PoseTime':
             current = {'t_bus': t, 'counter': c, 'time': v}
+            awaiting_quality = None
+        elif m.name == 'DL_PoseQuality' and awaiting_quality is not None:
+            awaiting_quality['DL_PoseQuality'] = v
+            awaiting_quality = None
         elif m.name in ('DL_PosePosition', 'DL_PoseAttitude') and current.get('counter') == c:
             current[m.name] = v
             if 'DL_PosePosition' in current and 'DL_PoseAttitude' in current:
                 pose_groups.append(current)
+                awaiting_quality = current
                 current = {}
     if bad_checksum:
         failures.append(f'{bad_checksum} frames with a bad checksum')
@@ -153,14 +198,49 @@ def main():
             max_ang_err = max(max_ang_err, err)
             if err > 0.5 * s.factor + 1e-4:  # + the quaternion's 1e-9 rounding, in degrees
                 mismatched += 1
-    if missing:
-        failures.append(f'{missing} of {len(tum)} poses of {args.tum} never on the bus')
+    withheld = 0
+    if args.metrics:
+        with open(args.metrics, encoding='utf-8') as f:
+            can = json.load(f).get('can') or {}
+        withheld = int(can.get('poses_withheld_by_mode', 0))
+        if can.get('poses_rate_limited'):
+            failures.append(f"{can['poses_rate_limited']} poses held back by the rate limit")
+    if missing != withheld:
+        failures.append(f'{missing} of {len(tum)} poses of {args.tum} never on the bus '
+                        f'({withheld} withheld by the mode)')
     if duplicated:
         failures.append(f'{duplicated} poses sent more than once')
     if mismatched:
         failures.append(f'{mismatched} pose signals differ from the file beyond their resolution')
-    if len(pose_groups) != len(tum):
+    if len(pose_groups) + withheld != len(tum):
         failures.append(f'{len(pose_groups)} pose groups on the bus for {len(tum)} poses in the file')
+
+    # Each pose's quality against the uncertainty file.
+    quality = None
+    if args.uncertainty:
+        rows = read_uncertainty(args.uncertainty)
+        qsig = {n: by_name['DL_PoseQuality'].signal(n) for n in ('StdX', 'StdY', 'StdYaw')}
+        no_quality, no_row, differ, worst_std = 0, 0, [], 0.0
+        for row, g in matched:
+            stamp_ms = int(round(row[0] * 1e9)) // 1000000 % (1 << 32)
+            if 'DL_PoseQuality' not in g:
+                no_quality += 1
+            elif stamp_ms not in rows:
+                no_row += 1
+            else:
+                bad, worst = quality_mismatches(qsig, g['DL_PoseQuality'], rows[stamp_ms])
+                worst_std = max(worst_std, worst)
+                if bad:
+                    differ.append(f'{row[0]:.3f} s: ' + ', '.join(bad))
+        if no_quality:
+            failures.append(f'{no_quality} pose groups without their DL_PoseQuality')
+        if no_row:
+            failures.append(f'{no_row} poses without a row in {args.uncertainty}')
+        if differ:
+            failures.append(f'{len(differ)} DL_PoseQuality differ from {args.uncertainty}, first {differ[0]}')
+        std_x = [g['DL_PoseQuality']['StdX'] for _, g in matched if 'DL_PoseQuality' in g]
+        quality = {'checked': len(matched) - no_quality - no_row, 'max_std_difference': worst_std,
+                   'std_x_m_first_last': [std_x[0], std_x[-1]] if std_x else None}
 
     # Cycle time of the pose message (bus time between successive DL_PoseTime frames).
     bus_times = [g['t_bus'] for g in pose_groups]
@@ -210,8 +290,10 @@ def main():
         'poses_in_file': len(tum),
         'pose_groups_on_bus': len(pose_groups),
         'poses_missing': missing,
+        'poses_withheld_by_mode': withheld,
         'max_position_error_m': max_pos_err,
         'max_angle_error_deg': max_ang_err,
+        'pose_quality': quality,
         'pose_cycle_ms': {
             'nominal': ms(nominal),
             'mean': ms(statistics.mean(intervals)) if intervals else None,

@@ -1,8 +1,9 @@
 # The service publishing on vcan (run through toolchain/vm_run.sh): a short simulator run with
-# the CAN output on, recorded by candump, then decoded with the DBC and held against the run's
-# trajectory file (can_capture_check.py). Once the service is on the bus (its first heartbeat),
-# the deck handler's DL_SetInitialPose is sent with cansend; the fused trajectory must move to that
-# spot (initial_pose_command.py). Five poses later DL_Reset (target All) is sent: every part must
+# the CAN output on (the fused pose, as by default), recorded by candump, then decoded with the
+# DBC and held against the run's fused.tum and fused_uncertainty.csv (can_capture_check.py; a
+# pose that reached the output after the Standby below is withheld, as metrics.json counts).
+# Once the service is on the bus (its first heartbeat), the deck handler's DL_SetInitialPose is
+# sent with cansend; the fused trajectory must move to that spot (initial_pose_command.py). Five poses later DL_Reset (target All) is sent: every part must
 # say it restarts, and the lidar odometry's trajectory must go on without a jump (reset_command.py).
 # Three poses after that DL_ModeRequest Standby, five heartbeats later Maintenance, and five more
 # later Localize: the heartbeat must carry each mode, no pose go out in standby or maintenance, and
@@ -55,7 +56,7 @@ start=$(date +%s%N)
 status=0
 "$deckloc" run --config "$src/config/scenarios/nominal.yaml" \
   --set loop.mode="$mode" --set replay.playback_speed="$speed" --set sim.duration_s="$duration" --set sensors.camera.enabled=false \
-  --set can.enabled=true --set can.interface="$DECKLOC_CAN_IF" --set can.pose_stream=lidar "$@" \
+  --set can.enabled=true --set can.interface="$DECKLOC_CAN_IF" --set can.pose_stream=fused "$@" \
   --out run > run/stdout.txt 2> run/stderr.txt || status=$?
 echo "service_hil: deckloc run ($mode, ${duration} s of data) took $(( ($(date +%s%N) - start) / 1000000 )) ms wall, exit $status"
 wait "$sender" || true
@@ -65,8 +66,9 @@ wait "$dump" 2>/dev/null || true
 tail -3 run/stderr.txt
 [ "$status" = 0 ] || exit "$status"
 grep -h "CPU\|cpu" run/stdout.txt | head -20 || true
-/usr/bin/python3 "$src/tests/hil/can_capture_check.py" "$src/config/deckloc.dbc" candump.log run/lo.tum \
-  run/health.csv can_summary.json --pose-rate 10 --playback-speed "$speed"
+/usr/bin/python3 "$src/tests/hil/can_capture_check.py" "$src/config/deckloc.dbc" candump.log run/fused.tum \
+  run/health.csv can_summary.json --pose-rate 10 --playback-speed "$speed" --uncertainty run/fused_uncertainty.csv \
+  --metrics run/metrics.json
 /usr/bin/python3 "$src/tests/hil/initial_pose_command.py" check run/fused.tum run/health.csv \
   $spot_x $spot_y $spot_yaw -120 0
 /usr/bin/python3 "$src/tests/hil/reset_command.py" check run/health.csv run/lo.tum
