@@ -54,3 +54,24 @@ endif()
 if(fused_max GREATER max_error_m)
   message(FATAL_ERROR "${SCENARIO}: fused max error ${fused_max} m exceeds ${max_error_m} m")
 endif()
+
+# The uncertainty fusion reports with its poses (fused_uncertainty.csv, CAN's DL_PoseQuality)
+# must not be optimistic: the aircraft's other computers would trust a bad pose. Of the
+# horizontal errors (unaligned, as the covariance describes them) at least min_inside_95 inside
+# their 95 % ellipse (0.95 when honest). Measured at this size: 1.000 on all seven (mean NEES
+# 0.13-0.84, pessimistic: 2 is honest); with the camera's walk taken from its measured drift alone
+# (fusion.visual_error.reported_walk_scale 0.01) 0.49 on rough_sea and 0.59 on lidar_degenerate.
+set(min_inside_95 0.90)
+file(READ ${out}/metrics.json metrics)
+string(JSON inside ERROR_VARIABLE no_consistency
+       GET "${metrics}" accuracy fused.tum covariance_consistency fraction_within_95_percent_ellipse)
+string(JSON nees ERROR_VARIABLE no_nees GET "${metrics}" accuracy fused.tum covariance_consistency mean_horizontal_nees)
+if(no_consistency OR inside STREQUAL "null")
+  message(FATAL_ERROR "${SCENARIO}: metrics.json judges no reported uncertainty of fused.tum")
+endif()
+message(STATUS "${SCENARIO}: fused uncertainty: ${inside} of the errors inside their 95 % ellipse, "
+               "mean horizontal NEES ${nees} (2 if honest)")
+if(inside LESS min_inside_95)
+  message(FATAL_ERROR "${SCENARIO}: only ${inside} of the fused errors inside their reported 95 % ellipse "
+                      "(at least ${min_inside_95}): the reported uncertainty is optimistic")
+endif()
