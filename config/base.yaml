@@ -195,7 +195,7 @@ can:
   enabled: false
   interface: can0            # vcan0 in the HIL tests
   fd: false                  # open the socket for CAN FD (deckloc's messages are classic)
-  pose_stream: fused         # fused|lidar|visual
+  pose_stream: fused         # fused|lidar|visual|predicted (output.pose_rate_hz; then raise pose_rate_hz)
   pose_rate_hz: 10           # the fused pose comes at the lidar rate
   health_rate_hz: 5
   calibration_rate_hz: 1

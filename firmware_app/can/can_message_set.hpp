@@ -57,7 +57,7 @@ namespace reset { enum : std::size_t { kTarget }; }
 namespace mode_request { enum : std::size_t { kMode }; }
 
 // Value tables (VAL_ in the DBC).
-enum class PoseSource : std::uint8_t { kFused = 0, kLidar = 1, kVisual = 2 };
+enum class PoseSource : std::uint8_t { kFused = 0, kLidar = 1, kVisual = 2, kPredicted = 3 };
 enum class FusionState : std::uint8_t { kNotAvailable = 0, kFused = 1, kDegraded = 2, kSingleSensor = 3, kLost = 4 };
 enum class SensorStateCode : std::uint8_t { kUnknown = 0, kOk = 1, kError = 2, kEnded = 3 };
 enum class SensorReasonCode : std::uint8_t { kNone = 0, kReadError = 1, kEndOfStream = 2, kDisabled = 3 };

@@ -29,6 +29,7 @@ TrajectoryStream stream_of(CanPoseStream s) {
   switch (s) {
     case CanPoseStream::kLidar: return TrajectoryStream::kLidar;
     case CanPoseStream::kVisual: return TrajectoryStream::kVisual;
+    case CanPoseStream::kPredicted: return TrajectoryStream::kPredicted;
     case CanPoseStream::kFused: break;
   }
   return TrajectoryStream::kFused;
@@ -38,6 +39,7 @@ PoseSource source_of(CanPoseStream s) {
   switch (s) {
     case CanPoseStream::kLidar: return PoseSource::kLidar;
     case CanPoseStream::kVisual: return PoseSource::kVisual;
+    case CanPoseStream::kPredicted: return PoseSource::kPredicted;
     case CanPoseStream::kFused: break;
   }
   return PoseSource::kFused;
@@ -189,7 +191,7 @@ double CanPublisher::std_dev_for(const SignalSpec& signal, double variance) {
   return sigma;
 }
 
-// DL_PoseQuality. Fusion's poses carry their uncertainty (deck axes) and the sensors each rests
+// DL_PoseQuality. Fusion's poses (fused and predicted) carry their uncertainty (deck axes) and the sensors each rests
 // on: Fused when every sensor the rig has went into it, Degraded when one it has was left out or
 // none went in (coasted), SingleSensor when the rig has only the one used. The odometries'
 // streams have no absolute covariance: not available, and the one sensor (a fused pose without
@@ -197,11 +199,12 @@ double CanPublisher::std_dev_for(const SignalSpec& signal, double variance) {
 void CanPublisher::send_pose_quality(const TrajectorySample& s, bool valid) {
   const ConstSpan<SignalSpec> q = message(MessageId::kPoseQuality).fields;
   const double na = q[pose_quality::kStdX].maximum, na_yaw = q[pose_quality::kStdYaw].maximum;
-  if (stream_ != TrajectoryStream::kFused || !s.quality.known) {
+  const bool fusion_stream = stream_ == TrajectoryStream::kFused || stream_ == TrajectoryStream::kPredicted;
+  if (!fusion_stream || !s.quality.known) {
     const bool camera = stream_ == TrajectoryStream::kVisual, lidar = stream_ == TrajectoryStream::kLidar;
-    const FusionState state = stream_ == TrajectoryStream::kFused ? FusionState::kNotAvailable
-                              : !valid                             ? FusionState::kLost
-                                                                   : FusionState::kSingleSensor;
+    const FusionState state = fusion_stream ? FusionState::kNotAvailable
+                              : !valid      ? FusionState::kLost
+                                            : FusionState::kSingleSensor;
     send(MessageId::kPoseQuality,
          std::array<double, 6>{na, na, na_yaw, code(state), camera ? 1.0 : 0.0, lidar ? 1.0 : 0.0});
     return;

@@ -161,9 +161,17 @@ class FusionRunner {
     take_commands(msg.to_stamp);
     take_calibration();
     fusion_.add(measurement_of(msg));
+    // The predicted stream: each new node that no prediction has passed yet, then the latest node
+    // carried forward by the camera's frames since. Where the frames cannot carry it (the camera
+    // left out, frozen, in the dark, or absent; or while a node waits for them) the nodes are the
+    // stream, at the lidar's rate: a consumer of the output rate (CAN's can.pose_stream predicted)
+    // is never left without a pose while fusion has one.
     fu::FusedPose fused;
-    while (fusion_.pop_fused(fused)) publish(fused);
-    publish_prediction();
+    while (fusion_.pop_fused(fused)) {
+      publish(fused);
+      publish_predicted(fused, false);
+    }
+    if (const std::optional<fu::FusedPose> ahead = fusion_.predicted()) publish_predicted(*ahead, true);
   }
 
  private:
@@ -269,21 +277,22 @@ class FusionRunner {
     p_.send_output(h);
   }
 
-  // The forward-predicted pose, at most at output.pose_rate_hz (in data time), whenever the
-  // visual increments reach past the latest node.
-  void publish_prediction() {
-    const std::optional<fu::FusedPose> ahead = fusion_.predicted();
-    if (!ahead) return;
-    const TimeNs stamp = from_seconds(ahead->stamp_s);
-    // Half a camera period of slack: frames do not fall exactly on the output period.
-    if (predicted_any_ && stamp < last_predicted_ + prediction_period_ - prediction_slack_) return;
+  // A pose of the predicted stream (a prediction, or a node where there is none), at most at
+  // output.pose_rate_hz in data time.
+  void publish_predicted(const fu::FusedPose& pose_out, bool prediction) {
+    const TimeNs stamp = from_seconds(pose_out.stamp_s);
+    // Half a camera period of slack: frames do not fall exactly on the output period. Never back
+    // in time: a node can be older than the frames the last prediction reached.
+    if (predicted_any_ && (stamp <= last_predicted_ || stamp < last_predicted_ + prediction_period_ - prediction_slack_)) {
+      return;
+    }
     predicted_any_ = true;
     last_predicted_ = stamp;
     TrajectorySample pose;
     pose.stream = TrajectoryStream::kPredicted;
     pose.pose.stamp = stamp;
-    pose.pose.pose = sim::pose_from_isometry(ahead->T_deck_body);
-    pose.quality = quality_of(*ahead, true);
+    pose.pose.pose = sim::pose_from_isometry(pose_out.T_deck_body);
+    pose.quality = quality_of(pose_out, prediction);
     p_.send_output(pose);
   }
 

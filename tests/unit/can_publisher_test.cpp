@@ -147,6 +147,28 @@ TEST(CanPublisher, PoseQualityCarriesTheFusedSigmasAndTheSensorsUsed) {
   EXPECT_EQ(decoded_with_id(lidar_bus, MessageId::kPoseQuality).at(0).values[pose_quality::kFusionState], 3.0);
 }
 
+TEST(CanPublisher, ThePredictedStreamSaysSoAndCarriesItsQuality) {
+  RecordingBus bus;
+  CanConfig cfg = lidar_config();
+  cfg.pose_stream = CanPoseStream::kPredicted;
+  cfg.pose_rate_hz = 50.0;
+  CanPublisher pub(cfg, {true, true, true, true, true}, bus);
+  TrajectorySample fused = fused_at(1.0, 0.0144, 0.0009, 0.4, true, true);
+  pub.on_pose(fused);  // not the predicted stream
+  EXPECT_TRUE(bus.sent.empty());
+  for (int i = 0; i < 3; ++i) {
+    TrajectorySample p = fused_at(1.0 + 0.02 * i, 0.0144, 0.0009, 0.4, true, true);
+    p.stream = TrajectoryStream::kPredicted;
+    pub.on_pose(p);
+  }
+  const auto time = decoded_with_id(bus, MessageId::kPoseTime);
+  const auto q = decoded_with_id(bus, MessageId::kPoseQuality);
+  ASSERT_EQ(time.size(), 3u);  // 50 Hz
+  EXPECT_EQ(time[0].values[pose_time::kPoseSource], 3.0);  // predicted
+  EXPECT_NEAR(q[2].values[pose_quality::kStdX], 0.12, 0.005);
+  EXPECT_EQ(q[2].values[pose_quality::kFusionState], 1.0);
+}
+
 TEST(CanPublisher, PoseQualityOfAnOdometryStreamSaysNotAvailable) {
   RecordingBus bus;
   const CanConfig cfg = lidar_config();
