@@ -1,10 +1,9 @@
 #include "estimation/evaluation/covariance_consistency.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
 
 namespace deckloc::est {
 namespace {
@@ -14,7 +13,8 @@ double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), 
 double wrapped(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
 // The uncertainty reported at time t, if any lies within the tolerance.
-const ReportedPoseUncertainty* at_time(const std::vector<ReportedPoseUncertainty>& u, double t, double tolerance) {
+const ReportedPoseUncertainty* at_time(const std::vector<ReportedPoseUncertainty>& u, double t,
+                                       double tolerance) {
   auto it = std::lower_bound(u.begin(), u.end(), t - tolerance,
                              [](const ReportedPoseUncertainty& r, double v) { return r.t < v; });
   if (it == u.end() || it->t > t + tolerance) return nullptr;
@@ -23,13 +23,15 @@ const ReportedPoseUncertainty* at_time(const std::vector<ReportedPoseUncertainty
 
 }  // namespace
 
-CovarianceConsistency covariance_consistency(const std::vector<AssociatedPose>& pairs,
-                                             const std::vector<ReportedPoseUncertainty>& uncertainty,
-                                             double max_time_diff_s) {
-  if (!(max_time_diff_s >= 0.0)) throw std::invalid_argument("covariance_consistency: max_time_diff_s must be >= 0");
+CovarianceConsistency covariance_consistency(
+    const std::vector<AssociatedPose>& pairs,
+    const std::vector<ReportedPoseUncertainty>& uncertainty, double max_time_diff_s) {
+  if (!(max_time_diff_s >= 0.0))
+    throw std::invalid_argument("covariance_consistency: max_time_diff_s must be >= 0");
   for (std::size_t i = 1; i < uncertainty.size(); ++i) {
     if (uncertainty[i].t < uncertainty[i - 1].t) {
-      throw std::invalid_argument("covariance_consistency: the reported uncertainties are not in time order");
+      throw std::invalid_argument(
+          "covariance_consistency: the reported uncertainties are not in time order");
     }
   }
   CovarianceConsistency c;
@@ -42,8 +44,8 @@ CovarianceConsistency covariance_consistency(const std::vector<AssociatedPose>& 
       continue;
     }
     const Eigen::LLT<Eigen::Matrix2d> llt(u->horizontal_covariance);
-    if (llt.info() != Eigen::Success || !u->horizontal_covariance.allFinite() || !(u->yaw_variance > 0.0) ||
-        !std::isfinite(u->yaw_variance)) {
+    if (llt.info() != Eigen::Success || !u->horizontal_covariance.allFinite() ||
+        !(u->yaw_variance > 0.0) || !std::isfinite(u->yaw_variance)) {
       ++c.invalid_uncertainty;
       continue;
     }

@@ -7,10 +7,9 @@
 // the heading's NEES averages 1. Well below says the covariance is pessimistic (the aircraft's
 // other computers would distrust a good pose), well above that it is optimistic (they would trust
 // a bad one).
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "estimation/evaluation/association.hpp"
 
@@ -24,7 +23,7 @@ inline constexpr double kChiSquare2Dof95 = 5.991464547107979;
 struct ReportedPoseUncertainty {
   double t = 0;
   Eigen::Matrix2d horizontal_covariance = Eigen::Matrix2d::Zero();  // m²
-  double yaw_variance = 0;                                           // rad²
+  double yaw_variance = 0;                                          // rad²
 };
 
 struct CovarianceConsistency {
@@ -35,8 +34,9 @@ struct CovarianceConsistency {
   // variance that is not positive and finite (left out of every figure, counted here).
   std::size_t invalid_uncertainty = 0;
   double mean_horizontal_nees = 0;  // 2 when honest
-  double fraction_within_95 = 0;    // of horizontal errors inside their 95 % ellipse; 0.95 when honest
-  double mean_yaw_nees = 0;         // 1 when honest
+  // Of the horizontal errors, the share inside their 95 % ellipse; 0.95 when honest.
+  double fraction_within_95 = 0;
+  double mean_yaw_nees = 0;  // 1 when honest
   double rms_horizontal_error_m = 0;
   double rms_horizontal_sigma_m = 0;  // sqrt of the mean of σx² + σy²
 };
@@ -44,8 +44,8 @@ struct CovarianceConsistency {
 // `uncertainty` in time order (std::invalid_argument otherwise); each pair takes the uncertainty
 // whose time is within max_time_diff_s of its own (the files are written with the poses, so the
 // stamps agree to the printed digits).
-CovarianceConsistency covariance_consistency(const std::vector<AssociatedPose>& pairs,
-                                             const std::vector<ReportedPoseUncertainty>& uncertainty,
-                                             double max_time_diff_s = 1e-6);
+CovarianceConsistency covariance_consistency(
+    const std::vector<AssociatedPose>& pairs,
+    const std::vector<ReportedPoseUncertainty>& uncertainty, double max_time_diff_s = 1e-6);
 
 }  // namespace deckloc::est

@@ -5,7 +5,8 @@
 
 namespace deckloc::est::fusion {
 
-DeckPoseUncertainty deck_pose_uncertainty(const Eigen::Isometry3d& T_deck_body, const Matrix6d& covariance) {
+DeckPoseUncertainty deck_pose_uncertainty(const Eigen::Isometry3d& T_deck_body,
+                                          const Matrix6d& covariance) {
   const Eigen::Matrix3d R = T_deck_body.linear();
   DeckPoseUncertainty u;
   u.position_covariance = R * covariance.topLeftCorner<3, 3>() * R.transpose();

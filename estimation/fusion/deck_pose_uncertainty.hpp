@@ -13,10 +13,11 @@ namespace deckloc::est::fusion {
 
 struct DeckPoseUncertainty {
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // deck x, y, z; m²
-  double yaw_variance = 0.0;                                       // the heading ψ; rad²
+  double yaw_variance = 0.0;                                      // the heading ψ; rad²
 };
 
 // `covariance`: of [δt; δθ] in the body frame, as FusedPose carries it.
-DeckPoseUncertainty deck_pose_uncertainty(const Eigen::Isometry3d& T_deck_body, const Matrix6d& covariance);
+DeckPoseUncertainty deck_pose_uncertainty(const Eigen::Isometry3d& T_deck_body,
+                                          const Matrix6d& covariance);
 
 }  // namespace deckloc::est::fusion

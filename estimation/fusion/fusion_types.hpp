@@ -56,7 +56,8 @@ const char* to_string(SensorVerdict v);
 const char* to_string(Sensor s);
 // Whether the sensor's factors entered the node (wholly, partly or alone).
 inline bool factors_used(SensorVerdict v) {
-  return v == SensorVerdict::kUsed || v == SensorVerdict::kUsedPartly || v == SensorVerdict::kUsedAlone;
+  return v == SensorVerdict::kUsed || v == SensorVerdict::kUsedPartly ||
+         v == SensorVerdict::kUsedAlone;
 }
 
 // What the camera-mount step tracker (camera_mount_step.hpp) did at a node.

@@ -191,17 +191,19 @@ double CanPublisher::std_dev_for(const SignalSpec& signal, double variance) {
   return sigma;
 }
 
-// DL_PoseQuality. Fusion's poses (fused and predicted) carry their uncertainty (deck axes) and the sensors each rests
-// on: Fused when every sensor the rig has went into it, Degraded when one it has was left out or
-// none went in (coasted), SingleSensor when the rig has only the one used. The odometries'
-// streams have no absolute covariance: not available, and the one sensor (a fused pose without
-// its quality, which fusion always sends, would say NotAvailable).
+// DL_PoseQuality. Fusion's poses (fused and predicted) carry their uncertainty (deck axes) and the
+// sensors each rests on: Fused when every sensor the rig has went into it, Degraded when one it has
+// was left out or none went in (coasted), SingleSensor when the rig has only the one used. The
+// odometries' streams have no absolute covariance: not available, and the one sensor (a fused pose
+// without its quality, which fusion always sends, would say NotAvailable).
 void CanPublisher::send_pose_quality(const TrajectorySample& s, bool valid) {
   const ConstSpan<SignalSpec> q = message(MessageId::kPoseQuality).fields;
   const double na = q[pose_quality::kStdX].maximum, na_yaw = q[pose_quality::kStdYaw].maximum;
-  const bool fusion_stream = stream_ == TrajectoryStream::kFused || stream_ == TrajectoryStream::kPredicted;
+  const bool fusion_stream =
+      stream_ == TrajectoryStream::kFused || stream_ == TrajectoryStream::kPredicted;
   if (!fusion_stream || !s.quality.known) {
-    const bool camera = stream_ == TrajectoryStream::kVisual, lidar = stream_ == TrajectoryStream::kLidar;
+    const bool camera = stream_ == TrajectoryStream::kVisual,
+               lidar = stream_ == TrajectoryStream::kLidar;
     const FusionState state = fusion_stream ? FusionState::kNotAvailable
                               : !valid      ? FusionState::kLost
                                             : FusionState::kSingleSensor;
@@ -213,15 +215,17 @@ void CanPublisher::send_pose_quality(const TrajectorySample& s, bool valid) {
   const bool camera_missing = setup_.visual_odometry && !quality.camera_used;
   const bool lidar_missing = setup_.lidar_odometry && !quality.lidar_used;
   const int used = (quality.camera_used ? 1 : 0) + (quality.lidar_used ? 1 : 0);
-  const FusionState state = quality.coasted || used == 0 || camera_missing || lidar_missing ? FusionState::kDegraded
-                            : used == 2                                                     ? FusionState::kFused
-                                                                                            : FusionState::kSingleSensor;
+  const FusionState state = quality.coasted || used == 0 || camera_missing || lidar_missing
+                                ? FusionState::kDegraded
+                            : used == 2 ? FusionState::kFused
+                                        : FusionState::kSingleSensor;
   const double yaw_std_deg = std::sqrt(std::max(0.0, quality.yaw_variance)) * kRadToDeg;
   send(MessageId::kPoseQuality,
        std::array<double, 6>{std_dev_for(q[pose_quality::kStdX], quality.position_covariance[0]),
                              std_dev_for(q[pose_quality::kStdY], quality.position_covariance[3]),
-                             std_dev_for(q[pose_quality::kStdYaw], yaw_std_deg * yaw_std_deg), code(state),
-                             quality.camera_used ? 1.0 : 0.0, quality.lidar_used ? 1.0 : 0.0});
+                             std_dev_for(q[pose_quality::kStdYaw], yaw_std_deg * yaw_std_deg),
+                             code(state), quality.camera_used ? 1.0 : 0.0,
+                             quality.lidar_used ? 1.0 : 0.0});
 }
 
 void CanPublisher::on_sensor_health(const HealthSample& h) {

@@ -48,7 +48,8 @@ std::string usage() {
           "                    [--format text|json] [--segment-length M]... [--max-time-diff S]\n"
           "  --gt FILE           ground-truth trajectory (TUM: t tx ty tz qx qy qz qw)\n"
           "  --est FILE          estimated trajectory (TUM)\n"
-          "  --uncertainty FILE  the estimate's reported uncertainty (a run's fused_uncertainty.csv\n"
+          "  --uncertainty FILE  the estimate's reported uncertainty (a run's "
+          "fused_uncertainty.csv\n"
           "                      or predicted_uncertainty.csv): its NEES against the error\n"
           "  --json FILE         also write the results as JSON to FILE\n"
           "  --format text|json  what to print (default text)\n"
@@ -81,9 +82,9 @@ EvalCommandOptions parse_arguments(const std::vector<std::string>& args) {
       options.help = true;
       return options;
     }
-    const bool takes_value = flag == "--gt" || flag == "--est" || flag == "--json" || flag == "--uncertainty" ||
-                             flag == "--format" || flag == "--segment-length" ||
-                             flag == "--max-time-diff";
+    const bool takes_value = flag == "--gt" || flag == "--est" || flag == "--json" ||
+                             flag == "--uncertainty" || flag == "--format" ||
+                             flag == "--segment-length" || flag == "--max-time-diff";
     if (!takes_value) throw UsageError("unknown argument '" + flag + "'");
     if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
     const std::string& value = args[++i];
@@ -156,9 +157,10 @@ int run_eval_command(const std::vector<std::string>& args, std::ostream& out, st
     const est::Trajectory gt = read_nonempty_trajectory(options.gt_path);
     const est::Trajectory estimate = read_nonempty_trajectory(options.est_path);
     std::optional<std::vector<est::ReportedPoseUncertainty>> uncertainty;
-    if (!options.uncertainty_path.empty()) uncertainty = read_pose_uncertainty_csv(options.uncertainty_path);
-    const EvaluationSummary summary =
-        evaluate_trajectories(gt, estimate, options.evaluation, uncertainty ? &*uncertainty : nullptr);
+    if (!options.uncertainty_path.empty())
+      uncertainty = read_pose_uncertainty_csv(options.uncertainty_path);
+    const EvaluationSummary summary = evaluate_trajectories(gt, estimate, options.evaluation,
+                                                            uncertainty ? &*uncertainty : nullptr);
 
     nlohmann::json json = to_json(summary);
     json["inputs"] = {{"ground_truth", options.gt_path}, {"estimate", options.est_path}};

@@ -44,7 +44,8 @@ std::vector<EstimateAccuracy> evaluate_estimates(const std::string& out_dir) {
     if (estimate.empty()) continue;
     const std::string uncertainty_file = uncertainty_file_for(file);
     if (!uncertainty_file.empty() && std::filesystem::exists(dir / uncertainty_file)) {
-      const std::vector<est::ReportedPoseUncertainty> u = read_pose_uncertainty_csv((dir / uncertainty_file).string());
+      const std::vector<est::ReportedPoseUncertainty> u =
+          read_pose_uncertainty_csv((dir / uncertainty_file).string());
       result.push_back({file, evaluate_trajectories(gt, estimate, {}, &u)});
     } else {
       result.push_back({file, evaluate_trajectories(gt, estimate)});
@@ -71,8 +72,9 @@ void print_accuracy(std::ostream& out, const std::vector<EstimateAccuracy>& accu
     out << "\n";
     const auto& c = a.summary.covariance_consistency;
     if (c && c->samples > 0) {
-      out << "    " << std::setw(15) << "" << "its uncertainty: horizontal NEES " << std::setprecision(3)
-          << c->mean_horizontal_nees << " (2 if honest), " << std::setprecision(1) << 100.0 * c->fraction_within_95
+      out << "    " << std::setw(15) << ""
+          << "its uncertainty: horizontal NEES " << std::setprecision(3) << c->mean_horizontal_nees
+          << " (2 if honest), " << std::setprecision(1) << 100.0 * c->fraction_within_95
           << " % inside the 95 % ellipse, heading NEES " << std::setprecision(3) << c->mean_yaw_nees
           << " (1 if honest)\n";
     }
@@ -110,10 +112,11 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
   }
   if (r.can) {
     const can::PublisherStats& c = r.can->publisher;
-    out << "  can: " << c.poses_published << " poses published (" << c.poses_withheld << " withheld by the mode, "
-        << c.poses_rate_limited << " over the rate); frames " << c.frames_sent << " sent, " << c.frames_queued
-        << " queued, " << c.frames_refused << " refused, " << r.can->tx_dropped << " dropped; "
-        << c.saturated_signals << " saturated signals\n";
+    out << "  can: " << c.poses_published << " poses published (" << c.poses_withheld
+        << " withheld by the mode, " << c.poses_rate_limited << " over the rate); frames "
+        << c.frames_sent << " sent, " << c.frames_queued << " queued, " << c.frames_refused
+        << " refused, " << r.can->tx_dropped << " dropped; " << c.saturated_signals
+        << " saturated signals\n";
   }
   for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
   for (const auto& e : r.task_errors) out << "  error: " << e << "\n";
@@ -123,7 +126,8 @@ void print_summary(std::ostream& out, const ServiceConfig& cfg, const std::strin
   for (const char* file : kEstimateFiles) {
     if (std::filesystem::exists(std::filesystem::path(out_dir) / file)) out << ", " << file;
   }
-  for (const char* file : {"fused_uncertainty.csv", "predicted_uncertainty.csv", "extrinsic.csv", "overlay.png"}) {
+  for (const char* file :
+       {"fused_uncertainty.csv", "predicted_uncertainty.csv", "extrinsic.csv", "overlay.png"}) {
     if (std::filesystem::exists(std::filesystem::path(out_dir) / file)) out << ", " << file;
   }
   out << ", config.yaml)\n";

@@ -13,7 +13,8 @@ struct CanConfig {
   bool enabled = false;
   std::string interface = "can0";  // 1-15 characters: can0, vcan0, ...
   bool fd = false;                 // open the socket for CAN FD (the messages stay classic)
-  CanPoseStream pose_stream = CanPoseStream::kFused;  // fused|lidar|visual|predicted: which estimate is sent
+  CanPoseStream pose_stream =
+      CanPoseStream::kFused;  // fused|lidar|visual|predicted: which estimate is sent
   // Rates (Hz). The pose group (DL_PoseTime/Position/Attitude) with DL_Velocity and DL_PoseQuality
   // goes out with each new pose of the stream, at most at pose_rate_hz; the others are periodic.
   double pose_rate_hz = 10.0;         // (0, 1000]

@@ -15,11 +15,10 @@ constexpr NumberRange kReconnectMs = NumberRange::above(0, 60000);
 constexpr std::size_t kMaxInterfaceName = 15;  // IFNAMSIZ - 1
 
 const ChoiceTable<CanPoseStream>& pose_stream_choices() {
-  static const ChoiceTable<CanPoseStream> choices = {
-      {"fused", CanPoseStream::kFused},
-      {"lidar", CanPoseStream::kLidar},
-      {"visual", CanPoseStream::kVisual},
-      {"predicted", CanPoseStream::kPredicted}};
+  static const ChoiceTable<CanPoseStream> choices = {{"fused", CanPoseStream::kFused},
+                                                     {"lidar", CanPoseStream::kLidar},
+                                                     {"visual", CanPoseStream::kVisual},
+                                                     {"predicted", CanPoseStream::kPredicted}};
   return choices;
 }
 

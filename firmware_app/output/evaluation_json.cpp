@@ -93,17 +93,20 @@ nlohmann::json to_json(const EvaluationSummary& summary) {
                                       : nlohmann::json(nullptr);
   if (summary.covariance_consistency) {
     const est::CovarianceConsistency& c = *summary.covariance_consistency;
-    const auto figure = [&c](double v) { return c.samples > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    json["covariance_consistency"] = {{"samples", c.samples},
-                                      {"without_uncertainty", c.without_uncertainty},
-                                      {"invalid_uncertainty", c.invalid_uncertainty},
-                                      {"mean_horizontal_nees", figure(c.mean_horizontal_nees)},
-                                      {"honest_mean_horizontal_nees", 2.0},
-                                      {"fraction_within_95_percent_ellipse", figure(c.fraction_within_95)},
-                                      {"mean_yaw_nees", figure(c.mean_yaw_nees)},
-                                      {"honest_mean_yaw_nees", 1.0},
-                                      {"rms_horizontal_error_m", figure(c.rms_horizontal_error_m)},
-                                      {"rms_horizontal_sigma_m", figure(c.rms_horizontal_sigma_m)}};
+    const auto figure = [&c](double v) {
+      return c.samples > 0 ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    json["covariance_consistency"] = {
+        {"samples", c.samples},
+        {"without_uncertainty", c.without_uncertainty},
+        {"invalid_uncertainty", c.invalid_uncertainty},
+        {"mean_horizontal_nees", figure(c.mean_horizontal_nees)},
+        {"honest_mean_horizontal_nees", 2.0},
+        {"fraction_within_95_percent_ellipse", figure(c.fraction_within_95)},
+        {"mean_yaw_nees", figure(c.mean_yaw_nees)},
+        {"honest_mean_yaw_nees", 1.0},
+        {"rms_horizontal_error_m", figure(c.rms_horizontal_error_m)},
+        {"rms_horizontal_sigma_m", figure(c.rms_horizontal_sigma_m)}};
   }
   return json;
 }

@@ -123,17 +123,19 @@ void write_rpe(std::ostream& out, const EvaluationSummary& summary) {
 void write_covariance_consistency(std::ostream& out, const est::CovarianceConsistency& c) {
   out << "Reported uncertainty (unaligned error against it; honest: NEES 2 and 1, 95 % inside):\n";
   if (c.samples == 0) {
-    out << "  no pose with a usable reported uncertainty (" << c.without_uncertainty << " without one, "
-        << c.invalid_uncertainty << " invalid)\n";
+    out << "  no pose with a usable reported uncertainty (" << c.without_uncertainty
+        << " without one, " << c.invalid_uncertainty << " invalid)\n";
     return;
   }
-  out << "  " << c.samples << " poses: horizontal NEES " << fixed(c.mean_horizontal_nees, kNeesDecimals) << ", "
-      << fixed(100.0 * c.fraction_within_95, kPercentDecimals) << " % inside the 95 % ellipse, heading NEES "
-      << fixed(c.mean_yaw_nees, kNeesDecimals) << "; RMS error " << fixed(c.rms_horizontal_error_m, kMetreDecimals)
+  out << "  " << c.samples << " poses: horizontal NEES "
+      << fixed(c.mean_horizontal_nees, kNeesDecimals) << ", "
+      << fixed(100.0 * c.fraction_within_95, kPercentDecimals)
+      << " % inside the 95 % ellipse, heading NEES " << fixed(c.mean_yaw_nees, kNeesDecimals)
+      << "; RMS error " << fixed(c.rms_horizontal_error_m, kMetreDecimals)
       << " m against RMS sigma " << fixed(c.rms_horizontal_sigma_m, kMetreDecimals) << " m\n";
   if (c.without_uncertainty + c.invalid_uncertainty > 0) {
-    out << "  left out: " << c.without_uncertainty << " poses without an uncertainty, " << c.invalid_uncertainty
-        << " with an invalid one\n";
+    out << "  left out: " << c.without_uncertainty << " poses without an uncertainty, "
+        << c.invalid_uncertainty << " with an invalid one\n";
   }
 }
 

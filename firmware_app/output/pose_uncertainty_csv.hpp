@@ -33,8 +33,8 @@ class PoseUncertaintyCsvWriter {
 // order. Any violation throws std::runtime_error "FILE:LINE: what: 'text'".
 std::vector<est::ReportedPoseUncertainty> read_pose_uncertainty_csv(const std::string& path);
 
-// The uncertainty file that goes with an estimate file of a run (fused.tum -> fused_uncertainty.csv);
-// empty for a file that has none.
+// The uncertainty file that goes with an estimate file of a run (fused.tum ->
+// fused_uncertainty.csv); empty for a file that has none.
 std::string uncertainty_file_for(const std::string& estimate_file);
 
 }  // namespace deckloc::app

@@ -37,10 +37,11 @@ struct EvaluationSummary {
 };
 
 // Throws std::invalid_argument for unordered trajectories or invalid options (see the configs).
-// `uncertainty`, when given: what the estimator reported with its poses (covariance_consistency.hpp).
-EvaluationSummary evaluate_trajectories(const est::Trajectory& ground_truth,
-                                        const est::Trajectory& estimate,
-                                        const EvaluationOptions& options = {},
-                                        const std::vector<est::ReportedPoseUncertainty>* uncertainty = nullptr);
+// `uncertainty`, when given: what the estimator reported with its poses
+// (covariance_consistency.hpp).
+EvaluationSummary evaluate_trajectories(
+    const est::Trajectory& ground_truth, const est::Trajectory& estimate,
+    const EvaluationOptions& options = {},
+    const std::vector<est::ReportedPoseUncertainty>* uncertainty = nullptr);
 
 }  // namespace deckloc::app

@@ -66,7 +66,7 @@ enum class TrajectoryStream : std::uint8_t { kGroundTruth, kFused, kVisual, kLid
 // trajectories carry none (known = false): they have no absolute covariance.
 struct PoseQuality {
   bool known = false;
-  std::array<double, 6> position_covariance{};  // deck x, y, z: xx, xy, xz, yy, yz, zz (m²)
+  std::array<double, 6> position_covariance{};   // deck x, y, z: xx, xy, xz, yy, yz, zz (m²)
   double yaw_variance = 0;                       // the heading (rad²)
   bool camera_used = false, lidar_used = false;  // the sensor's motion entered this pose
   bool coasted = false;                          // no sensor did: the motion model carried it

@@ -2,8 +2,6 @@
 // odometry queue through est::fusion::FusionEstimator; the fused T_deck_body at every lidar-rate
 // node to the output (fused.tum, and the kFused stream that CAN publishes), fusion health changes
 // (ok / a sensor excluded, with the reason / coasting) to health.csv.
-#include "firmware_app/service/processing_tasks.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +12,7 @@
 #include "estimation/fusion/fusion_estimator.hpp"
 #include "estimation/geometry/rigid_transform.hpp"
 #include "firmware_app/config/transform_config.hpp"
+#include "firmware_app/service/processing_tasks.hpp"
 #include "firmware_app/service/task_loop.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
@@ -35,8 +34,10 @@ PoseQuality quality_of(const fu::FusedPose& f, bool prediction) {
   q.position_covariance = {P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2)};
   q.yaw_variance = u.yaw_variance;
   q.coasted = f.coasted;
-  const bool camera_in_node = fu::factors_used(f.sensors[static_cast<int>(fu::Sensor::kCamera)].verdict);
-  const bool lidar_in_node = fu::factors_used(f.sensors[static_cast<int>(fu::Sensor::kLidar)].verdict);
+  const bool camera_in_node =
+      fu::factors_used(f.sensors[static_cast<int>(fu::Sensor::kCamera)].verdict);
+  const bool lidar_in_node =
+      fu::factors_used(f.sensors[static_cast<int>(fu::Sensor::kLidar)].verdict);
   q.camera_used = prediction ? !f.coasted : camera_in_node;
   q.lidar_used = lidar_in_node;
   return q;
@@ -171,7 +172,8 @@ class FusionRunner {
       publish(fused);
       publish_predicted(fused, false);
     }
-    if (const std::optional<fu::FusedPose> ahead = fusion_.predicted()) publish_predicted(*ahead, true);
+    if (const std::optional<fu::FusedPose> ahead = fusion_.predicted())
+      publish_predicted(*ahead, true);
   }
 
  private:
@@ -283,7 +285,8 @@ class FusionRunner {
     const TimeNs stamp = from_seconds(pose_out.stamp_s);
     // Half a camera period of slack: frames do not fall exactly on the output period. Never back
     // in time: a node can be older than the frames the last prediction reached.
-    if (predicted_any_ && (stamp <= last_predicted_ || stamp < last_predicted_ + prediction_period_ - prediction_slack_)) {
+    if (predicted_any_ && (stamp <= last_predicted_ ||
+                           stamp < last_predicted_ + prediction_period_ - prediction_slack_)) {
       return;
     }
     predicted_any_ = true;

@@ -10,8 +10,8 @@
 #include "firmware_app/output/pose_uncertainty_csv.hpp"
 #include "firmware_app/output/run_report_overlay.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
-#include "firmware_app/service/processing_tasks.hpp"
 #include "firmware_app/runtime/task_stats.hpp"
+#include "firmware_app/service/processing_tasks.hpp"
 #include "sim_hal/replay/pose_conversions.hpp"
 
 namespace deckloc::app {
@@ -42,13 +42,15 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
     fused_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/fused.tum", "fusion (factor graph, issue 7): T_deck_body at each lidar-rate node, "
                                 "from fusion.initial_pose");
-    fused_uncertainty_ = std::make_unique<PoseUncertaintyCsvWriter>(out_dir + "/fused_uncertainty.csv");
+    fused_uncertainty_ =
+        std::make_unique<PoseUncertaintyCsvWriter>(out_dir + "/fused_uncertainty.csv");
   }
   if (p_.config.fusion.enabled && p_.config.visual_odometry.enabled && p_.config.sensors.camera.enabled) {
     predicted_ = std::make_unique<TumTrajectoryWriter>(
         out_dir + "/predicted.tum", "fusion's forward prediction (issue 7): the latest fused node carried forward "
                                     "by the visual increments since, at output.pose_rate_hz");
-    predicted_uncertainty_ = std::make_unique<PoseUncertaintyCsvWriter>(out_dir + "/predicted_uncertainty.csv");
+    predicted_uncertainty_ =
+        std::make_unique<PoseUncertaintyCsvWriter>(out_dir + "/predicted_uncertainty.csv");
   }
   if (p_.config.lidar_odometry.enabled && p_.config.sensors.lidar.enabled) {
     lidar_odometry_ = std::make_unique<TumTrajectoryWriter>(

@@ -53,9 +53,11 @@ TEST(CanConfig, OverridesGoThroughTheSameChecks) {
       load_config_from_string(kMinimalConfig, kTestSource, {"can.enabled=true", "can.pose_stream=visual"});
   EXPECT_TRUE(cfg.can.enabled);
   EXPECT_EQ(cfg.can.pose_stream, CanPoseStream::kVisual);
-  EXPECT_EQ(load_config_from_string(kMinimalConfig, kTestSource, {"can.pose_stream=predicted"}).can.pose_stream,
+  EXPECT_EQ(load_config_from_string(kMinimalConfig, kTestSource, {"can.pose_stream=predicted"})
+                .can.pose_stream,
             CanPoseStream::kPredicted);
-  EXPECT_TRUE(contains_all(load_error(kMinimalConfig, {"can.pose_stream=smoothed"}), {"can.pose_stream", "smoothed"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig, {"can.pose_stream=smoothed"}),
+                           {"can.pose_stream", "smoothed"}));
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig, {"can.heartbeat_rate_hz=500"}), {"can.heartbeat_rate_hz", "500"}));
 }
 

@@ -100,7 +100,8 @@ TEST(CanPublisher, APoseOfTheStreamSendsThePoseGroupThatDecodesToIt) {
 
 // A fused pose with its quality: standard deviations of deck x, y and the heading, which
 // sensors it rests on, and the state those make.
-TrajectorySample fused_at(double t, double var_x, double var_y, double yaw_sigma_deg, bool camera, bool lidar) {
+TrajectorySample fused_at(double t, double var_x, double var_y, double yaw_sigma_deg, bool camera,
+                          bool lidar) {
   TrajectorySample p = pose_at(t, 10.0 * t, 0, 0, TrajectoryStream::kFused);
   p.quality.known = true;
   p.quality.position_covariance = {var_x, 0.001, 0.0, var_y, 0.0, 1e-4};
@@ -144,7 +145,9 @@ TEST(CanPublisher, PoseQualityCarriesTheFusedSigmasAndTheSensorsUsed) {
   RecordingBus lidar_bus;
   CanPublisher lidar_rig(cfg, {false, true, true, false, true}, lidar_bus);
   lidar_rig.on_pose(fused_at(1.0, 0.0144, 0.0009, 0.4, false, true));
-  EXPECT_EQ(decoded_with_id(lidar_bus, MessageId::kPoseQuality).at(0).values[pose_quality::kFusionState], 3.0);
+  EXPECT_EQ(
+      decoded_with_id(lidar_bus, MessageId::kPoseQuality).at(0).values[pose_quality::kFusionState],
+      3.0);
 }
 
 TEST(CanPublisher, ThePredictedStreamSaysSoAndCarriesItsQuality) {
@@ -163,7 +166,7 @@ TEST(CanPublisher, ThePredictedStreamSaysSoAndCarriesItsQuality) {
   }
   const auto time = decoded_with_id(bus, MessageId::kPoseTime);
   const auto q = decoded_with_id(bus, MessageId::kPoseQuality);
-  ASSERT_EQ(time.size(), 3u);  // 50 Hz
+  ASSERT_EQ(time.size(), 3u);                              // 50 Hz
   EXPECT_EQ(time[0].values[pose_time::kPoseSource], 3.0);  // predicted
   EXPECT_NEAR(q[2].values[pose_quality::kStdX], 0.12, 0.005);
   EXPECT_EQ(q[2].values[pose_quality::kFusionState], 1.0);

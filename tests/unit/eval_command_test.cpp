@@ -195,22 +195,29 @@ TEST_F(EvalCommand, AReportedUncertaintyIsJudgedAgainstTheUnalignedError) {
     for (int i = 0; i <= 40; ++i) w.append(from_seconds(0.1 * i), q);
     w.close();
   }
-  const CommandResult result = run({"--gt", files.gt_path, "--est", files.est_path, "--uncertainty", path});
+  const CommandResult result =
+      run({"--gt", files.gt_path, "--est", files.est_path, "--uncertainty", path});
   ASSERT_EQ(result.exit_code, kEvalExitOk) << result.err;
-  EXPECT_NE(result.out.find("41 poses: horizontal NEES 0.304, 100.000 % inside the 95 % ellipse, heading NEES 0.000"),
-            std::string::npos)
+  EXPECT_NE(
+      result.out.find(
+          "41 poses: horizontal NEES 0.304, 100.000 % inside the 95 % ellipse, heading NEES 0.000"),
+      std::string::npos)
       << result.out;
-  const CommandResult json = run({"--format", "json", "--gt", files.gt_path, "--est", files.est_path, "--uncertainty", path});
+  const CommandResult json = run(
+      {"--format", "json", "--gt", files.gt_path, "--est", files.est_path, "--uncertainty", path});
   ASSERT_EQ(json.exit_code, kEvalExitOk) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
-  EXPECT_NEAR(j["covariance_consistency"]["mean_horizontal_nees"].get<double>(), (0.0135 + 0.0625) / 0.25, 1e-4);
+  EXPECT_NEAR(j["covariance_consistency"]["mean_horizontal_nees"].get<double>(),
+              (0.0135 + 0.0625) / 0.25, 1e-4);
   EXPECT_EQ(j["covariance_consistency"]["samples"], 41);
   EXPECT_EQ(j["inputs"]["uncertainty"], path);
   // Without --uncertainty there is no such section; a damaged file fails naming it.
-  EXPECT_FALSE(nlohmann::json::parse(run({"--format", "json", "--gt", files.gt_path, "--est", files.est_path}).out)
+  EXPECT_FALSE(nlohmann::json::parse(
+                   run({"--format", "json", "--gt", files.gt_path, "--est", files.est_path}).out)
                    .contains("covariance_consistency"));
   std::ofstream(test::scratch_path("bad.csv")) << "not a header\n";
-  const CommandResult bad = run({"--gt", files.gt_path, "--est", files.est_path, "--uncertainty", test::scratch_path("bad.csv")});
+  const CommandResult bad = run({"--gt", files.gt_path, "--est", files.est_path, "--uncertainty",
+                                 test::scratch_path("bad.csv")});
   EXPECT_EQ(bad.exit_code, kEvalExitFailure);
   EXPECT_NE(bad.err.find("bad.csv:1: expected the header"), std::string::npos) << bad.err;
 }

@@ -19,7 +19,8 @@ struct Drawn {
 
 // Errors drawn from `truth` (horizontal, heading sigma `yaw_sigma`), reported as `reported_scale`
 // times that covariance.
-Drawn draw(int n, const Eigen::Matrix2d& truth, double yaw_sigma, double reported_scale, unsigned seed) {
+Drawn draw(int n, const Eigen::Matrix2d& truth, double yaw_sigma, double reported_scale,
+           unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal;
   const Eigen::Matrix2d L = truth.llt().matrixL();
@@ -32,7 +33,8 @@ Drawn draw(int n, const Eigen::Matrix2d& truth, double yaw_sigma, double reporte
     p.gt_pose.linear() = Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d::UnitZ()).matrix();
     p.est_pose = p.gt_pose;
     p.est_pose.translation().head<2>() += L * Eigen::Vector2d(normal(rng), normal(rng));
-    p.est_pose.linear() = Eigen::AngleAxisd(0.01 * i + yaw_sigma * normal(rng), Eigen::Vector3d::UnitZ()).matrix();
+    p.est_pose.linear() =
+        Eigen::AngleAxisd(0.01 * i + yaw_sigma * normal(rng), Eigen::Vector3d::UnitZ()).matrix();
     d.pairs.push_back(p);
     ReportedPoseUncertainty u;
     u.t = p.t;
@@ -43,7 +45,9 @@ Drawn draw(int n, const Eigen::Matrix2d& truth, double yaw_sigma, double reporte
   return d;
 }
 
-Eigen::Matrix2d some_covariance() { return (Eigen::Matrix2d() << 0.04, 0.012, 0.012, 0.01).finished(); }
+Eigen::Matrix2d some_covariance() {
+  return (Eigen::Matrix2d() << 0.04, 0.012, 0.012, 0.01).finished();
+}
 
 TEST(CovarianceConsistency, AnHonestCovarianceGivesNeesTwoAndOneAndNinetyFivePercentInside) {
   const Drawn d = draw(20000, some_covariance(), 0.003, 1.0, 3);

@@ -62,7 +62,8 @@ TEST(DeckPoseUncertainty, MatchesTheSpreadOfPerturbedPosesWhenTilted) {
     const Vector6d d = L * z;
     // T ⊞ δ = T·(Exp(δθ), δt) (se3_tangent.hpp).
     const Eigen::Vector3d p = T.translation() + T.linear() * d.head<3>() - T.translation();
-    const Eigen::Matrix3d R = T.linear() * Eigen::AngleAxisd(d.tail<3>().norm(), d.tail<3>().normalized()).matrix();
+    const Eigen::Matrix3d R =
+        T.linear() * Eigen::AngleAxisd(d.tail<3>().norm(), d.tail<3>().normalized()).matrix();
     const double dy = std::remainder(yaw_of(R) - yaw_of(T.linear()), 2 * M_PI);
     position += p * p.transpose();
     yaw += dy * dy;
@@ -71,13 +72,15 @@ TEST(DeckPoseUncertainty, MatchesTheSpreadOfPerturbedPosesWhenTilted) {
   yaw /= kSamples;
   // Sampling error of a variance: ~sqrt(2 / N) = 0.3 % of it.
   for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(u.position_covariance(r, k), position(r, k), 2e-4) << r << "," << k;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(u.position_covariance(r, k), position(r, k), 2e-4) << r << "," << k;
   }
   EXPECT_NEAR(u.yaw_variance, yaw, 0.02 * yaw);
   // The deck-vertical part of the rotation alone would be off: at 25 degrees of pitch a turn
   // about the body's z moves the heading by 1 / cos(pitch) of it (the tan(pitch) term), where
   // the deck's vertical sees cos(pitch) of it.
-  const Eigen::Matrix3d rotation_deck = T.linear() * c.bottomRightCorner<3, 3>() * T.linear().transpose();
+  const Eigen::Matrix3d rotation_deck =
+      T.linear() * c.bottomRightCorner<3, 3>() * T.linear().transpose();
   EXPECT_GT(std::abs(rotation_deck(2, 2) - yaw), 0.1 * yaw);
 }
 

@@ -1,12 +1,13 @@
 // fused_uncertainty.csv / predicted_uncertainty.csv: what is written reads back as the horizontal
 // covariance and heading variance it came from, and a damaged file is refused naming its line.
+#include "firmware_app/output/pose_uncertainty_csv.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
-#include "firmware_app/output/pose_uncertainty_csv.hpp"
 #include "temp_dir.hpp"
 
 namespace deckloc::app {
@@ -52,7 +53,8 @@ TEST(PoseUncertaintyCsv, WhatIsWrittenReadsBackAndUnknownQualitiesAreNotWritten)
   std::string header, row;
   std::getline(f, header);
   std::getline(f, row);
-  EXPECT_EQ(header, "stamp_s,std_x_m,std_y_m,std_z_m,corr_xy,std_yaw_rad,camera_used,lidar_used,coasted");
+  EXPECT_EQ(header,
+            "stamp_s,std_x_m,std_y_m,std_z_m,corr_xy,std_yaw_rad,camera_used,lidar_used,coasted");
   EXPECT_EQ(row, "0.100000000,0.02,0.03,0.02,0.166667,0.001,1,0,0");
 }
 
@@ -63,22 +65,31 @@ TEST(PoseUncertaintyCsv, ADamagedFileIsRefusedNamingItsLine) {
     std::ofstream(path) << text;
     return path;
   };
-  const std::string header = "stamp_s,std_x_m,std_y_m,std_z_m,corr_xy,std_yaw_rad,camera_used,lidar_used,coasted\n";
+  const std::string header =
+      "stamp_s,std_x_m,std_y_m,std_z_m,corr_xy,std_yaw_rad,camera_used,lidar_used,coasted\n";
   const std::string good = "0.1,0.02,0.03,0.02,0.1,0.001,1,1,0\n";
-  EXPECT_NE(error_reading(with("h.csv", "t,x\n" + good)).find("h.csv:1: expected the header"), std::string::npos);
-  EXPECT_NE(error_reading(with("n.csv", header + good + "0.2,0.02,0.03\n")).find("n.csv:3: expected 9"),
+  EXPECT_NE(error_reading(with("h.csv", "t,x\n" + good)).find("h.csv:1: expected the header"),
             std::string::npos);
-  EXPECT_NE(error_reading(with("s.csv", header + "0.1,-0.02,0.03,0.02,0.1,0.001,1,1,0\n")).find("s.csv:2: a standard deviation"),
+  EXPECT_NE(
+      error_reading(with("n.csv", header + good + "0.2,0.02,0.03\n")).find("n.csv:3: expected 9"),
+      std::string::npos);
+  EXPECT_NE(error_reading(with("s.csv", header + "0.1,-0.02,0.03,0.02,0.1,0.001,1,1,0\n"))
+                .find("s.csv:2: a standard deviation"),
             std::string::npos);
-  EXPECT_NE(error_reading(with("c.csv", header + "0.1,0.02,0.03,0.02,1.5,0.001,1,1,0\n")).find("corr_xy outside"),
+  EXPECT_NE(error_reading(with("c.csv", header + "0.1,0.02,0.03,0.02,1.5,0.001,1,1,0\n"))
+                .find("corr_xy outside"),
             std::string::npos);
-  EXPECT_NE(error_reading(with("b.csv", header + "0.1,0.02,0.03,0.02,0.1,0.001,2,1,0\n")).find("are 0 or 1"),
+  EXPECT_NE(error_reading(with("b.csv", header + "0.1,0.02,0.03,0.02,0.1,0.001,2,1,0\n"))
+                .find("are 0 or 1"),
             std::string::npos);
-  EXPECT_NE(error_reading(with("x.csv", header + "0.1,0.02,abc,0.02,0.1,0.001,1,1,0\n")).find("field 3 is not"),
+  EXPECT_NE(error_reading(with("x.csv", header + "0.1,0.02,abc,0.02,0.1,0.001,1,1,0\n"))
+                .find("field 3 is not"),
             std::string::npos);
-  EXPECT_NE(error_reading(with("t.csv", header + good + "0.05,0.02,0.03,0.02,0.1,0.001,1,1,0\n")).find("time goes backwards"),
+  EXPECT_NE(error_reading(with("t.csv", header + good + "0.05,0.02,0.03,0.02,0.1,0.001,1,1,0\n"))
+                .find("time goes backwards"),
             std::string::npos);
-  EXPECT_NE(error_reading((dir / "absent.csv").string()).find("absent.csv: cannot open"), std::string::npos);
+  EXPECT_NE(error_reading((dir / "absent.csv").string()).find("absent.csv: cannot open"),
+            std::string::npos);
   EXPECT_EQ(error_reading(with("ok.csv", header + good)), "no error");
 }
 

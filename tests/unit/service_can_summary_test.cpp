@@ -3,13 +3,12 @@
 // frame waits in the driver's queue until its deadline and is counted as dropped, never lost
 // silently, and the run goes on.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "cli_runner.hpp"
 #include "temp_dir.hpp"
@@ -29,10 +28,12 @@ std::size_t poses_in(const fs::path& tum) {
 TEST(ServiceCanSummary, MetricsCountThePosesPublishedAndTheFramesTheBusNeverTook) {
   test::TempDir dir;
   const fs::path out = dir / "run";
-  const test::CliResult r = test::run_deckloc(
-      "run --config " DECKLOC_SOURCE_DIR "/config/scenarios/nominal.yaml --set sim.duration_s=1.5"
-      " --set sensors.camera.enabled=false --set can.enabled=true --set can.interface=dlnone0 --out " +
-      out.string());
+  const test::CliResult r =
+      test::run_deckloc("run --config " DECKLOC_SOURCE_DIR
+                        "/config/scenarios/nominal.yaml --set sim.duration_s=1.5"
+                        " --set sensors.camera.enabled=false --set can.enabled=true --set "
+                        "can.interface=dlnone0 --out " +
+                        out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const YAML::Node can = YAML::LoadFile((out / "metrics.json").string())["can"];  // JSON is YAML
   ASSERT_TRUE(can) << "metrics.json has no can section";
@@ -44,7 +45,8 @@ TEST(ServiceCanSummary, MetricsCountThePosesPublishedAndTheFramesTheBusNeverTook
   EXPECT_EQ(can["frames_sent"].as<std::uint64_t>(), 0u);
   EXPECT_GT(can["frames_queued"].as<std::uint64_t>(), 0u);
   EXPECT_GT(can["tx_dropped"].as<std::uint64_t>(), 0u);
-  EXPECT_NE(r.out.find("  can: " + std::to_string(can["poses_published"].as<std::size_t>()) + " poses published"),
+  EXPECT_NE(r.out.find("  can: " + std::to_string(can["poses_published"].as<std::size_t>()) +
+                       " poses published"),
             std::string::npos)
       << r.out;
 }
@@ -52,10 +54,11 @@ TEST(ServiceCanSummary, MetricsCountThePosesPublishedAndTheFramesTheBusNeverTook
 TEST(ServiceCanSummary, WithoutCanThereIsNoCanSection) {
   test::TempDir dir;
   const fs::path out = dir / "run";
-  const test::CliResult r = test::run_deckloc("run --config " DECKLOC_SOURCE_DIR
-                                              "/config/scenarios/nominal.yaml --set sim.duration_s=0.5"
-                                              " --set sensors.camera.enabled=false --out " +
-                                              out.string());
+  const test::CliResult r =
+      test::run_deckloc("run --config " DECKLOC_SOURCE_DIR
+                        "/config/scenarios/nominal.yaml --set sim.duration_s=0.5"
+                        " --set sensors.camera.enabled=false --out " +
+                        out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(YAML::LoadFile((out / "metrics.json").string())["can"]);
   EXPECT_EQ(r.out.find("  can: "), std::string::npos);

@@ -4,13 +4,12 @@
 // node after the gap waited for visual frames that never come), and the uncertainty it reports
 // with each pose.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <yaml-cpp/yaml.h>
 
 #include "cli_runner.hpp"
 #include "firmware_app/output/pose_uncertainty_csv.hpp"
@@ -73,7 +72,8 @@ TEST(ServiceFusionSummary, MetricsCountTheNodesAndEachSensorsVerdictsAndTheOutpu
 
   // Each fused pose's uncertainty beside it (fused_uncertainty.csv): the same stamps, resting on
   // the lidar alone, and wider after the gap than before it (one lidar motion over 0.6 s).
-  const std::vector<est::ReportedPoseUncertainty> u = read_pose_uncertainty_csv((out / "fused_uncertainty.csv").string());
+  const std::vector<est::ReportedPoseUncertainty> u =
+      read_pose_uncertainty_csv((out / "fused_uncertainty.csv").string());
   ASSERT_EQ(u.size(), stamps.size());
   for (std::size_t i = 0; i < u.size(); ++i) EXPECT_NEAR(u[i].t, stamps[i], 1e-9) << i;
   std::ifstream rows(out / "fused_uncertainty.csv");
@@ -84,8 +84,8 @@ TEST(ServiceFusionSummary, MetricsCountTheNodesAndEachSensorsVerdictsAndTheOutpu
   ASSERT_NEAR(u[after].t, 1.3, 1e-6);
   EXPECT_GT(u[after].horizontal_covariance.trace(), u[before].horizontal_covariance.trace());
   // And judged against the truth in metrics.json and the summary.
-  const YAML::Node consistency =
-      YAML::LoadFile((out / "metrics.json").string())["accuracy"]["fused.tum"]["covariance_consistency"];
+  const YAML::Node consistency = YAML::LoadFile(
+      (out / "metrics.json").string())["accuracy"]["fused.tum"]["covariance_consistency"];
   ASSERT_TRUE(consistency) << "metrics.json has no covariance_consistency for fused.tum";
   EXPECT_EQ(consistency["samples"].as<std::size_t>(), stamps.size());
   EXPECT_GT(consistency["mean_horizontal_nees"].as<double>(), 0.0);
