@@ -57,6 +57,10 @@ CovarianceConsistency covariance_consistency(
     yaw_nees += yaw_error * yaw_error / u->yaw_variance;
     squared_error += e.squaredNorm();
     variance += u->horizontal_covariance.trace();
+    const Eigen::Matrix2d& P = u->horizontal_covariance;
+    const double half_trace = 0.5 * P.trace();
+    const double largest = half_trace + std::sqrt(std::max(0.0, half_trace * half_trace - P.determinant()));
+    c.series.push_back({p.t, e.norm(), std::sqrt(kChiSquare2Dof95 * largest)});
     ++c.samples;
   }
   if (c.samples == 0) return c;

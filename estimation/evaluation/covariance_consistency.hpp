@@ -26,6 +26,15 @@ struct ReportedPoseUncertainty {
   double yaw_variance = 0;                                          // rad²
 };
 
+// One judged pose, for plots: its horizontal error and the radius of its 95 % ellipse's long axis
+// (sqrt(chi-square quantile x largest eigenvalue): the error of an honest report stays inside it
+// 95 % of the time, whichever way it points).
+struct UncertaintySeriesSample {
+  double t = 0;
+  double horizontal_error_m = 0;
+  double radius_95_m = 0;
+};
+
 struct CovarianceConsistency {
   std::size_t samples = 0;  // associated poses with a reported uncertainty at their time
   // Associated poses with no reported uncertainty within the tolerance of their time.
@@ -39,6 +48,7 @@ struct CovarianceConsistency {
   double mean_yaw_nees = 0;  // 1 when honest
   double rms_horizontal_error_m = 0;
   double rms_horizontal_sigma_m = 0;  // sqrt of the mean of σx² + σy²
+  std::vector<UncertaintySeriesSample> series;  // one per judged pose, in the estimate's order
 };
 
 // `uncertainty` in time order (std::invalid_argument otherwise); each pair takes the uncertainty

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "firmware_app/output/pose_uncertainty_csv.hpp"
 #include "firmware_app/output/run_report_sections.hpp"
 #include "firmware_app/output/run_report_svg.hpp"
 #include "firmware_app/output/tum_trajectory_io.hpp"
@@ -84,6 +85,15 @@ RunReportInputs load_run_report_inputs(const std::string& run_dir) {
   in.timing = report::read_timing_csv((dir / "timing.csv").string());
   in.extrinsic = report::read_extrinsic_csv((dir / "extrinsic.csv").string());
   in.fusion = report::read_fusion_account((dir / "metrics.json").string());
+  const std::filesystem::path uncertainty = dir / uncertainty_file_for("fused.tum");
+  if (std::filesystem::exists(uncertainty)) {
+    in.fused_uncertainty_present = true;
+    try {
+      in.fused_uncertainty = read_pose_uncertainty_csv(uncertainty.string());
+    } catch (const std::exception& e) {
+      in.fused_uncertainty_problem = e.what();
+    }
+  }
   read_overlay(dir / kOverlayPngFile, in);
   return in;
 }
@@ -103,6 +113,7 @@ std::string build_run_report_html(const RunReportInputs& inputs) {
                     "files beside it.");
   html += top_view_section(inputs, estimates, intervals);
   html += error_section(estimates, intervals, span);
+  html += uncertainty_section(inputs, estimates, intervals, span);
   html += health_section(inputs, intervals, span);
   html += calibration_section(inputs, span);
   html += overlay_section(inputs);
@@ -125,6 +136,9 @@ RunReportResult write_run_report(const std::string& run_dir) {
       if (!t.problem.empty()) result.problems.push_back(t.problem);
     }
     if (!inputs.overlay_problem.empty()) result.problems.push_back(inputs.overlay_problem);
+    if (!inputs.fused_uncertainty_problem.empty()) {
+      result.problems.push_back(inputs.fused_uncertainty_problem);
+    }
     html = build_run_report_html(inputs);
   } catch (const std::exception& e) {
     result.problems.push_back(std::string("report.html not written: ") + e.what());

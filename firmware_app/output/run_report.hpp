@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "estimation/evaluation/covariance_consistency.hpp"
 #include "estimation/evaluation/trajectory.hpp"
 #include "firmware_app/output/run_report_inputs.hpp"
 
@@ -43,6 +44,10 @@ struct RunReportInputs {
   report::LoadedRows<report::TimingRow> timing;
   report::LoadedRows<report::ExtrinsicRow> extrinsic;
   report::FusionAccount fusion;  // from metrics.json
+  // fused_uncertainty.csv: fusion's uncertainty with each fused pose (pose_uncertainty_csv.hpp).
+  bool fused_uncertainty_present = false;
+  std::vector<est::ReportedPoseUncertainty> fused_uncertainty;
+  std::string fused_uncertainty_problem;  // why it could not be read, empty when fine
   bool overlay_present = false;
   std::string overlay_png;      // the file's bytes when it is a PNG
   std::string overlay_problem;  // why it is not shown, when present but unusable

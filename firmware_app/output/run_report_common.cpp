@@ -53,7 +53,11 @@ std::vector<EstimateEvaluation> evaluate_for_report(const RunReportInputs& input
     e.poses = t.poses;
     if (have_gt && !t.poses.empty()) {
       try {
-        e.summary = evaluate_trajectories(inputs.ground_truth.poses, t.poses);
+        // Fusion's reported uncertainty is judged with its poses (the uncertainty section).
+        const bool judged = t.file == "fused.tum" && inputs.fused_uncertainty_present &&
+                            inputs.fused_uncertainty_problem.empty();
+        e.summary = evaluate_trajectories(inputs.ground_truth.poses, t.poses, {},
+                                          judged ? &inputs.fused_uncertainty : nullptr);
         if (e.summary->ate.alignment_valid) {
           for (est::TimedPose& p : e.poses) p.T = e.summary->ate.T_gt_est * p.T;
           e.aligned = true;

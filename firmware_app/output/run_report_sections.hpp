@@ -62,6 +62,11 @@ std::string top_view_section(const RunReportInputs& inputs,
                              const std::vector<HealthInterval>& intervals);
 std::string error_section(const std::vector<EstimateEvaluation>& estimates,
                           const std::vector<HealthInterval>& intervals, const TimeSpan& span);
+// Fusion's reported uncertainty against its error: the unaligned horizontal error of each fused
+// pose and the radius of its reported 95 % ellipse, with the NEES figures.
+std::string uncertainty_section(const RunReportInputs& inputs,
+                                const std::vector<EstimateEvaluation>& estimates,
+                                const std::vector<HealthInterval>& intervals, const TimeSpan& span);
 std::string health_section(const RunReportInputs& inputs,
                            const std::vector<HealthInterval>& intervals, const TimeSpan& span);
 std::string calibration_section(const RunReportInputs& inputs, const TimeSpan& span);

@@ -239,4 +239,66 @@ std::string error_section(const std::vector<EstimateEvaluation>& estimates,
   return section("error", "Position error versus time", body);
 }
 
+std::string uncertainty_section(const RunReportInputs& inputs,
+                                const std::vector<EstimateEvaluation>& estimates,
+                                const std::vector<HealthInterval>& intervals, const TimeSpan& span) {
+  const char* const title = "Reported uncertainty versus error";
+  std::string body = paragraph(
+      "Fusion's horizontal position error against ground truth as the aircraft flies with it "
+      "(unaligned: the covariance describes that error), and the radius of the 95 % ellipse "
+      "fusion reported with each pose (fused_uncertainty.csv, DL_PoseQuality on CAN). An honest "
+      "report has the error inside the radius 95 % of the time and a mean NEES of 2; far inside "
+      "it is pessimistic, outside it optimistic.");
+  if (!inputs.fused_uncertainty_problem.empty()) {
+    body += problem_list({inputs.fused_uncertainty_problem});
+  }
+  const est::CovarianceConsistency* c = nullptr;
+  const ReportTrajectory* fused = nullptr;
+  for (const EstimateEvaluation& e : estimates) {
+    if (e.summary && e.summary->covariance_consistency && e.summary->covariance_consistency->samples > 0) {
+      c = &*e.summary->covariance_consistency;
+      fused = e.trajectory;
+    }
+  }
+  if (c == nullptr) {
+    body += paragraph(inputs.fused_uncertainty_present
+                          ? "No fused pose with a usable uncertainty matched the ground truth."
+                          : "No fused_uncertainty.csv in this run (fusion off, or no ground truth to "
+                            "judge it against).",
+                      "absent");
+    return section("uncertainty", title, body);
+  }
+  body += paragraph(std::to_string(c->samples) + " poses: mean horizontal NEES " +
+                    format_number(c->mean_horizontal_nees, 3) + " (2 if honest), " +
+                    format_number(100.0 * c->fraction_within_95, 1) +
+                    " % inside the 95 % ellipse, heading NEES " + format_number(c->mean_yaw_nees, 3) +
+                    " (1 if honest); RMS error " + format_number(c->rms_horizontal_error_m, kMetreDecimals) +
+                    " m, RMS 1-sigma " + format_number(c->rms_horizontal_sigma_m, kMetreDecimals) + " m.");
+  double top = 0.0;
+  Points error, radius;
+  for (const est::UncertaintySeriesSample& s : c->series) {
+    top = std::max({top, s.horizontal_error_m, s.radius_95_m});
+    error.emplace_back(s.t, s.horizontal_error_m);
+    radius.emplace_back(s.t, s.radius_95_m);
+  }
+  const AxisRange y = {0.0, std::max(top * kErrorHeadroom, kMinHalfErrorM), "horizontal [m]"};
+  SvgPlot plot("uncertainty", {}, {span.start_s, std::max(span.end_s, span.start_s + 1e-3), "time [s]"},
+               y);
+  std::vector<LegendEntry> legend;
+  for (const HealthInterval& i : intervals) {
+    if (!is_failure_state(i.state)) continue;
+    plot.rect(i.t0_s, y.lo, std::max(i.t1_s, i.t0_s), y.hi, state_colour(i.state), kBandOpacity,
+              interval_text(i));
+    add_band_entry(legend, i.state);
+  }
+  plot.polyline(error, fused->colour, kTrackWidth);
+  plot.polyline(radius, fused->colour, kTrackWidth, true);
+  std::vector<LegendEntry> lines = {{fused->label + " error (unaligned)", fused->colour, false, false},
+                                    {"its reported 95 % radius", fused->colour, true, false}};
+  lines.insert(lines.end(), legend.begin(), legend.end());
+  plot.legend(lines);
+  body += plot.render();
+  return section("uncertainty", title, body);
+}
+
 }  // namespace deckloc::app::report

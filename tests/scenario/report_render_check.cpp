@@ -76,12 +76,18 @@ int main(int argc, char** argv) {
   const std::filesystem::path run(argv[1]);
   const std::string dom = read_file(argv[2]);
   if (dom.find("<h1>deckloc run report</h1>") == std::string::npos) fail("DOM lacks the report title");
-  for (const char* id : {"top-view", "error", "health", "calibration", "overlay", "timing"}) {
+  for (const char* id :
+       {"top-view", "error", "uncertainty", "health", "calibration", "overlay", "timing"}) {
     if (section_of(dom, id).empty()) fail(std::string("section #") + id + " missing");
   }
   // Ground truth and two odometries: at least three tracks in the top view and two error curves.
   expect_drawn(dom, "top-view", "<polyline class=\"data\"", 3);
   expect_drawn(dom, "error", "<polyline class=\"data\"", 2);
+  if (std::filesystem::exists(run / "fused_uncertainty.csv")) {
+    expect_drawn(dom, "uncertainty", "<polyline class=\"data\"", 2);
+  } else {
+    expect_absent(dom, "uncertainty", "No fused_uncertainty.csv");
+  }
   std::ifstream health(run / "health.csv");
   std::string line;
   std::size_t health_rows = 0;

@@ -60,6 +60,14 @@ TEST(CovarianceConsistency, AnHonestCovarianceGivesNeesTwoAndOneAndNinetyFivePer
   EXPECT_NEAR(c.mean_yaw_nees, 1.0, 0.04);
   EXPECT_NEAR(c.rms_horizontal_sigma_m, std::sqrt(0.05), 1e-12);
   EXPECT_NEAR(c.rms_horizontal_error_m, std::sqrt(0.05), 0.005);
+  // The series: one sample per pose, its 95 % radius from the ellipse's long axis (eigenvalues
+  // of [[0.04, 0.012], [0.012, 0.01]]: 0.025 +- sqrt(0.015^2 + 0.012^2)).
+  ASSERT_EQ(c.series.size(), 20000u);
+  const double largest = 0.025 + std::sqrt(0.015 * 0.015 + 0.012 * 0.012);
+  EXPECT_NEAR(c.series[7].radius_95_m, std::sqrt(kChiSquare2Dof95 * largest), 1e-12);
+  const Eigen::Vector2d e7 = (d.pairs[7].est_pose.translation() - d.pairs[7].gt_pose.translation()).head<2>();
+  EXPECT_NEAR(c.series[7].horizontal_error_m, e7.norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(c.series[7].t, d.pairs[7].t);
 }
 
 TEST(CovarianceConsistency, APessimisticCovarianceGivesASmallNeesAndAnOptimisticOneALargeOne) {

@@ -16,7 +16,8 @@
 namespace deckloc::app {
 namespace {
 
-const char* const kSections[] = {"top-view", "error", "health", "calibration", "overlay", "timing"};
+const char* const kSections[] = {"top-view", "error",   "uncertainty", "health",
+                                 "calibration", "overlay", "timing"};
 
 // The text of <section id="ID"> ... </section>, empty when there is none.
 std::string section_of(const std::string& html, const std::string& id) {
@@ -52,7 +53,16 @@ RunReportInputs full_inputs() {
   RunReportInputs in;
   in.run_dir = "synthetic";
   in.ground_truth = {"groundtruth.tum", "ground truth", "#000", "", "", true, {}, circle_path(20, 0, 0)};
-  in.estimates.push_back({"fused.tum", "fused", "#d62728", "fusion", "", false, {}, {}});
+  in.estimates.push_back({"fused.tum", "fused", "#d62728", "fusion", "", true, {},
+                          circle_path(20, 0.03, 0.0)});  // 3 cm off along x everywhere
+  in.fused_uncertainty_present = true;
+  for (const est::TimedPose& p : in.estimates[0].poses) {
+    est::ReportedPoseUncertainty u;
+    u.t = p.t;
+    u.horizontal_covariance = Eigen::Matrix2d::Identity() * 0.0004;  // 2 cm 1-sigma
+    u.yaw_variance = 1e-6;
+    in.fused_uncertainty.push_back(u);
+  }
   in.estimates.push_back({"vo.tum", "visual", "#1f77b4", "visual_odometry", "camera", true, {},
                           circle_path(20, 5, 0.05)});
   in.estimates.push_back({"lo.tum", "lidar", "#2ca02c", "lidar_odometry", "lidar", true, {},
@@ -84,6 +94,22 @@ RunReportInputs full_inputs() {
   in.fusion.coasted_nodes = 2;
   in.fusion.verdicts = {{"camera", "used", 80}, {"camera", "own_health", 20}, {"lidar", "used", 100}};
   return in;
+}
+
+TEST(RunReport, TheUncertaintySectionDrawsTheFusedErrorAndItsReported95PercentRadius) {
+  RunReportInputs in = full_inputs();  // fused 3 cm off everywhere, reported with 2 cm 1-sigma
+  const std::string s = section_of(build_run_report_html(in), "uncertainty");
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(count_of(s, "<polyline class=\"data\""), 2u);  // the error and the radius
+  // NEES (0.03 / 0.02)^2 = 2.25 on each of the 101 poses; the radius sqrt(5.99) x 2 cm = 4.9 cm.
+  EXPECT_NE(s.find("101 poses: mean horizontal NEES 2.250"), std::string::npos) << s;
+  EXPECT_NE(s.find("100.0 % inside the 95 % ellipse"), std::string::npos) << s;
+  // A file that could not be read is shown as a problem, and nothing is judged.
+  in.fused_uncertainty.clear();
+  in.fused_uncertainty_problem = "fused_uncertainty.csv:3: corr_xy outside [-1, 1]: '...'";
+  const std::string bad = section_of(build_run_report_html(in), "uncertainty");
+  EXPECT_NE(bad.find("corr_xy outside"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("class=\"absent\""), std::string::npos) << bad;
 }
 
 TEST(RunReportSvg, EscapesMarkupInText) {
@@ -171,7 +197,13 @@ TEST(RunReport, AlignsEstimatesLikeTheAccuracySummary) {
   EXPECT_TRUE(estimates[1].aligned);
   EXPECT_LT(estimates[1].summary->ate.aligned.position_m.max, 0.1);
   EXPECT_NEAR(estimates[1].poses.front().T.translation().x(), 20.0, 0.1);
-  EXPECT_FALSE(estimates[0].summary.has_value());  // fused.tum absent
+  // fused.tum is judged with its reported uncertainty, the odometries without one.
+  ASSERT_TRUE(estimates[0].summary.has_value());
+  EXPECT_TRUE(estimates[0].summary->covariance_consistency.has_value());
+  EXPECT_FALSE(estimates[1].summary->covariance_consistency.has_value());
+  RunReportInputs no_fusion = full_inputs();
+  no_fusion.estimates[0] = {"fused.tum", "fused", "#d62728", "fusion", "", false, {}, {}};
+  EXPECT_FALSE(report::evaluate_for_report(no_fusion)[0].summary.has_value());  // fused.tum absent
 }
 
 TEST(RunReport, ReasonsAreEscapedInTooltipsAndTables) {
