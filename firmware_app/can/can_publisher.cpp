@@ -181,9 +181,8 @@ void CanPublisher::send_pose_group(const TrajectorySample& s) {
 
 // A standard deviation as its signal carries it: the top raw value means "not available", so a
 // larger one goes out one step below it (and is counted as saturated).
-double CanPublisher::std_dev_for(const SignalSpec& signal, double variance) {
+double CanPublisher::std_dev_for(const SignalSpec& signal, double sigma) {
   const double largest = signal.maximum - signal.factor;
-  const double sigma = std::sqrt(std::max(0.0, variance));
   if (!(sigma <= largest)) {  // NaN and infinity too
     ++stats_.saturated_signals;
     return largest;
@@ -219,13 +218,13 @@ void CanPublisher::send_pose_quality(const TrajectorySample& s, bool valid) {
                                 ? FusionState::kDegraded
                             : used == 2 ? FusionState::kFused
                                         : FusionState::kSingleSensor;
-  const double yaw_std_deg = std::sqrt(std::max(0.0, quality.yaw_variance)) * kRadToDeg;
+  const auto sigma = [](double variance) { return std::sqrt(std::max(0.0, variance)); };
   send(MessageId::kPoseQuality,
-       std::array<double, 6>{std_dev_for(q[pose_quality::kStdX], quality.position_covariance[0]),
-                             std_dev_for(q[pose_quality::kStdY], quality.position_covariance[3]),
-                             std_dev_for(q[pose_quality::kStdYaw], yaw_std_deg * yaw_std_deg),
-                             code(state), quality.camera_used ? 1.0 : 0.0,
-                             quality.lidar_used ? 1.0 : 0.0});
+       std::array<double, 6>{
+           std_dev_for(q[pose_quality::kStdX], sigma(quality.position_covariance[0])),
+           std_dev_for(q[pose_quality::kStdY], sigma(quality.position_covariance[3])),
+           std_dev_for(q[pose_quality::kStdYaw], sigma(quality.yaw_variance) * kRadToDeg),
+           code(state), quality.camera_used ? 1.0 : 0.0, quality.lidar_used ? 1.0 : 0.0});
 }
 
 void CanPublisher::on_sensor_health(const HealthSample& h) {

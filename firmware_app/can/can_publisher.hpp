@@ -97,7 +97,7 @@ class CanPublisher {
   void send(MessageId id, const std::array<double, N>& values) { send(id, values.data(), N); }
   void send_pose_group(const TrajectorySample& s);
   void send_pose_quality(const TrajectorySample& s, bool valid);
-  double std_dev_for(const SignalSpec& signal, double variance);
+  double std_dev_for(const SignalSpec& signal, double sigma);
   void send_sensor_health();
   void send_calibration_status(TimeNs now);
   void send_task_timing(const ServiceFigures& figures);

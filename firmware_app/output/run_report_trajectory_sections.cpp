@@ -111,6 +111,20 @@ void add_band_entry(std::vector<LegendEntry>& legend, const std::string& state) 
   }
 }
 
+// The intervals where a sensor or estimator was not ok, as translucent bands across a plot over
+// time (y spanning `y`), and their legend entries.
+std::vector<LegendEntry> shade_failures(SvgPlot& plot, const std::vector<HealthInterval>& intervals,
+                                        const AxisRange& y) {
+  std::vector<LegendEntry> legend;
+  for (const HealthInterval& i : intervals) {
+    if (!is_failure_state(i.state)) continue;
+    plot.rect(i.t0_s, y.lo, std::max(i.t1_s, i.t0_s), y.hi, state_colour(i.state), kBandOpacity,
+              interval_text(i));
+    add_band_entry(legend, i.state);
+  }
+  return legend;
+}
+
 }  // namespace
 
 std::string top_view_section(const RunReportInputs& inputs,
@@ -215,13 +229,7 @@ std::string error_section(const std::vector<EstimateEvaluation>& estimates,
                        "aligned position error [m]"};
   SvgPlot plot("error", {}, {span.start_s, std::max(span.end_s, span.start_s + 1e-3), "time [s]"},
                y);
-  std::vector<LegendEntry> legend;
-  for (const HealthInterval& i : intervals) {
-    if (!is_failure_state(i.state)) continue;
-    plot.rect(i.t0_s, y.lo, std::max(i.t1_s, i.t0_s), y.hi, state_colour(i.state), kBandOpacity,
-              interval_text(i));
-    add_band_entry(legend, i.state);
-  }
+  const std::vector<LegendEntry> legend = shade_failures(plot, intervals, y);
   std::vector<LegendEntry> lines;
   for (const EstimateEvaluation& e : estimates) {
     if (!e.summary || !e.summary->ate.alignment_valid) continue;
@@ -284,13 +292,7 @@ std::string uncertainty_section(const RunReportInputs& inputs,
   const AxisRange y = {0.0, std::max(top * kErrorHeadroom, kMinHalfErrorM), "horizontal [m]"};
   SvgPlot plot("uncertainty", {}, {span.start_s, std::max(span.end_s, span.start_s + 1e-3), "time [s]"},
                y);
-  std::vector<LegendEntry> legend;
-  for (const HealthInterval& i : intervals) {
-    if (!is_failure_state(i.state)) continue;
-    plot.rect(i.t0_s, y.lo, std::max(i.t1_s, i.t0_s), y.hi, state_colour(i.state), kBandOpacity,
-              interval_text(i));
-    add_band_entry(legend, i.state);
-  }
+  const std::vector<LegendEntry> legend = shade_failures(plot, intervals, y);
   plot.polyline(error, fused->colour, kTrackWidth);
   plot.polyline(radius, fused->colour, kTrackWidth, true);
   std::vector<LegendEntry> lines = {{fused->label + " error (unaligned)", fused->colour, false, false},

@@ -7,23 +7,16 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "cli_runner.hpp"
+#include "firmware_app/output/tum_trajectory_io.hpp"
 #include "temp_dir.hpp"
 
 namespace deckloc::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::size_t poses_in(const fs::path& tum) {
-  std::ifstream f(tum);
-  std::size_t n = 0;
-  for (std::string line; std::getline(f, line);) n += !line.empty() && line[0] != '#';
-  return n;
-}
 
 TEST(ServiceCanSummary, MetricsCountThePosesPublishedAndTheFramesTheBusNeverTook) {
   test::TempDir dir;
@@ -38,7 +31,8 @@ TEST(ServiceCanSummary, MetricsCountThePosesPublishedAndTheFramesTheBusNeverTook
   const YAML::Node can = YAML::LoadFile((out / "metrics.json").string())["can"];  // JSON is YAML
   ASSERT_TRUE(can) << "metrics.json has no can section";
   // The fused stream (the default) at the lidar's 10 Hz, the configured pose rate.
-  EXPECT_EQ(can["poses_published"].as<std::size_t>(), poses_in(out / "fused.tum"));
+  EXPECT_EQ(can["poses_published"].as<std::size_t>(),
+            read_tum_trajectory((out / "fused.tum").string()).size());
   EXPECT_GT(can["poses_published"].as<std::size_t>(), 0u);
   EXPECT_EQ(can["poses_withheld_by_mode"].as<std::uint64_t>(), 0u);
   EXPECT_EQ(can["poses_rate_limited"].as<std::uint64_t>(), 0u);

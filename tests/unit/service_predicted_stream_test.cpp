@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "firmware_app/output/tum_trajectory_io.hpp"
 #include "temp_dir.hpp"
 
 namespace deckloc::app {
@@ -18,10 +19,7 @@ namespace fs = std::filesystem;
 
 std::vector<double> stamps_of(const fs::path& tum) {
   std::vector<double> t;
-  std::ifstream f(tum);
-  for (std::string line; std::getline(f, line);) {
-    if (!line.empty() && line[0] != '#') t.push_back(std::stod(line));
-  }
+  for (const est::TimedPose& p : read_tum_trajectory(tum.string())) t.push_back(p.t);
   return t;
 }
 
