@@ -59,7 +59,8 @@ CovarianceConsistency covariance_consistency(
     variance += u->horizontal_covariance.trace();
     const Eigen::Matrix2d& P = u->horizontal_covariance;
     const double half_trace = 0.5 * P.trace();
-    const double largest = half_trace + std::sqrt(std::max(0.0, half_trace * half_trace - P.determinant()));
+    const double largest =
+        half_trace + std::sqrt(std::max(0.0, half_trace * half_trace - P.determinant()));
     c.series.push_back({p.t, e.norm(), std::sqrt(kChiSquare2Dof95 * largest)});
     ++c.samples;
   }

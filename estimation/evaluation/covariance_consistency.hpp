@@ -47,7 +47,7 @@ struct CovarianceConsistency {
   double fraction_within_95 = 0;
   double mean_yaw_nees = 0;  // 1 when honest
   double rms_horizontal_error_m = 0;
-  double rms_horizontal_sigma_m = 0;  // sqrt of the mean of σx² + σy²
+  double rms_horizontal_sigma_m = 0;            // sqrt of the mean of σx² + σy²
   std::vector<UncertaintySeriesSample> series;  // one per judged pose, in the estimate's order
 };
 

@@ -29,7 +29,8 @@ TrajectoryStream stream_of(CanPoseStream s) {
   switch (s) {
     case CanPoseStream::kLidar: return TrajectoryStream::kLidar;
     case CanPoseStream::kVisual: return TrajectoryStream::kVisual;
-    case CanPoseStream::kPredicted: return TrajectoryStream::kPredicted;
+    case CanPoseStream::kPredicted:
+      return TrajectoryStream::kPredicted;
     case CanPoseStream::kFused: break;
   }
   return TrajectoryStream::kFused;
@@ -39,7 +40,8 @@ PoseSource source_of(CanPoseStream s) {
   switch (s) {
     case CanPoseStream::kLidar: return PoseSource::kLidar;
     case CanPoseStream::kVisual: return PoseSource::kVisual;
-    case CanPoseStream::kPredicted: return PoseSource::kPredicted;
+    case CanPoseStream::kPredicted:
+      return PoseSource::kPredicted;
     case CanPoseStream::kFused: break;
   }
   return PoseSource::kFused;

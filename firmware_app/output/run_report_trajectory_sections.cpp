@@ -249,7 +249,8 @@ std::string error_section(const std::vector<EstimateEvaluation>& estimates,
 
 std::string uncertainty_section(const RunReportInputs& inputs,
                                 const std::vector<EstimateEvaluation>& estimates,
-                                const std::vector<HealthInterval>& intervals, const TimeSpan& span) {
+                                const std::vector<HealthInterval>& intervals,
+                                const TimeSpan& span) {
   const char* const title = "Reported uncertainty versus error";
   std::string body = paragraph(
       "Fusion's horizontal position error against ground truth as the aircraft flies with it "
@@ -263,25 +264,28 @@ std::string uncertainty_section(const RunReportInputs& inputs,
   const est::CovarianceConsistency* c = nullptr;
   const ReportTrajectory* fused = nullptr;
   for (const EstimateEvaluation& e : estimates) {
-    if (e.summary && e.summary->covariance_consistency && e.summary->covariance_consistency->samples > 0) {
+    if (e.summary && e.summary->covariance_consistency &&
+        e.summary->covariance_consistency->samples > 0) {
       c = &*e.summary->covariance_consistency;
       fused = e.trajectory;
     }
   }
   if (c == nullptr) {
-    body += paragraph(inputs.fused_uncertainty_present
-                          ? "No fused pose with a usable uncertainty matched the ground truth."
-                          : "No fused_uncertainty.csv in this run (fusion off, or no ground truth to "
-                            "judge it against).",
-                      "absent");
+    body +=
+        paragraph(inputs.fused_uncertainty_present
+                      ? "No fused pose with a usable uncertainty matched the ground truth."
+                      : "No fused_uncertainty.csv in this run (fusion off, or no ground truth to "
+                        "judge it against).",
+                  "absent");
     return section("uncertainty", title, body);
   }
   body += paragraph(std::to_string(c->samples) + " poses: mean horizontal NEES " +
                     format_number(c->mean_horizontal_nees, 3) + " (2 if honest), " +
                     format_number(100.0 * c->fraction_within_95, 1) +
-                    " % inside the 95 % ellipse, heading NEES " + format_number(c->mean_yaw_nees, 3) +
-                    " (1 if honest); RMS error " + format_number(c->rms_horizontal_error_m, kMetreDecimals) +
-                    " m, RMS 1-sigma " + format_number(c->rms_horizontal_sigma_m, kMetreDecimals) + " m.");
+                    " % inside the 95 % ellipse, heading NEES " +
+                    format_number(c->mean_yaw_nees, 3) + " (1 if honest); RMS error " +
+                    format_number(c->rms_horizontal_error_m, kMetreDecimals) + " m, RMS 1-sigma " +
+                    format_number(c->rms_horizontal_sigma_m, kMetreDecimals) + " m.");
   double top = 0.0;
   Points error, radius;
   for (const est::UncertaintySeriesSample& s : c->series) {
@@ -290,13 +294,14 @@ std::string uncertainty_section(const RunReportInputs& inputs,
     radius.emplace_back(s.t, s.radius_95_m);
   }
   const AxisRange y = {0.0, std::max(top * kErrorHeadroom, kMinHalfErrorM), "horizontal [m]"};
-  SvgPlot plot("uncertainty", {}, {span.start_s, std::max(span.end_s, span.start_s + 1e-3), "time [s]"},
-               y);
+  SvgPlot plot("uncertainty", {},
+               {span.start_s, std::max(span.end_s, span.start_s + 1e-3), "time [s]"}, y);
   const std::vector<LegendEntry> legend = shade_failures(plot, intervals, y);
   plot.polyline(error, fused->colour, kTrackWidth);
   plot.polyline(radius, fused->colour, kTrackWidth, true);
-  std::vector<LegendEntry> lines = {{fused->label + " error (unaligned)", fused->colour, false, false},
-                                    {"its reported 95 % radius", fused->colour, true, false}};
+  std::vector<LegendEntry> lines = {
+      {fused->label + " error (unaligned)", fused->colour, false, false},
+      {"its reported 95 % radius", fused->colour, true, false}};
   lines.insert(lines.end(), legend.begin(), legend.end());
   plot.legend(lines);
   body += plot.render();

@@ -65,7 +65,8 @@ TEST(CovarianceConsistency, AnHonestCovarianceGivesNeesTwoAndOneAndNinetyFivePer
   ASSERT_EQ(c.series.size(), 20000u);
   const double largest = 0.025 + std::sqrt(0.015 * 0.015 + 0.012 * 0.012);
   EXPECT_NEAR(c.series[7].radius_95_m, std::sqrt(kChiSquare2Dof95 * largest), 1e-12);
-  const Eigen::Vector2d e7 = (d.pairs[7].est_pose.translation() - d.pairs[7].gt_pose.translation()).head<2>();
+  const Eigen::Vector2d e7 =
+      (d.pairs[7].est_pose.translation() - d.pairs[7].gt_pose.translation()).head<2>();
   EXPECT_NEAR(c.series[7].horizontal_error_m, e7.norm(), 1e-12);
   EXPECT_DOUBLE_EQ(c.series[7].t, d.pairs[7].t);
 }

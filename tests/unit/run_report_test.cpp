@@ -16,7 +16,7 @@
 namespace deckloc::app {
 namespace {
 
-const char* const kSections[] = {"top-view", "error",   "uncertainty", "health",
+const char* const kSections[] = {"top-view",    "error",   "uncertainty", "health",
                                  "calibration", "overlay", "timing"};
 
 // The text of <section id="ID"> ... </section>, empty when there is none.
@@ -53,7 +53,13 @@ RunReportInputs full_inputs() {
   RunReportInputs in;
   in.run_dir = "synthetic";
   in.ground_truth = {"groundtruth.tum", "ground truth", "#000", "", "", true, {}, circle_path(20, 0, 0)};
-  in.estimates.push_back({"fused.tum", "fused", "#d62728", "fusion", "", true, {},
+  in.estimates.push_back({"fused.tum",
+                          "fused",
+                          "#d62728",
+                          "fusion",
+                          "",
+                          true,
+                          {},
                           circle_path(20, 0.03, 0.0)});  // 3 cm off along x everywhere
   in.fused_uncertainty_present = true;
   for (const est::TimedPose& p : in.estimates[0].poses) {
