@@ -96,7 +96,8 @@ add_test(NAME scenario_calibrate
 set_tests_properties(scenario_calibrate PROPERTIES LABELS scenario TIMEOUT 1200)
 
 # The live calibration task in a 20 s `nominal` run: extrinsic.csv against the simulator's truth,
-# overlay.png, the keys in config.yaml (~1.5 min on two cores; tests/scenario/live_calibration_check.cpp).
+# overlay.png, the keys in config.yaml; and in a 16 s `extrinsic_shift` run with the knock at 10 s:
+# taken within 4 s (~2.5 min on two cores; tests/scenario/live_calibration_check.cpp).
 add_executable(live_calibration_check ${CMAKE_CURRENT_SOURCE_DIR}/scenario/live_calibration_check.cpp)
 target_link_libraries(live_calibration_check PRIVATE deckloc_app deckloc_warnings)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario/unpinned_threads.cmake)

@@ -27,6 +27,7 @@ OnlineHandEyeCalibration::OnlineHandEyeCalibration(const Isometry3& initial_T_ca
     : config_(config),
       window_(config.window_pairs),
       tracker_(initial_estimate(initial_T_camera_lidar, config), config.tracker),
+      step_detector_(config.mount_step),
       initial_tracker_(tracker_) {
   camera_.history.reserve(config_.history_capacity);
   lidar_.history.reserve(config_.history_capacity);
@@ -42,6 +43,8 @@ void OnlineHandEyeCalibration::restart() {
   }
   window_.clear();
   tracker_ = initial_tracker_;
+  step_detector_.reset();
+  pending_step_.reset();
   new_pairs_ = 0;
   newest_pair_ns_ = 0;
   recent_new_pairs_.fill(0);
@@ -93,7 +96,15 @@ void OnlineHandEyeCalibration::cut_pairs() {
   if (camera_.history.size() < 2 || lidar_.history.size() < 2) return;
   const std::vector<MotionPair> pairs = make_motion_pairs(camera_.history, lidar_.history, config_.pairing);
   if (pairs.empty()) return;
-  for (const MotionPair& p : pairs) window_.push(p);
+  for (const MotionPair& p : pairs) {
+    window_.push(p);
+    if (pending_step_) {
+      ++pending_step_->pairs_after;
+    } else if (std::optional<MountStep> step =
+                   step_detector_.add(p, tracker_.state().estimate.T_camera_lidar)) {
+      pending_step_ = step;
+    }
+  }
   new_pairs_ += pairs.size();
   counters_.pairs_cut += pairs.size();
   // The last pair's end starts the next pair: keep the lidar poses from it on, and the camera
@@ -123,8 +134,36 @@ std::size_t OnlineHandEyeCalibration::recent_new_pairs(std::size_t solves) const
   return n;
 }
 
+OnlineHandEyeUpdate OnlineHandEyeCalibration::take_mount_step() {
+  // The pairs before the step saw the old mount: the window keeps those after it, and the tracker
+  // restarts at the stepped mount (the window's next solves refine it as pairs come in).
+  const MountStep step = *pending_step_;
+  pending_step_.reset();
+  ++counters_.mount_steps;
+  window_.keep_latest(step.pairs_after);
+  OnlineHandEyeUpdate u;
+  u.mount_step = step;
+  u.pairs = window_.size();
+  u.new_pairs = new_pairs_;
+  new_pairs_of_current_ = new_pairs_;
+  new_pairs_ = 0;
+  u.newest_pair_ns = newest_pair_ns_;
+  u.hand_eye.T_camera_lidar = step.T_camera_lidar;  // not ok: no window solve ran
+  u.measurement.T_camera_lidar = step.T_camera_lidar;
+  u.measurement.covariance.setZero();
+  const double st = config_.mount_step_translation_sigma_m,
+               sr = config_.mount_step_rotation_sigma_rad;
+  u.measurement.covariance.diagonal() << st * st, st * st, st * st, sr * sr, sr * sr, sr * sr;
+  u.measurement.valid = true;
+  u.state = tracker_.restart_at_change(u.measurement);
+  recent_out_of_gate_run_ = 0;
+  remember_new_pairs(u.new_pairs);
+  return u;
+}
+
 std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
   cut_pairs();
+  if (pending_step_) return take_mount_step();
   const auto min_pairs = static_cast<std::size_t>(std::max(config_.hand_eye.min_pairs, 1));
   if (window_.size() < min_pairs || new_pairs_ < std::max<std::size_t>(config_.min_new_pairs, 1)) return std::nullopt;
   OnlineHandEyeUpdate u;

@@ -18,6 +18,7 @@
 #include "estimation/calibration/extrinsic_tracker.hpp"
 #include "estimation/calibration/hand_eye_calibration.hpp"
 #include "estimation/calibration/motion_pair_window.hpp"
+#include "estimation/calibration/mount_step_detector.hpp"
 #include "estimation/calibration/recent_pairs_change_test.hpp"
 #include "estimation/calibration/stamped_pose_interpolation.hpp"
 
@@ -31,6 +32,11 @@ struct OnlineHandEyeConfig {
   // tracker.change_confirmations consecutive solves, the mount moved within them: the window is cut
   // to them and the tracker restarts from a solve over them.
   RecentPairsChangeConfig recent_change;
+  // A knock seen in one pair's rotation (mount_step_detector.hpp): the tracker restarts at the
+  // stepped mount, with this 1 sigma, and the window keeps only the pairs after it.
+  MountStepConfig mount_step;
+  double mount_step_translation_sigma_m = 0.03;
+  double mount_step_rotation_sigma_rad = 0.0035;
   // Motion pairs the hand-eye solve runs over: the most recent ones. 60 pairs of 0.5 s span the
   // last 30 s of motion; a mount shift has left the window after that.
   std::size_t window_pairs = 60;
@@ -62,6 +68,7 @@ struct OnlineHandEyeUpdate {
   ExtrinsicState state;
   RecentPairsChangeResult recent;  // the newest pairs' change test
   bool recent_change = false;      // this solve confirmed a change from the newest pairs
+  std::optional<MountStep> mount_step;  // this update restarted the tracker at a knock
   std::size_t pairs = 0;       // in the window
   std::size_t new_pairs = 0;   // since the previous solve
   std::int64_t newest_pair_ns = 0;  // end of the newest pair in the window
@@ -73,6 +80,7 @@ struct OnlineHandEyeCounters {
   std::uint64_t history_dropped = 0;    // poses dropped because a history was full
   std::uint64_t pairs_cut = 0;
   std::uint64_t solves = 0, failed_solves = 0;
+  std::uint64_t mount_steps = 0;  // knocks taken (mount_step_detector.hpp)
 };
 
 class OnlineHandEyeCalibration {
@@ -104,6 +112,7 @@ class OnlineHandEyeCalibration {
   void add_motion(Chain& chain, std::int64_t from_ns, std::int64_t to_ns, const Isometry3& T, bool usable);
   void append(Chain& chain, const StampedPose& pose);
   void cut_pairs();
+  OnlineHandEyeUpdate take_mount_step();
   void remember_new_pairs(std::size_t n);
   std::size_t recent_new_pairs(std::size_t solves) const;
 
@@ -114,6 +123,8 @@ class OnlineHandEyeCalibration {
   std::vector<MotionPair> recent_pairs_;  // scratch for the recent-pairs test, reserved likewise
   int recent_out_of_gate_run_ = 0;
   ExtrinsicTracker tracker_;
+  MountStepDetector step_detector_;
+  std::optional<MountStep> pending_step_;  // confirmed in cut_pairs(), taken by the next solve()
   ExtrinsicTracker initial_tracker_;     // tracker_ as constructed, for restart()
   std::size_t new_pairs_ = 0;
   std::int64_t newest_pair_ns_ = 0;

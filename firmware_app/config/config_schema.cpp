@@ -78,6 +78,7 @@ constexpr NumberRange kCalibRotationSigmaDeg = NumberRange::above(0, 10);
 constexpr NumberRange kCalibTranslationSigmaM = NumberRange::above(0, 1);
 constexpr NumberRange kCalibGateChi2 = NumberRange::above(0, 1000);
 constexpr NumberRange kCalibConfirmations = NumberRange::closed(1, 16);
+constexpr NumberRange kCalibStepGateDeg = NumberRange::closed(0, 90);
 constexpr NumberRange kCalibOverlayAtS = NumberRange::closed(0, 86400);
 
 // fusion: (config_types.hpp, FusionTaskConfig)
@@ -308,6 +309,11 @@ void read_calibration(FieldReader& top, CalibrationConfig& c) {
   reader.read_whole_number("recent_change_pairs", c.recent_change_pairs,
                            NumberRange::closed(0, static_cast<double>(c.window_pairs / 2)));
   reader.read_number("recent_change_gate_chi2", c.recent_change_gate_chi2, kCalibGateChi2);
+  reader.read_number("step_gate_deg", c.step_gate_deg, kCalibStepGateDeg);
+  reader.read_whole_number("step_confirm_pairs", c.step_confirm_pairs, kCalibConfirmations);
+  reader.read_number("step_translation_sigma_m", c.step_translation_sigma_m,
+                     kCalibTranslationSigmaM);
+  reader.read_number("step_rotation_sigma_deg", c.step_rotation_sigma_deg, kCalibRotationSigmaDeg);
   reader.read_flag("apply_to_fusion", c.apply_to_fusion);
   reader.read_flag("write_overlay", c.write_overlay);
   reader.read_number("overlay_at_s", c.overlay_at_s, kCalibOverlayAtS);

@@ -256,6 +256,14 @@ struct CalibrationConfig {
   // of their cost when X's rotation is fitted to them alone (chi-square, 3 dof; 16.27 = 99.9 %).
   int recent_change_pairs = 8;            // [0, window_pairs / 2]
   double recent_change_gate_chi2 = 16.27; // (0, 1000]
+  // A knock in one pair's rotation (estimation/calibration/mount_step_detector.hpp): a pair whose
+  // rotation disagrees with the estimate by more than step_gate_deg (0 = off) and whose
+  // disagreement persists over step_confirm_pairs more pairs restarts the estimate at the knocked
+  // mount, with the given 1 sigma.
+  double step_gate_deg = 1.0;              // [0, 90]
+  int step_confirm_pairs = 2;              // [1, 16]
+  double step_translation_sigma_m = 0.03;  // (0, 1]
+  double step_rotation_sigma_deg = 0.2;    // (0, 10]
   // Hand the estimate to fusion (as T_body_camera = T_body_lidar T_camera_lidar^-1, the lidar mount
   // kept as configured) when its status is converged or tracking a change. Off by default: on the
   // simulated `nominal` deck the live estimate is worse than the configured mount (rotation 1.6

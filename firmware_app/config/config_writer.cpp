@@ -236,6 +236,10 @@ void put_calibration(YAML::Emitter& out, const CalibrationConfig& c) {
   put_number(out, "change_confirmations", c.change_confirmations);
   put_number(out, "recent_change_pairs", c.recent_change_pairs);
   put_number(out, "recent_change_gate_chi2", c.recent_change_gate_chi2);
+  put_number(out, "step_gate_deg", c.step_gate_deg);
+  put_number(out, "step_confirm_pairs", c.step_confirm_pairs);
+  put_number(out, "step_translation_sigma_m", c.step_translation_sigma_m);
+  put_number(out, "step_rotation_sigma_deg", c.step_rotation_sigma_deg);
   put_flag(out, "apply_to_fusion", c.apply_to_fusion);
   put_flag(out, "write_overlay", c.write_overlay);
   put_number(out, "overlay_at_s", c.overlay_at_s);

@@ -39,6 +39,10 @@ ca::OnlineHandEyeConfig online_config_of(const CalibrationConfig& c) {
   o.tracker.change_confirmations = c.change_confirmations;
   o.recent_change.pairs = static_cast<std::size_t>(c.recent_change_pairs);
   o.recent_change.gate_chi2 = c.recent_change_gate_chi2;
+  o.mount_step.gate_rad = c.step_gate_deg * kDegreesToRadians;
+  o.mount_step.confirm_pairs = c.step_confirm_pairs;
+  o.mount_step_translation_sigma_m = c.step_translation_sigma_m;
+  o.mount_step_rotation_sigma_rad = c.step_rotation_sigma_deg * kDegreesToRadians;
   return o;
 }
 

@@ -3,7 +3,10 @@
 //   2. extrinsic.csv: one row per published estimate with the simulator's true_* columns; the last
 //      estimate's error per axis against the truth within the regression bounds below;
 //   3. overlay.png: a colour image of the camera's size; config.yaml carries the calibration keys;
-//   4. health.csv: a calibration row at each change of extrinsic.csv's status, naming the status.
+//   4. health.csv: a calibration row at each change of extrinsic.csv's status, naming the status;
+//      no mount change on nominal;
+//   5. a knock (extrinsic_shift's 5 cm / 2 degrees, 10 s into a 16 s run at 960x540): taken within
+//      kMaxKnockDelayS, no change before it, and the estimate after it within the bounds below.
 // Usage: live_calibration_check DECKLOC SOURCE_DIR OUT_DIR. Exit 1 on any failure.
 #include <cmath>
 #include <cstdlib>
@@ -11,11 +14,11 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "estimation/calibration/extrinsic_estimate.hpp"
 #include "firmware_app/output/run_report_inputs.hpp"
@@ -33,6 +36,16 @@ constexpr double kRunSeconds = 20.0;
 constexpr double kMaxTranslationErrorM = 0.03;
 constexpr double kMaxRotationErrorDeg = 3.0;
 constexpr std::size_t kMinRows = 10;  // one solve per second from a few seconds in
+// The knock: measured at half size, taken 2.5 s after it (its span, two confirming pairs, the
+// next solve); the estimate then 3.6 / 2.3 / 2.8 cm and 0.53 / 0.46 / 0.08 degrees off (camera
+// axes; 15 / 7 cm and 1.7 degrees without the knock detector). The bounds: the knock is taken, and
+// the estimate is nearer the knocked mount than the old one is.
+constexpr double kKnockAtS = 10.0;
+constexpr double kKnockRunSeconds = 16.0;
+constexpr double kMaxKnockDelayS = 4.0;
+constexpr double kMaxAfterKnockTranslationErrorM = 0.06;
+constexpr double kMaxAfterKnockRotationErrorDeg = 1.0;
+constexpr std::size_t kChangesColumn = 12;  // extrinsic.csv's changes_detected
 
 bool fail(const std::string& what) {
   std::cerr << "live_calibration_check: " << what << "\n";
@@ -74,15 +87,74 @@ bool check_status_rows(const std::string& out_dir) {
   return true;
 }
 
-bool check(const std::string& deckloc, const std::string& source_dir, const std::string& out_dir,
-           const std::string& extra_run_args) {
+// (stamp, changes_detected) of each extrinsic.csv row.
+std::vector<std::pair<double, long>> changes_of(const std::string& out_dir) {
+  std::vector<std::pair<double, long>> out;
+  std::ifstream extrinsic(out_dir + "/extrinsic.csv");
+  std::string line;
+  std::getline(extrinsic, line);  // header
+  while (std::getline(extrinsic, line)) {
+    const std::vector<std::string> f = fields_of(line);
+    if (f.size() > kChangesColumn) out.emplace_back(std::stod(f[0]), std::stol(f[kChangesColumn]));
+  }
+  return out;
+}
+
+bool run_deckloc(const std::string& deckloc, const std::string& config, const std::string& args,
+                 const std::string& out_dir) {
   std::filesystem::remove_all(out_dir);
   std::filesystem::create_directories(out_dir);
   std::ostringstream cmd;
-  cmd << deckloc << " run --config " << source_dir << "/config/scenarios/nominal.yaml --set sim.duration_s="
-      << kRunSeconds << " --set sim.camera_scale=0.5" << extra_run_args << " --out " << out_dir << " > " << out_dir
-      << "/run.log 2>&1";
+  cmd << deckloc << " run --config " << config << " --set sim.camera_scale=0.5" << args << " --out "
+      << out_dir << " > " << out_dir << "/run.log 2>&1";
   if (std::system(cmd.str().c_str()) != 0) return fail("deckloc run failed: see " + out_dir + "/run.log");
+  return true;
+}
+
+// Check 5.
+bool check_knock(const std::string& deckloc, const std::string& source_dir,
+                 const std::string& out_dir, const std::string& extra_run_args) {
+  std::ostringstream args;
+  args << " --set sim.duration_s=" << kKnockRunSeconds
+       << " --set 'sim.mount_shifts=[{sensor: camera, start_s: " << kKnockAtS
+       << ", ramp_s: 0.2, xyz_m: [0.03, -0.03, 0.0283], rpy_deg: [1.2, -1.0, 1.2]}]'"
+       << extra_run_args;
+  if (!run_deckloc(deckloc, source_dir + "/config/scenarios/extrinsic_shift.yaml", args.str(),
+                   out_dir))
+    return false;
+  double taken_at_s = -1;
+  for (const auto& [stamp_s, changes] : changes_of(out_dir)) {
+    if (changes > 0 && taken_at_s < 0) taken_at_s = stamp_s;
+  }
+  std::cout << "knock at " << kKnockAtS << " s taken at " << taken_at_s << " s\n";
+  if (taken_at_s < 0) return fail("the knock was not taken");
+  if (taken_at_s <= kKnockAtS) return fail("a mount change before the knock");
+  if (taken_at_s > kKnockAtS + kMaxKnockDelayS) return fail("the knock was taken too late");
+  const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
+  if (loaded.rows.empty() || !loaded.rows.back().truth)
+    return fail("extrinsic.csv: no row with the truth");
+  const auto& last = loaded.rows.back();
+  const deckloc::est::calib::Vector6 e =
+      deckloc::est::calib::extrinsic_difference(last.estimate, *last.truth);
+  std::cout << "after the knock, at " << last.stamp_s << " s: error t [" << e[0] * 100 << ", "
+            << e[1] * 100 << ", " << e[2] * 100 << "] cm, r [" << e[3] / kDeg << ", " << e[4] / kDeg
+            << ", " << e[5] / kDeg << "] deg\n";
+  bool ok = true;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(e[i]) > kMaxAfterKnockTranslationErrorM)
+      ok = fail("after the knock: translation axis " + std::to_string(i));
+    if (std::abs(e[3 + i]) > kMaxAfterKnockRotationErrorDeg * kDeg)
+      ok = fail("after the knock: rotation axis " + std::to_string(i));
+  }
+  return ok;
+}
+
+bool check(const std::string& deckloc, const std::string& source_dir, const std::string& out_dir,
+           const std::string& extra_run_args) {
+  std::ostringstream args;
+  args << " --set sim.duration_s=" << kRunSeconds << extra_run_args;
+  if (!run_deckloc(deckloc, source_dir + "/config/scenarios/nominal.yaml", args.str(), out_dir))
+    return false;
 
   const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
   if (!loaded.present) return fail("no extrinsic.csv");
@@ -116,6 +188,8 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
   if (text.find("apply_to_fusion") == std::string::npos || text.find("calibration_queue") == std::string::npos) {
     ok = fail("config.yaml lacks the live calibration keys");
   }
+  const auto changes = changes_of(out_dir);
+  if (changes.empty() || changes.back().second != 0) ok = fail("a mount change on nominal");
   return check_status_rows(out_dir) && ok;
 }
 
@@ -128,5 +202,8 @@ int main(int argc, char** argv) {
   }
   std::string extra_run_args;
   for (int i = 4; i < argc; ++i) extra_run_args += std::string(" '") + argv[i] + "'";  // the shell must not glob "[0]"
-  return check(argv[1], argv[2], argv[3], extra_run_args) ? 0 : 1;
+  const bool nominal_ok = check(argv[1], argv[2], argv[3], extra_run_args);
+  const bool knock_ok =
+      check_knock(argv[1], argv[2], std::string(argv[3]) + "_knock", extra_run_args);
+  return nominal_ok && knock_ok ? 0 : 1;
 }

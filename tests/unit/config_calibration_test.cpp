@@ -21,6 +21,10 @@ TEST(ConfigCalibration, LiveKeysHaveTheirDocumentedDefaults) {
   EXPECT_EQ(c.min_new_pairs, 2);
   EXPECT_EQ(c.recent_change_pairs, 8);
   EXPECT_EQ(c.recent_change_gate_chi2, 16.27);
+  EXPECT_EQ(c.step_gate_deg, 1.0);
+  EXPECT_EQ(c.step_confirm_pairs, 2);
+  EXPECT_EQ(c.step_translation_sigma_m, 0.03);
+  EXPECT_EQ(c.step_rotation_sigma_deg, 0.2);
   EXPECT_FALSE(c.apply_to_fusion);
   EXPECT_TRUE(c.write_overlay);
   EXPECT_EQ(cfg.capacity.calibration_queue, 128);
@@ -28,8 +32,10 @@ TEST(ConfigCalibration, LiveKeysHaveTheirDocumentedDefaults) {
 
 TEST(ConfigCalibration, ReadsTheLiveKeys) {
   const ServiceConfig cfg = load_config_from_string(
-      kMinimalConfig + "calibration: {online: false, window_pairs: 20, pair_span_s: 0.3, apply_to_fusion: true, "
-                       "overlay_at_s: 3, change_confirmations: 4, recent_change_pairs: 0}\ncapacity: {calibration_queue: 16}\n",
+      kMinimalConfig +
+          "calibration: {online: false, window_pairs: 20, pair_span_s: 0.3, apply_to_fusion: true, "
+          "overlay_at_s: 3, change_confirmations: 4, recent_change_pairs: 0, step_gate_deg: 0, "
+          "step_confirm_pairs: 3}\ncapacity: {calibration_queue: 16}\n",
       kTestSource, {});
   EXPECT_FALSE(cfg.calibration.online);
   EXPECT_EQ(cfg.calibration.window_pairs, 20);
@@ -38,6 +44,8 @@ TEST(ConfigCalibration, ReadsTheLiveKeys) {
   EXPECT_EQ(cfg.calibration.overlay_at_s, 3.0);
   EXPECT_EQ(cfg.calibration.change_confirmations, 4);
   EXPECT_EQ(cfg.calibration.recent_change_pairs, 0);
+  EXPECT_EQ(cfg.calibration.step_gate_deg, 0.0);
+  EXPECT_EQ(cfg.calibration.step_confirm_pairs, 3);
   EXPECT_EQ(cfg.capacity.calibration_queue, 16);
 }
 
@@ -53,6 +61,10 @@ TEST(ConfigCalibration, BadLiveValuesNameTheKeyValueAndRange) {
                            {"calibration.apply_to_fusion"}));
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "capacity: {calibration_queue: 0}\n"),
                            {"capacity.calibration_queue: out of range", "[1, 65536]"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {step_confirm_pairs: 0}\n"),
+                           {"calibration.step_confirm_pairs: out of range", "got '0'", "[1, 16]"}));
+  EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {step_gate_deg: -1}\n"),
+                           {"calibration.step_gate_deg: out of range", "[0, 90]"}));
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig, {"calibration.overlay_at_s=-1"}),
                            {"calibration.overlay_at_s: out of range", "[0, 86400]"}));
 }
