@@ -37,8 +37,9 @@ struct MountStepConfig {
   // grown by each must disagree with the old mount by more than the gate and give the same step
   // within fit_tolerance_rad. A knock stays put (`extrinsic_shift` at half size: 1.82 degrees over
   // the knock's pair, 1.89 and 1.91 over the grown spans); on `nominal` at full size the lidar
-  // odometry's rotation strays by 1.1 degrees in half a second at 26.5 s and goes on, to 1.9 and
-  // 2.6 degrees over the next 1.5 s.
+  // odometry's scan-to-scan motions (the ones the live calibration chains) turn 1.1 degrees in the
+  // half second from 26.5 s, where the truth and its map-refined pose turn 0.2, and their
+  // disagreement goes on to 1.9 and 2.6 degrees over the next 1.5 s.
   int confirm_pairs = 2;
   double fit_tolerance_rad = 0.0087;  // 0.5 degrees
   // A step larger than this is no knock the mount survives but the odometries failing: refused.

@@ -132,8 +132,8 @@ TEST(MountStep, TaxiingWithTheOdometriesNoiseRaisesNothing) {
 
 TEST(MountStep, AnOdometryWhoseRotationGoesOnStrayingIsNoKnock) {
   // The lidar's rotation strays by 1.1 degrees in pair 20 and goes on straying by 0.6 degrees a
-  // pair (as the lidar odometry's did on nominal at full size): out of the gate, and persisting,
-  // but no single step fits what follows.
+  // pair (as the lidar odometry's scan-to-scan motions did on nominal at full size): out of the
+  // gate, and persisting, but no single step fits what follows.
   const Eigen::Isometry3d X = test::example_T_camera_lidar();
   std::vector<MotionPair> pairs = test::synthetic_motion_pairs(X, taxiing(60, 10), kOdometryNoise);
   const Eigen::Vector3d axis = Eigen::Vector3d(0.3, 1.0, 0.2).normalized();
