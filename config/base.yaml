@@ -122,9 +122,9 @@ calibration:
   change_confirmations: 2
   recent_change_pairs: 8          # each solve tests its newest pairs alone against the rest of the
   recent_change_gate_chi2: 16.27  # window (0 = off), on X's rotation (3 dof, 99.9 %)
-  # A knock: one pair's rotation off the estimate by more than step_gate_deg (0 = off; the
-  # simulated odometries' 0.5 s pairs: at most 0.27 deg at half size, 0.57 at full size), still off over
-  # step_confirm_pairs more pairs, restarts the estimate at the knocked mount with this 1 sigma.
+  # A knock: one pair's rotation off the estimate by more than step_gate_deg (0 = off; half the
+  # 2 degree knock of extrinsic_shift), still off and giving the same step over step_confirm_pairs
+  # more pairs, restarts the estimate at the knocked mount with this 1 sigma.
   step_gate_deg: 1.0
   step_confirm_pairs: 2
   step_translation_sigma_m: 0.03

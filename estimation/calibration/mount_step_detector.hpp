@@ -6,9 +6,10 @@
 // `extrinsic_shift`. The knock itself is plain: over the pair that spans it the camera turns by
 // the step and the lidar does not. Under the current X the rotation residual
 //   r = angle(R_A^-1 R_X R_B R_X^-1)
-// of a 0.5 s pair is 0.06 degrees median and 0.19 at the 99th percentile on the simulated
-// `nominal` at half size (0.36, and at most 0.57, over the whole run at full size); over the knock
-// it is the knock, 2 degrees.
+// of 0.5 s spans of the simulated `nominal`'s vo.tum against its lo.tum is 0.06 degrees median and
+// 0.19 at the 99th percentile at half size (0.36, at most 0.57, over the whole run at full size);
+// the pairs the calibration cuts are noisier, as it chains the lidar odometry's scan-to-scan
+// motions (they reach 1.1 degrees at full size, below); over the knock r is the knock, 2 degrees.
 //
 // A pair out of the gate starts a candidate. Its step is measured over that pair and the next
 // (a knock's ramp may straddle two pairs): with T_c0_l0 = X0 and T_c1_l1 = X1 across the span,
@@ -30,8 +31,8 @@ namespace deckloc::est::calib {
 
 struct MountStepConfig {
   // Rotation residual of one pair (rad) above which it starts a candidate step; 0 = off. 1 degree:
-  // the simulated odometries' 0.5 s pairs reach 0.27 degrees at half size and 0.57 at full size
-  // (nominal, whole run: 0.36 at the 99th percentile), the knock of `extrinsic_shift` is 2.
+  // half the knock of `extrinsic_shift`; the simulated odometries' pairs pass it only where one of
+  // them strays (below), which the confirmation refuses.
   double gate_rad = 0.0175;
   // Pairs after the step's span over which the step must persist before it is taken: the span
   // grown by each must disagree with the old mount by more than the gate and give the same step
