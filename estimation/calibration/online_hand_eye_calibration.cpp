@@ -10,11 +10,11 @@ namespace {
 
 constexpr double kNsPerS = 1e9;
 
-ExtrinsicEstimate initial_estimate(const Isometry3& T, const OnlineHandEyeConfig& c) {
+// T with independent per-axis 1-sigma st (m) on translation and sr (rad) on rotation.
+ExtrinsicEstimate diagonal_estimate(const Isometry3& T, double st, double sr) {
   ExtrinsicEstimate e;
   e.T_camera_lidar = T;
   e.covariance.setZero();
-  const double st = c.initial_translation_sigma_m, sr = c.initial_rotation_sigma_rad;
   e.covariance.diagonal() << st * st, st * st, st * st, sr * sr, sr * sr, sr * sr;
   e.valid = true;
   return e;
@@ -26,7 +26,9 @@ OnlineHandEyeCalibration::OnlineHandEyeCalibration(const Isometry3& initial_T_ca
                                                    const OnlineHandEyeConfig& config)
     : config_(config),
       window_(config.window_pairs),
-      tracker_(initial_estimate(initial_T_camera_lidar, config), config.tracker),
+      tracker_(diagonal_estimate(initial_T_camera_lidar, config.initial_translation_sigma_m,
+                                 config.initial_rotation_sigma_rad),
+               config.tracker),
       step_detector_(config.mount_step),
       initial_tracker_(tracker_) {
   camera_.history.reserve(config_.history_capacity);
@@ -134,6 +136,18 @@ std::size_t OnlineHandEyeCalibration::recent_new_pairs(std::size_t solves) const
   return n;
 }
 
+OnlineHandEyeUpdate OnlineHandEyeCalibration::begin_update() {
+  // The pairs cut since the previous update belong to this one (recent_new_pairs() counts them
+  // until remember_new_pairs() files them).
+  OnlineHandEyeUpdate u;
+  u.pairs = window_.size();
+  u.new_pairs = new_pairs_;
+  u.newest_pair_ns = newest_pair_ns_;
+  new_pairs_of_current_ = new_pairs_;
+  new_pairs_ = 0;
+  return u;
+}
+
 OnlineHandEyeUpdate OnlineHandEyeCalibration::take_mount_step() {
   // The pairs before the step saw the old mount: the window keeps those after it, and the tracker
   // restarts at the stepped mount (the window's next solves refine it as pairs come in).
@@ -141,20 +155,11 @@ OnlineHandEyeUpdate OnlineHandEyeCalibration::take_mount_step() {
   pending_step_.reset();
   ++counters_.mount_steps;
   window_.keep_latest(step.pairs_after);
-  OnlineHandEyeUpdate u;
+  OnlineHandEyeUpdate u = begin_update();
   u.mount_step = step;
-  u.pairs = window_.size();
-  u.new_pairs = new_pairs_;
-  new_pairs_of_current_ = new_pairs_;
-  new_pairs_ = 0;
-  u.newest_pair_ns = newest_pair_ns_;
   u.hand_eye.T_camera_lidar = step.T_camera_lidar;  // not ok: no window solve ran
-  u.measurement.T_camera_lidar = step.T_camera_lidar;
-  u.measurement.covariance.setZero();
-  const double st = config_.mount_step_translation_sigma_m,
-               sr = config_.mount_step_rotation_sigma_rad;
-  u.measurement.covariance.diagonal() << st * st, st * st, st * st, sr * sr, sr * sr, sr * sr;
-  u.measurement.valid = true;
+  u.measurement = diagonal_estimate(step.T_camera_lidar, config_.mount_step_translation_sigma_m,
+                                    config_.mount_step_rotation_sigma_rad);
   u.state = tracker_.restart_at_change(u.measurement);
   recent_out_of_gate_run_ = 0;
   remember_new_pairs(u.new_pairs);
@@ -166,12 +171,7 @@ std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
   if (pending_step_) return take_mount_step();
   const auto min_pairs = static_cast<std::size_t>(std::max(config_.hand_eye.min_pairs, 1));
   if (window_.size() < min_pairs || new_pairs_ < std::max<std::size_t>(config_.min_new_pairs, 1)) return std::nullopt;
-  OnlineHandEyeUpdate u;
-  u.pairs = window_.size();
-  u.new_pairs = new_pairs_;
-  new_pairs_of_current_ = new_pairs_;
-  u.newest_pair_ns = newest_pair_ns_;
-  new_pairs_ = 0;
+  OnlineHandEyeUpdate u = begin_update();
   window_.copy_to(window_pairs_);
   ++counters_.solves;
   u.hand_eye = calibrate_hand_eye(window_pairs_, tracker_.state().estimate.T_camera_lidar, config_.hand_eye);

@@ -113,6 +113,7 @@ class OnlineHandEyeCalibration {
   void append(Chain& chain, const StampedPose& pose);
   void cut_pairs();
   OnlineHandEyeUpdate take_mount_step();
+  OnlineHandEyeUpdate begin_update();
   void remember_new_pairs(std::size_t n);
   std::size_t recent_new_pairs(std::size_t solves) const;
 

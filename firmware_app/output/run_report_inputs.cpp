@@ -22,6 +22,14 @@ bool parse_double(const std::string& text, double& value) {
   return ec == std::errc() && ptr == end && std::isfinite(value);
 }
 
+// A whole number >= 0, nothing else on the field.
+bool parse_count(const std::string& text, long& value) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  return ec == std::errc() && ptr == end && value >= 0;
+}
+
 std::string problem(const std::string& path, std::size_t line, const std::string& what,
                     const std::string& text) {
   return path + ":" + std::to_string(line) + ": " + what + ": '" + text + "'";
@@ -171,6 +179,7 @@ LoadedRows<ExtrinsicRow> read_extrinsic_csv(const std::string& path) {
     return it == index.end() ? -1 : it->second;
   };
   const int stamp = column("stamp_s") >= 0 ? column("stamp_s") : column("t_s");
+  const int status = column("status"), changes = column("changes_detected");
   const std::array<const char*, 7> pose_names{"tx", "ty", "tz", "qx", "qy", "qz", "qw"};
   std::array<int, 7> est{}, truth{};
   bool has_estimate = stamp >= 0, has_truth = true;
@@ -212,6 +221,15 @@ LoadedRows<ExtrinsicRow> read_extrinsic_csv(const std::string& path) {
         continue;
       }
       row.truth = t;
+    }
+    if (status >= 0) row.status = fields[status];
+    if (changes >= 0) {
+      long n = 0;
+      if (!parse_count(fields[changes], n)) {
+        loaded.problems.push_back(problem(path, number, "changes_detected is not a count", line));
+        continue;
+      }
+      row.changes_detected = n;
     }
     loaded.rows.push_back(std::move(row));
   }

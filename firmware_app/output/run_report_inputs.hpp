@@ -37,12 +37,15 @@ struct TimingRow {
 
 // extrinsic.csv: the calibration's estimate of T_camera_lidar over time. Columns are found by
 // header name: stamp_s (or t_s), tx,ty,tz,qx,qy,qz,qw (the estimate) and, when the input knows
-// it (the simulator), true_tx,true_ty,true_tz,true_qx,true_qy,true_qz,true_qw. Other columns are
-// ignored, so the calibration task may add its own (status, cost, ...).
+// it (the simulator), true_tx,true_ty,true_tz,true_qx,true_qy,true_qz,true_qw; status and
+// changes_detected are read when present. Other columns are ignored, so the calibration task may
+// add its own (cost, ...).
 struct ExtrinsicRow {
   double stamp_s = 0.0;
   Eigen::Isometry3d estimate = Eigen::Isometry3d::Identity();
   std::optional<Eigen::Isometry3d> truth;
+  std::string status;                    // empty when the file has no status column
+  std::optional<long> changes_detected;  // mount changes the calibration has taken so far
 };
 
 // metrics.json's fusion section (firmware_app/commands/metrics_json.cpp): the nodes, and per

@@ -53,6 +53,29 @@ TEST(RunReportInputs, ExtrinsicColumnsAreFoundByName) {
   EXPECT_NE(e.problems[0].find("extrinsic.csv:3: quaternion of zero norm"), std::string::npos);
 }
 
+TEST(RunReportInputs, ExtrinsicStatusAndChangesAreReadWhenPresent) {
+  test::TempDir dir;
+  std::ofstream(dir / "extrinsic.csv") << "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,changes_detected\n"
+                                       << "1,0,0,0,0,0,0,1,converging,0\n"
+                                       << "2,0,0,0,0,0,0,1,tracking_change,1\n"
+                                       << "3,0,0,0,0,0,0,1,tracking_change,-1\n";
+  const auto e = read_extrinsic_csv((dir / "extrinsic.csv").string());
+  ASSERT_EQ(e.rows.size(), 2u);
+  EXPECT_EQ(e.rows[0].status, "converging");
+  EXPECT_EQ(e.rows[1].status, "tracking_change");
+  ASSERT_TRUE(e.rows[1].changes_detected.has_value());
+  EXPECT_EQ(*e.rows[1].changes_detected, 1);
+  ASSERT_EQ(e.problems.size(), 1u);
+  EXPECT_NE(e.problems[0].find("extrinsic.csv:4: changes_detected is not a count"),
+            std::string::npos);
+  // A file without the columns: no status, no count.
+  std::ofstream(dir / "bare.csv") << "stamp_s,tx,ty,tz,qx,qy,qz,qw\n1,0,0,0,0,0,0,1\n";
+  const auto b = read_extrinsic_csv((dir / "bare.csv").string());
+  ASSERT_EQ(b.rows.size(), 1u);
+  EXPECT_TRUE(b.rows[0].status.empty());
+  EXPECT_FALSE(b.rows[0].changes_detected.has_value());
+}
+
 TEST(RunReportInputs, ExtrinsicWithoutPoseColumnsIsAProblem) {
   test::TempDir dir;
   std::ofstream(dir / "extrinsic.csv") << "stamp_s,tx\n1,2\n";
