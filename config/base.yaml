@@ -130,7 +130,8 @@ calibration:
   step_translation_sigma_m: 0.03
   step_rotation_sigma_deg: 0.2
   apply_to_fusion: false          # hand the estimate to fusion when converged / tracking a change (off:
-                                  # on nominal it is worse than the configured mount, 1.6 deg off)
+                                  # CI-size extrinsic_shift, handed over after the knock, fused 0.036 /
+                                  # 0.080 m against 0.033 / 0.071 with fusion's own mount step)
   write_overlay: true             # overlay.png: the scan at overlay_at_s on its camera frame...
   overlay_at_s: 10                # ...drawn at the end of the run with the latest estimate
 

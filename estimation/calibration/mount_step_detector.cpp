@@ -10,6 +10,14 @@ double pair_rotation_residual(const MotionPair& pair, const Isometry3& X) {
   return Eigen::AngleAxisd(R).angle();
 }
 
+bool MountStepDetector::survivable(const Isometry3& X0, const Isometry3& X1) const {
+  // Camera positions in the lidar frame, -R^T t, before and after.
+  const Eigen::Vector3d moved =
+      X0.linear().transpose() * X0.translation() - X1.linear().transpose() * X1.translation();
+  const double turned = Eigen::AngleAxisd(X1.linear() * X0.linear().transpose()).angle();
+  return turned <= config_.max_rotation_rad && moved.norm() <= config_.max_translation_m;
+}
+
 std::optional<MountStep> MountStepDetector::add(const MotionPair& pair, const Isometry3& X) {
   if (config_.gate_rad <= 0) return std::nullopt;
   if (candidate_ && pair.t0_ns != t_end_ns_) candidate_ = false;  // a gap: no span crosses it
@@ -34,10 +42,12 @@ std::optional<MountStep> MountStepDetector::add(const MotionPair& pair, const Is
   B_ = B_ * pair.B_lidar;
   t_end_ns_ = pair.t1_ns;
   if (pairs_in_span_ < 2) {
-    // The step's span: the candidate pair and this one.
+    // The step's span: the candidate pair and this one. A step no mount survives is the
+    // odometries failing: refused here, before the confirming pairs.
     ++pairs_in_span_;
-    X1_ = A_.inverse() * X0_ * B_;
+    X1_ = stepped_mount();
     span_end_ns_ = pair.t1_ns;
+    if (!survivable(X0_, X1_)) candidate_ = false;
     return std::nullopt;
   }
   // The span grown by one more pair must still disagree with the old mount (a frame that came back
@@ -46,7 +56,7 @@ std::optional<MountStep> MountStepDetector::add(const MotionPair& pair, const Is
   MotionPair grown;
   grown.A_camera = A_;
   grown.B_lidar = B_;
-  const Isometry3 X1_grown = A_.inverse() * X0_ * B_;
+  const Isometry3 X1_grown = stepped_mount();
   const double step_change =
       Eigen::AngleAxisd(X1_grown.linear() * X1_.linear().transpose()).angle();
   if (pair_rotation_residual(grown, X0_) <= config_.gate_rad ||
@@ -56,12 +66,6 @@ std::optional<MountStep> MountStepDetector::add(const MotionPair& pair, const Is
   }
   if (++pairs_after_ < config_.confirm_pairs) return std::nullopt;
   candidate_ = false;
-  // Camera positions in the lidar frame, -R^T t, before and after.
-  const Eigen::Vector3d moved =
-      X0_.linear().transpose() * X0_.translation() - X1_.linear().transpose() * X1_.translation();
-  const double turned = Eigen::AngleAxisd(X1_.linear() * X0_.linear().transpose()).angle();
-  if (turned > config_.max_rotation_rad || moved.norm() > config_.max_translation_m)
-    return std::nullopt;
   pairs_since_step_ = 0;
   MountStep step;
   step.T_camera_lidar = X1_;

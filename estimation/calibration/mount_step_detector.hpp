@@ -8,8 +8,8 @@
 //   r = angle(R_A^-1 R_X R_B R_X^-1)
 // of 0.5 s spans of the simulated `nominal`'s vo.tum against its lo.tum is 0.06 degrees median and
 // 0.19 at the 99th percentile at half size (0.36, at most 0.57, over the whole run at full size);
-// the pairs the calibration cuts are noisier, as it chains the lidar odometry's scan-to-scan
-// motions (they reach 1.1 degrees at full size, below); over the knock r is the knock, 2 degrees.
+// the calibration chains those map-refined lidar motions too (the scan-to-scan ones it chained
+// before reached 1.1 degrees at full size, below); over the knock r is the knock, 2 degrees.
 //
 // A pair out of the gate starts a candidate. Its step is measured over that pair and the next
 // (a knock's ramp may straddle two pairs): with T_c0_l0 = X0 and T_c1_l1 = X1 across the span,
@@ -20,8 +20,9 @@
 // odometry's rotation that jumps once and stays would pass for a knock: only a third witness (the
 // gyro, as fusion has) could tell them apart. X1's rotation is as good as one span's rotations
 // (~0.1 degree); its translation carries both odometries' translation errors over the span
-// (centimetres), which hand-eye on planar motion cannot refine. A step too large for a mount to survive is refused (the odometries failed), and
-// after a step no candidate starts until the restarted estimate has had pairs to settle on.
+// (centimetres), which hand-eye on planar motion cannot refine. A step too large for a mount to
+// survive is refused (the odometries failed), and after a step no candidate starts until the
+// restarted estimate has had pairs to settle on.
 #include <cstdint>
 #include <optional>
 
@@ -37,10 +38,11 @@ struct MountStepConfig {
   // Pairs after the step's span over which the step must persist before it is taken: the span
   // grown by each must disagree with the old mount by more than the gate and give the same step
   // within fit_tolerance_rad. A knock stays put (`extrinsic_shift` at half size: 1.82 degrees over
-  // the knock's pair, 1.89 and 1.91 over the grown spans); on `nominal` at full size the lidar
-  // odometry's scan-to-scan motions (the ones the live calibration chains) turn 1.1 degrees in the
-  // half second from 26.5 s, where the truth and its map-refined pose turn 0.2, and their
-  // disagreement goes on to 1.9 and 2.6 degrees over the next 1.5 s.
+  // the knock's pair, 1.89 and 1.91 over the grown spans); an odometry that strays does not: on
+  // `nominal` at full size the lidar odometry's scan-to-scan motions (which the live calibration
+  // chained then) turned 1.1 degrees in the half second from 26.5 s, where the truth and the
+  // map-refined pose turn 0.2, and their disagreement went on to 1.9 and 2.6 degrees over the next
+  // 1.5 s, which this test refused.
   int confirm_pairs = 2;
   double fit_tolerance_rad = 0.0087;  // 0.5 degrees
   // A step larger than this is no knock the mount survives but the odometries failing: refused.
@@ -77,6 +79,10 @@ class MountStepDetector {
   bool has_candidate() const { return candidate_; }
 
  private:
+  // X1 over the span from the candidate's start: A X1 = X0 B.
+  Isometry3 stepped_mount() const { return A_.inverse() * X0_ * B_; }
+  bool survivable(const Isometry3& X0, const Isometry3& X1) const;
+
   MountStepConfig config_;
   bool candidate_ = false;
   int pairs_in_span_ = 0, pairs_after_ = 0;

@@ -265,9 +265,10 @@ struct CalibrationConfig {
   double step_translation_sigma_m = 0.03;  // (0, 1]
   double step_rotation_sigma_deg = 0.2;    // (0, 10]
   // Hand the estimate to fusion (as T_body_camera = T_body_lidar T_camera_lidar^-1, the lidar mount
-  // kept as configured) when its status is converged or tracking a change. Off by default: on the
-  // simulated `nominal` deck the live estimate is worse than the configured mount (rotation 1.6
-  // degrees off about camera x after 40 s, translation unobserved by taxiing).
+  // kept as configured) when its status is converged or tracking a change. Off by default: its
+  // translation is unobserved by taxiing (on `nominal` the status stays at unobservable axes, so
+  // nothing is handed over), and on CI-size `extrinsic_shift`, where it is handed over after the
+  // knock, fused was 0.036 / 0.080 m against 0.033 / 0.071 with fusion's own mount step.
   bool apply_to_fusion = false;
   // overlay.png: the lidar scan at or after overlay_at_s (seconds after the first sample, [0,
   // 86400]) and the camera frame nearest its mid-sweep, drawn at the end of the run with the

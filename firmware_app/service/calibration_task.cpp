@@ -1,8 +1,8 @@
 // The calibration task (declared in processing_tasks.hpp; issue 6, paper §2.1): a periodic,
 // low-priority task. Each period it drains the calibration queue (the visual odometry's
-// frame-to-frame and the lidar odometry's scan-to-scan motions), lets
-// est::calib::OnlineHandEyeCalibration pair them in time and solve hand-eye over its sliding window,
-// and publishes the tracked estimate: to fusion through the pipeline's seqlock slot, and to
+// frame-to-frame and the lidar odometry's scan-to-map motions), lets
+// est::calib::OnlineHandEyeCalibration pair them in time and solve hand-eye over its sliding
+// window, and publishes the tracked estimate: to fusion through the pipeline's seqlock slot, and to
 // extrinsic.csv through the output queue.
 //
 // Mutual information is not run here (yet): on simulated frames its peak was unreliable (from
@@ -83,7 +83,7 @@ class CalibrationRunner {
       const Eigen::Isometry3d motion = sim::isometry_from_pose(m.motion);
       if (m.source == OdometryMessage::Source::kVisualFrame) {
         calibration_.add_camera_motion(m.from_stamp, m.to_stamp, motion, usable);
-      } else if (m.source == OdometryMessage::Source::kLidarScan) {
+      } else if (m.source == OdometryMessage::Source::kLidarMap) {
         calibration_.add_lidar_motion(m.from_stamp, m.to_stamp, motion, usable);
       }
     }

@@ -110,8 +110,13 @@ class LidarOdometryRunner {
   void publish_staged() {
     for (std::size_t i = 0; i < staged_count_; ++i) {
       p_.send(p_.odometry_queue, staged_[i], TaskId::kFusion);
-      // Calibration chains the scan-to-scan motions (consecutive sweeps) into the lidar's path.
-      if (staged_[i].source == OdometryMessage::Source::kLidarScan) p_.send_to_calibration(staged_[i]);
+      // Calibration chains the scan-to-map motions (each from the previous map-refined sweep) into
+      // the lidar's path. The scan-to-scan ones stray where the map holds (at 26.5 s of full-size
+      // nominal they turned 1.1 degrees in half a second, the truth 0.2); chained, they left the
+      // hand-eye 0.36 / 0.26 / 0.12 degrees off about camera x / y / z on CI-size nominal, the
+      // map-refined ones 0.08 / 0.02 / 0.01.
+      if (staged_[i].source == OdometryMessage::Source::kLidarMap)
+        p_.send_to_calibration(staged_[i]);
     }
     staged_count_ = 0;
   }

@@ -17,7 +17,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "estimation/calibration/extrinsic_estimate.hpp"
@@ -28,57 +27,46 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kRunSeconds = 20.0;
 // What the check asserts, from what was measured when written (the check prints every figure).
-// The live hand-eye does NOT reach issue 6's 1 cm / 0.2 degrees on the simulated deck: taxiing on
-// a ship that barely rolls leaves the translation unobserved (it stays at the configured mount,
-// which on `nominal` is the truth: measured < 0.7 cm) and the rotation about camera x ends 0.36
-// degrees off (measured at 20 s; 0.47 before the lidar odometry's gyro deskew). The bounds catch
-// a broken pipeline (wrong frames or time alignment give tens of degrees), not the issue's figure.
-constexpr double kMaxTranslationErrorM = 0.03;
-constexpr double kMaxRotationErrorDeg = 3.0;
+// Rotation: issue 6's 0.2 degrees per axis, on nominal and after the knock (measured at 19.5 s of
+// nominal 0.08 / 0.02 / 0.01 degrees about camera x / y / z; 0.36 / 0.26 / 0.12 when the
+// calibration chained the lidar odometry's scan-to-scan motions instead of its map-refined ones).
+// Translation: taxiing on a ship that barely rolls leaves it unobserved by hand-eye; on nominal it
+// stays near the configured mount, which there is the truth (measured 0.13 / 0.31 / 0.12 cm), and
+// the bound is the issue's 1 cm. After the knock it is the knock's span's (both odometries'
+// translation errors over ~1 s), which taxiing does not refine: measured 1.6 / 1.1 / 3.1 cm, so
+// the issue's 1 cm is NOT met there and the bound is a regression bound (15 / 7 cm untaken).
+constexpr double kMaxTranslationErrorM = 0.01;
+constexpr double kMaxRotationErrorDeg = 0.2;
 constexpr std::size_t kMinRows = 10;  // one solve per second from a few seconds in
 // The knock: measured at half size, taken 2.5 s after it (its span, two confirming pairs, the
-// next solve); the estimate then 3.6 / 2.3 / 2.8 cm and 0.53 / 0.46 / 0.08 degrees off (camera
-// axes; 15 / 7 cm and 1.7 degrees without the knock detector). The bounds: the knock is taken, and
-// the estimate is nearer the knocked mount than the old one is.
+// next solve).
 constexpr double kKnockAtS = 10.0;
 constexpr double kKnockRunSeconds = 16.0;
 constexpr double kMaxKnockDelayS = 4.0;
-constexpr double kMaxAfterKnockTranslationErrorM = 0.06;
-constexpr double kMaxAfterKnockRotationErrorDeg = 1.0;
-constexpr std::size_t kChangesColumn = 12;  // extrinsic.csv's changes_detected
+constexpr double kMaxAfterKnockTranslationErrorM = 0.04;
+constexpr double kMaxAfterKnockRotationErrorDeg = 0.2;
 
 bool fail(const std::string& what) {
   std::cerr << "live_calibration_check: " << what << "\n";
   return false;
 }
 
-// The comma-separated fields of `line` (no quoting: the columns read here hold none).
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream s(line);
-  for (std::string f; std::getline(s, f, ',');) out.push_back(f);
-  return out;
-}
-
 // Check 4: the statuses extrinsic.csv changes through, in order, are those of health.csv's
 // calibration rows (whose reason starts with the status).
 bool check_status_rows(const std::string& out_dir) {
-  constexpr std::size_t kStatusColumn = 8;  // stamp, 3 translation, 4 quaternion, status
+  namespace report = deckloc::app::report;
   std::vector<std::string> changes, rows;
-  std::ifstream extrinsic(out_dir + "/extrinsic.csv");
-  std::string line;
-  std::getline(extrinsic, line);  // header
-  while (std::getline(extrinsic, line)) {
-    const std::vector<std::string> f = fields_of(line);
-    if (f.size() <= kStatusColumn) return fail("extrinsic.csv: a row without a status column");
-    if (changes.empty() || changes.back() != f[kStatusColumn]) changes.push_back(f[kStatusColumn]);
+  const auto extrinsic = report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
+  if (!extrinsic.problems.empty()) return fail("extrinsic.csv: " + extrinsic.problems.front());
+  for (const report::ExtrinsicRow& r : extrinsic.rows) {
+    if (r.status.empty()) return fail("extrinsic.csv: a row without a status");
+    if (changes.empty() || changes.back() != r.status) changes.push_back(r.status);
   }
-  std::ifstream health(out_dir + "/health.csv");
-  while (std::getline(health, line)) {
-    const std::vector<std::string> f = fields_of(line);
-    if (f.size() < 4 || f[1] != "calibration" || f[3].find("no overlay.png") != std::string::npos) continue;
-    const std::string reason = f[3].substr(f[3].front() == '"' ? 1 : 0);
-    rows.push_back(reason.substr(0, reason.find(':')));
+  const auto health = report::read_health_csv(out_dir + "/health.csv");
+  if (!health.problems.empty()) return fail("health.csv: " + health.problems.front());
+  for (const report::HealthRow& r : health.rows) {
+    if (r.source != "calibration" || r.reason.find("no overlay.png") != std::string::npos) continue;
+    rows.push_back(r.reason.substr(0, r.reason.find(':')));
   }
   std::cout << "calibration status changes: " << changes.size() << " in extrinsic.csv, " << rows.size()
             << " rows in health.csv\n";
@@ -87,17 +75,17 @@ bool check_status_rows(const std::string& out_dir) {
   return true;
 }
 
-// (stamp, changes_detected) of each extrinsic.csv row.
-std::vector<std::pair<double, long>> changes_of(const std::string& out_dir) {
-  std::vector<std::pair<double, long>> out;
-  std::ifstream extrinsic(out_dir + "/extrinsic.csv");
-  std::string line;
-  std::getline(extrinsic, line);  // header
-  while (std::getline(extrinsic, line)) {
-    const std::vector<std::string> f = fields_of(line);
-    if (f.size() > kChangesColumn) out.emplace_back(std::stod(f[0]), std::stol(f[kChangesColumn]));
+// The stamp of the first extrinsic.csv row with a mount change taken (changes_detected > 0), -1
+// when there is none; false when the file or its changes_detected column cannot be read.
+bool first_change_s(const std::string& out_dir, double& stamp_s) {
+  const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
+  if (!loaded.problems.empty()) return fail("extrinsic.csv: " + loaded.problems.front());
+  stamp_s = -1;
+  for (const auto& r : loaded.rows) {
+    if (!r.changes_detected) return fail("extrinsic.csv: a row without changes_detected");
+    if (*r.changes_detected > 0 && stamp_s < 0) stamp_s = r.stamp_s;
   }
-  return out;
+  return !loaded.rows.empty() || fail("extrinsic.csv has no rows");
 }
 
 bool run_deckloc(const std::string& deckloc, const std::string& config, const std::string& args,
@@ -123,9 +111,7 @@ bool check_knock(const std::string& deckloc, const std::string& source_dir,
                    out_dir))
     return false;
   double taken_at_s = -1;
-  for (const auto& [stamp_s, changes] : changes_of(out_dir)) {
-    if (changes > 0 && taken_at_s < 0) taken_at_s = stamp_s;
-  }
+  if (!first_change_s(out_dir, taken_at_s)) return false;
   std::cout << "knock at " << kKnockAtS << " s taken at " << taken_at_s << " s\n";
   if (taken_at_s < 0) return fail("the knock was not taken");
   if (taken_at_s <= kKnockAtS) return fail("a mount change before the knock");
@@ -188,8 +174,9 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
   if (text.find("apply_to_fusion") == std::string::npos || text.find("calibration_queue") == std::string::npos) {
     ok = fail("config.yaml lacks the live calibration keys");
   }
-  const auto changes = changes_of(out_dir);
-  if (changes.empty() || changes.back().second != 0) ok = fail("a mount change on nominal");
+  double change_s = -1;
+  if (!first_change_s(out_dir, change_s)) return false;
+  if (change_s >= 0) ok = fail("a mount change on nominal, at " + std::to_string(change_s) + " s");
   return check_status_rows(out_dir) && ok;
 }
 
