@@ -129,6 +129,10 @@ calibration:
   step_confirm_pairs: 2
   step_translation_sigma_m: 0.03
   step_rotation_sigma_deg: 0.2
+  # A direction whose 1 sigma from the window's motions alone exceeds these is held where the
+  # estimate has it (taxiing: the translation and the rotation about the direction of travel).
+  hold_translation_std_m: 0.05    # 0 = translation never held
+  hold_rotation_std_deg: 1.0      # 0 = rotation never held
   apply_to_fusion: false          # hand the estimate to fusion when converged / tracking a change (off:
                                   # CI-size extrinsic_shift, handed over after the knock, fused 0.036 /
                                   # 0.080 m against 0.033 / 0.071 with fusion's own mount step)

@@ -36,10 +36,11 @@ const ExtrinsicState& ExtrinsicTracker::update(const ExtrinsicEstimate& z) {
   if (!z.valid) return state_;
   ++updates_since_restart_;
   Matrix6& P = state_.estimate.covariance;
-  Matrix6 Q = Matrix6::Zero();
-  Q.diagonal() << Eigen::Vector3d::Constant(config_.process_translation_sigma_m * config_.process_translation_sigma_m),
-      Eigen::Vector3d::Constant(config_.process_rotation_sigma_rad * config_.process_rotation_sigma_rad);
-  P += Q;
+  // The mount drifts in its centre and its orientation independently (mount_covariance()): a
+  // diagonal [dt, dw] noise would loosen the tie between a rotation and the translation that
+  // keeps the camera's centre, and the rotations' updates would then move the centre.
+  P += mount_covariance(state_.estimate.T_camera_lidar, config_.process_translation_sigma_m,
+                        config_.process_rotation_sigma_rad);
 
   const Vector6 v = extrinsic_difference(z.T_camera_lidar, state_.estimate.T_camera_lidar);
   const Matrix6 S = P + z.covariance;

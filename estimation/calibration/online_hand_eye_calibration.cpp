@@ -10,12 +10,12 @@ namespace {
 
 constexpr double kNsPerS = 1e9;
 
-// T with independent per-axis 1-sigma st (m) on translation and sr (rad) on rotation.
-ExtrinsicEstimate diagonal_estimate(const Isometry3& T, double st, double sr) {
+// The mount known to sp (m) in the camera's centre and sr (rad) in its orientation
+// (mount_covariance()).
+ExtrinsicEstimate mount_estimate(const Isometry3& T, double sp, double sr) {
   ExtrinsicEstimate e;
   e.T_camera_lidar = T;
-  e.covariance.setZero();
-  e.covariance.diagonal() << st * st, st * st, st * st, sr * sr, sr * sr, sr * sr;
+  e.covariance = mount_covariance(T, sp, sr);
   e.valid = true;
   return e;
 }
@@ -26,8 +26,8 @@ OnlineHandEyeCalibration::OnlineHandEyeCalibration(const Isometry3& initial_T_ca
                                                    const OnlineHandEyeConfig& config)
     : config_(config),
       window_(config.window_pairs),
-      tracker_(diagonal_estimate(initial_T_camera_lidar, config.initial_translation_sigma_m,
-                                 config.initial_rotation_sigma_rad),
+      tracker_(mount_estimate(initial_T_camera_lidar, config.initial_translation_sigma_m,
+                              config.initial_rotation_sigma_rad),
                config.tracker),
       step_detector_(config.mount_step),
       initial_tracker_(tracker_) {
@@ -158,8 +158,8 @@ OnlineHandEyeUpdate OnlineHandEyeCalibration::take_mount_step() {
   OnlineHandEyeUpdate u = begin_update();
   u.mount_step = step;
   u.hand_eye.T_camera_lidar = step.T_camera_lidar;  // not ok: no window solve ran
-  u.measurement = diagonal_estimate(step.T_camera_lidar, config_.mount_step_translation_sigma_m,
-                                    config_.mount_step_rotation_sigma_rad);
+  u.measurement = mount_estimate(step.T_camera_lidar, config_.mount_step_translation_sigma_m,
+                                 config_.mount_step_rotation_sigma_rad);
   u.state = tracker_.restart_at_change(u.measurement);
   recent_out_of_gate_run_ = 0;
   remember_new_pairs(u.new_pairs);
@@ -183,6 +183,8 @@ std::optional<OnlineHandEyeUpdate> OnlineHandEyeCalibration::solve() {
   if (config_.overlap_scaling) {
     u.measurement.covariance *= std::max(1.0, static_cast<double>(u.pairs) / static_cast<double>(u.new_pairs));
   }
+  u.measurement = hold_unobserved_directions(u.measurement, u.hand_eye.observability,
+                                             config_.unobserved_hold, &u.held);
   const auto confirmations = std::max(config_.tracker.change_confirmations, 1);
   u.recent = test_recent_pairs(window_pairs_, u.hand_eye, config_.hand_eye, config_.recent_change, recent_pairs_);
   recent_out_of_gate_run_ = u.recent.out_of_gate ? recent_out_of_gate_run_ + 1 : 0;

@@ -21,6 +21,7 @@
 #include "estimation/calibration/mount_step_detector.hpp"
 #include "estimation/calibration/recent_pairs_change_test.hpp"
 #include "estimation/calibration/stamped_pose_interpolation.hpp"
+#include "estimation/calibration/unobserved_direction_hold.hpp"
 
 namespace deckloc::est::calib {
 
@@ -50,6 +51,9 @@ struct OnlineHandEyeConfig {
   // nominal deck this made the tracker take a swing of the hand-eye solve for a mount change
   // (a false change at 14 s, then 29 cm off along the poorly observed axes).
   bool overlap_scaling = true;
+  // Directions the window's motions do not observe get no information in the tracker's update
+  // (unobserved_direction_hold.hpp): the tracker keeps its value there.
+  UnobservedHoldConfig unobserved_hold;
   // Poses kept per sensor while waiting to be cut into pairs (a camera outage leaves the lidar's
   // piling up: the oldest are dropped and counted). 256 poses hold 8 s of camera frames at 30 Hz.
   std::size_t history_capacity = 256;
@@ -65,6 +69,7 @@ struct OnlineHandEyeConfig {
 struct OnlineHandEyeUpdate {
   HandEyeResult hand_eye;
   ExtrinsicEstimate measurement;  // as offered to the tracker (covariance scaled for the overlap)
+  HeldDirections held;            // directions the measurement gave no information along
   ExtrinsicState state;
   RecentPairsChangeResult recent;  // the newest pairs' change test
   bool recent_change = false;      // this solve confirmed a change from the newest pairs

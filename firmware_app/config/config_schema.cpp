@@ -79,6 +79,8 @@ constexpr NumberRange kCalibTranslationSigmaM = NumberRange::above(0, 1);
 constexpr NumberRange kCalibGateChi2 = NumberRange::above(0, 1000);
 constexpr NumberRange kCalibConfirmations = NumberRange::closed(1, 16);
 constexpr NumberRange kCalibStepGateDeg = NumberRange::closed(0, 90);
+constexpr NumberRange kCalibHoldTranslationM = NumberRange::closed(0, 10);
+constexpr NumberRange kCalibHoldRotationDeg = NumberRange::closed(0, 90);
 constexpr NumberRange kCalibOverlayAtS = NumberRange::closed(0, 86400);
 
 // fusion: (config_types.hpp, FusionTaskConfig)
@@ -314,6 +316,8 @@ void read_calibration(FieldReader& top, CalibrationConfig& c) {
   reader.read_number("step_translation_sigma_m", c.step_translation_sigma_m,
                      kCalibTranslationSigmaM);
   reader.read_number("step_rotation_sigma_deg", c.step_rotation_sigma_deg, kCalibRotationSigmaDeg);
+  reader.read_number("hold_translation_std_m", c.hold_translation_std_m, kCalibHoldTranslationM);
+  reader.read_number("hold_rotation_std_deg", c.hold_rotation_std_deg, kCalibHoldRotationDeg);
   reader.read_flag("apply_to_fusion", c.apply_to_fusion);
   reader.read_flag("write_overlay", c.write_overlay);
   reader.read_number("overlay_at_s", c.overlay_at_s, kCalibOverlayAtS);

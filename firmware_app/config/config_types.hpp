@@ -264,6 +264,11 @@ struct CalibrationConfig {
   int step_confirm_pairs = 2;              // [1, 16]
   double step_translation_sigma_m = 0.03;  // (0, 1]
   double step_rotation_sigma_deg = 0.2;    // (0, 10]
+  // A direction of the extrinsic whose 1 sigma from the window's motions alone exceeds these is
+  // held where the estimate has it (estimation/calibration/unobserved_direction_hold.hpp); 0 = that
+  // part is never held (the solve's value, however weakly observed, moves the estimate).
+  double hold_translation_std_m = 0.05;  // [0, 10]
+  double hold_rotation_std_deg = 1.0;    // [0, 90]
   // Hand the estimate to fusion (as T_body_camera = T_body_lidar T_camera_lidar^-1, the lidar mount
   // kept as configured) when its status is converged or tracking a change. Off by default: its
   // translation is unobserved by taxiing (on `nominal` the status stays at unobservable axes, so

@@ -240,6 +240,8 @@ void put_calibration(YAML::Emitter& out, const CalibrationConfig& c) {
   put_number(out, "step_confirm_pairs", c.step_confirm_pairs);
   put_number(out, "step_translation_sigma_m", c.step_translation_sigma_m);
   put_number(out, "step_rotation_sigma_deg", c.step_rotation_sigma_deg);
+  put_number(out, "hold_translation_std_m", c.hold_translation_std_m);
+  put_number(out, "hold_rotation_std_deg", c.hold_rotation_std_deg);
   put_flag(out, "apply_to_fusion", c.apply_to_fusion);
   put_flag(out, "write_overlay", c.write_overlay);
   put_number(out, "overlay_at_s", c.overlay_at_s);

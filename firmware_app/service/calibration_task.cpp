@@ -43,6 +43,8 @@ ca::OnlineHandEyeConfig online_config_of(const CalibrationConfig& c) {
   o.mount_step.confirm_pairs = c.step_confirm_pairs;
   o.mount_step_translation_sigma_m = c.step_translation_sigma_m;
   o.mount_step_rotation_sigma_rad = c.step_rotation_sigma_deg * kDegreesToRadians;
+  o.unobserved_hold.translation_std_m = c.hold_translation_std_m;
+  o.unobserved_hold.rotation_std_rad = c.hold_rotation_std_deg * kDegreesToRadians;
   return o;
 }
 

@@ -1,7 +1,10 @@
 // Scenario check of the live calibration task of `deckloc run` (ctest label "scenario"):
-//   1. run the first 20 s of `nominal` at 960x540 (the demo's camera size);
+//   1. run the first 20 s of `nominal` at 960x540 (the demo's camera size) with the camera
+//      installed off its configured mount (kInstallation: a mount shift at 0 s);
 //   2. extrinsic.csv: one row per published estimate with the simulator's true_* columns; the last
-//      estimate's error per axis against the truth within the regression bounds below;
+//      estimate's rotation about the camera's x and y within issue 6's 0.2 degrees, the
+//      unobserved parts (the camera's centre, the rotation about its optical axis) held where the
+//      first estimate had them, and the status saying the axes are unobservable;
 //   3. overlay.png: a colour image of the camera's size; config.yaml carries the calibration keys;
 //   4. health.csv: a calibration row at each change of extrinsic.csv's status, naming the status;
 //      no mount change on nominal;
@@ -27,19 +30,27 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kRunSeconds = 20.0;
 // What the check asserts, from what was measured when written (the check prints every figure).
-// Rotation: issue 6's 0.2 degrees per axis, on nominal and after the knock (measured at 19.5 s of
-// nominal 0.08 / 0.02 / 0.01 degrees about camera x / y / z; 0.36 / 0.26 / 0.12 when the
-// calibration chained the lidar odometry's scan-to-scan motions instead of its map-refined ones).
-// Translation: taxiing on a ship that barely rolls leaves it unobserved by hand-eye; on nominal it
-// stays near the configured mount, which there is the truth (measured 0.13 / 0.31 / 0.12 cm), and
-// the bound is the issue's 1 cm. After the knock it is the knock's span's (both odometries'
-// translation errors over ~1 s), which taxiing does not refine: measured 1.6 / 1.1 / 3.1 cm, so
-// the issue's 1 cm is NOT met there and the bound is a regression bound (15 / 7 cm untaken).
-constexpr double kMaxTranslationErrorM = 0.01;
-constexpr double kMaxRotationErrorDeg = 0.2;
+// The installation error: 1 / -1 / 1 cm and 0.5 / -0.5 / 0.3 degrees (roll, pitch, yaw of the
+// mount). Taxiing observes the camera's rotation about its x and y (through the direction the
+// camera travels) and neither its centre nor its rotation about the optical axis (the direction of
+// travel), which are held (unobserved_direction_hold.hpp) and reported: the issue's 1 cm / 0.2
+// degrees are NOT met for those on the simulated deck, whatever the installation error.
+// Measured at 19.5 s: rotation about x / y 0.05 / -0.07 degrees off (0.57 / 0.17 at the first
+// estimate, 2.5 s), about z 0.30 throughout, the camera's centre 0.96 / 1.00 / 1.01 cm off
+// throughout. Without the hold and the mount's covariance (mount_covariance()) the centre moved by
+// 4-5 cm as the rotation was corrected.
+constexpr const char* kInstallation =
+    "{sensor: camera, start_s: 0, ramp_s: 0.05, xyz_m: [0.01, -0.01, 0.01], rpy_deg: [0.5, -0.5, "
+    "0.3]}";
+constexpr double kMaxObservedRotationErrorDeg = 0.2;
+constexpr double kMaxHeldRotationChangeDeg = 0.1;
+constexpr double kMaxHeldCentreChangeM = 0.003;
 constexpr std::size_t kMinRows = 10;  // one solve per second from a few seconds in
 // The knock: measured at half size, taken 2.5 s after it (its span, two confirming pairs, the
-// next solve).
+// next solve), then 1.35 / 0.60 / -2.88 cm and -0.09 / -0.03 / 0.11 degrees off (X's translation
+// and rotation, camera axes; 15 / 7 cm and 1.7 degrees untaken). The rotation bound is the issue's;
+// the translation is the knock's span's (both odometries' translation errors over ~1 s), which
+// taxiing does not refine: the issue's 1 cm is NOT met and its bound is a regression bound.
 constexpr double kKnockAtS = 10.0;
 constexpr double kKnockRunSeconds = 16.0;
 constexpr double kMaxKnockDelayS = 4.0;
@@ -138,7 +149,8 @@ bool check_knock(const std::string& deckloc, const std::string& source_dir,
 bool check(const std::string& deckloc, const std::string& source_dir, const std::string& out_dir,
            const std::string& extra_run_args) {
   std::ostringstream args;
-  args << " --set sim.duration_s=" << kRunSeconds << extra_run_args;
+  args << " --set sim.duration_s=" << kRunSeconds << " --set 'sim.mount_shifts=[" << kInstallation
+       << "]'" << extra_run_args;
   if (!run_deckloc(deckloc, source_dir + "/config/scenarios/nominal.yaml", args.str(), out_dir))
     return false;
 
@@ -153,15 +165,36 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
     if (!r.truth) return fail("extrinsic.csv: a row without the simulator's true_* columns");
   }
   bool ok = true;
+  namespace ca = deckloc::est::calib;
+  const auto centre_error = [](const deckloc::app::report::ExtrinsicRow& r) {
+    const auto centre = [](const Eigen::Isometry3d& X) -> Eigen::Vector3d {
+      return -X.linear().transpose() * X.translation();
+    };
+    return Eigen::Vector3d(centre(r.estimate) - centre(*r.truth));
+  };
+  const auto& first = loaded.rows.front();
   const auto& last = loaded.rows.back();
-  const deckloc::est::calib::Vector6 e = deckloc::est::calib::extrinsic_difference(last.estimate, *last.truth);
-  std::cout << std::fixed << std::setprecision(3) << "last estimate at " << last.stamp_s << " s, error t ["
-            << e[0] * 100 << ", " << e[1] * 100 << ", " << e[2] * 100 << "] cm, r [" << e[3] / kDeg << ", "
-            << e[4] / kDeg << ", " << e[5] / kDeg << "] deg (camera frame), " << loaded.rows.size() << " rows\n";
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(e[i]) > kMaxTranslationErrorM) ok = fail("translation error beyond the bound on axis " + std::to_string(i));
-    if (std::abs(e[3 + i]) > kMaxRotationErrorDeg * kDeg) ok = fail("rotation error beyond the bound on axis " + std::to_string(i));
+  const ca::Vector6 e0 = ca::extrinsic_difference(first.estimate, *first.truth);
+  const ca::Vector6 e = ca::extrinsic_difference(last.estimate, *last.truth);
+  const Eigen::Vector3d c0 = centre_error(first), c = centre_error(last);
+  std::cout << std::fixed << std::setprecision(3) << "first estimate at " << first.stamp_s
+            << " s, rotation error [" << e0[3] / kDeg << ", " << e0[4] / kDeg << ", "
+            << e0[5] / kDeg << "] deg (camera frame), camera centre error [" << c0[0] * 100 << ", "
+            << c0[1] * 100 << ", " << c0[2] * 100 << "] cm (lidar frame)\n"
+            << "last estimate at " << last.stamp_s << " s, rotation error [" << e[3] / kDeg << ", "
+            << e[4] / kDeg << ", " << e[5] / kDeg << "] deg, camera centre error [" << c[0] * 100
+            << ", " << c[1] * 100 << ", " << c[2] * 100 << "] cm, status " << last.status << ", "
+            << loaded.rows.size() << " rows\n";
+  for (int i = 3; i < 5; ++i) {
+    if (std::abs(e[i]) > kMaxObservedRotationErrorDeg * kDeg)
+      ok = fail("rotation error beyond the bound about camera axis " + std::to_string(i - 3));
   }
+  if (std::abs(e[5] - e0[5]) > kMaxHeldRotationChangeDeg * kDeg)
+    ok = fail("the rotation about the optical axis, unobserved, was not held");
+  if ((c - c0).norm() > kMaxHeldCentreChangeM)
+    ok = fail("the camera's centre, unobserved, was not held");
+  if (last.status != "unobservable_axes")
+    ok = fail("the status does not say the axes are unobservable");
 
   const cv::Mat overlay = cv::imread(out_dir + "/overlay.png", cv::IMREAD_UNCHANGED);
   if (overlay.empty()) return fail("overlay.png missing or unreadable");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 
 #include "calibration_hand_eye_motions.hpp"
@@ -36,6 +37,9 @@ class Stream {
  public:
   explicit Stream(unsigned seed) : rng_(seed) {}
   Eigen::Isometry3d X = test::example_T_camera_lidar();
+  std::function<Eigen::Isometry3d(double)> path = lidar_pose_at;  // the lidar's, in its world
+  double lidar_translation_scale =
+      1.0;  // an odometry's scale error: biases what taxiing barely observes
   double rotation_noise_rad = 0.0003, translation_noise_m = 0.001;  // per odometry motion
   // Camera motions in [lost_from_s, lost_to_s) arrive as "lost" (not usable).
   double lost_from_s = -1.0, lost_to_s = -1.0;
@@ -63,12 +67,14 @@ class Stream {
   }
   void camera_motion(OnlineHandEyeCalibration& c, std::int64_t a, std::int64_t b) {
     const double ta = static_cast<double>(a) / kNsPerS, tb = static_cast<double>(b) / kNsPerS;
-    const Eigen::Isometry3d A = X * lidar_pose_at(ta).inverse() * lidar_pose_at(tb) * X.inverse();
+    const Eigen::Isometry3d A = X * path(ta).inverse() * path(tb) * X.inverse();
     c.add_camera_motion(a, b, noise() * A, !(tb > lost_from_s && tb <= lost_to_s));
   }
   void lidar_motion(OnlineHandEyeCalibration& c, std::int64_t a, std::int64_t b) {
     const double ta = static_cast<double>(a) / kNsPerS, tb = static_cast<double>(b) / kNsPerS;
-    c.add_lidar_motion(a, b, noise() * lidar_pose_at(ta).inverse() * lidar_pose_at(tb), true);
+    Eigen::Isometry3d B = path(ta).inverse() * path(tb);
+    B.translation() *= lidar_translation_scale;
+    c.add_lidar_motion(a, b, noise() * B, true);
   }
   std::mt19937 rng_;
   std::normal_distribution<double> n_{0.0, 1.0};
@@ -184,6 +190,83 @@ TEST(OnlineHandEye, WithoutTheLidarNothingGrowsAndNothingIsSolved) {
   EXPECT_EQ(c.counters().history_dropped, c.counters().camera_motions + 1 - 50);
   EXPECT_GT(c.counters().camera_motions, 290u);
   EXPECT_EQ(c.window_size(), 0u);
+}
+
+// Taxiing: 2 m/s forward, yaw turns of +-5 degrees over 20 s, the airframe pitching by 0.5 degrees
+// at 0.25 Hz; no roll. The translation is unobserved (the camera's centre, 5 m ahead of the
+// lidar, moves with it but for the turns' small lever); the rotations are observed, about the
+// camera's x and y through the translation (the camera travels along R_X t_B), about its optical
+// axis through the pitching.
+Eigen::Isometry3d taxiing_pose_at(double t) {
+  const double yaw = 0.087 * std::sin(2 * M_PI * t / 20.0),
+               pitch = 0.0087 * std::sin(2 * M_PI * t / 4.0);
+  const Eigen::Vector3d p(2.0 * t, 1.7 * (1.0 - std::cos(2 * M_PI * t / 20.0)), 0.0);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = p;
+  return T;
+}
+
+// The deck rig's shape: camera optical axis along lidar x, its centre 5 m ahead and 1.6 m below.
+Eigen::Isometry3d deck_T_camera_lidar() {
+  Eigen::Isometry3d X = test::example_T_camera_lidar();
+  X.translation() = -X.linear() * Eigen::Vector3d(5.0, 0.0, -1.6);
+  return X;
+}
+
+// X turned by dw (camera frame) about the camera's own centre: its position in the lidar frame,
+// -R^T t, stays.
+Eigen::Isometry3d turned_about_camera_centre(const Eigen::Isometry3d& X,
+                                             const Eigen::Vector3d& dw_rad) {
+  Eigen::Isometry3d T = X;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(dw_rad.norm(), dw_rad.normalized()).toRotationMatrix();
+  T.linear() = R * X.linear();
+  T.translation() = R * X.translation();
+  return T;
+}
+
+Eigen::Vector3d camera_centre_in_lidar(const Eigen::Isometry3d& X) {
+  return -X.linear().transpose() * X.translation();
+}
+
+// An installation error of 0.5 degrees about the camera's x and y, the camera's centre where it
+// was configured, and a lidar odometry whose translations are 1 % long: taxiing finds the
+// rotations and holds the unobserved centre. Without the hold, the scale error's pull along the
+// weakly observed translation moves the centre by centimetres.
+TEST(OnlineHandEye, TaxiingFindsTheRotationAndHoldsTheUnobservedCentre) {
+  for (const bool hold : {true, false}) {
+    Stream s(5);
+    s.path = taxiing_pose_at;
+    s.X = deck_T_camera_lidar();
+    s.lidar_translation_scale = 1.01;
+    const Eigen::Isometry3d start =
+        turned_about_camera_centre(s.X, Eigen::Vector3d(0.0087, -0.0087, 0.0));
+    OnlineHandEyeConfig cfg = test_config();
+    if (!hold) cfg.unobserved_hold = {0.0, 0.0};
+    OnlineHandEyeCalibration c(start, cfg);
+    s.run(c, 0.0, 90.0);
+    const est::calib::Vector6 e = error_of(c, s.X);
+    const double centre_moved_m =
+        (camera_centre_in_lidar(c.state().estimate.T_camera_lidar) - camera_centre_in_lidar(s.X))
+            .norm();
+    std::printf(
+        "hold %d: rotation error %.3f / %.3f / %.3f deg, centre moved %.4f m, held %d translation "
+        "/ %d rotation\n",
+        hold, e[3] * 180 / M_PI, e[4] * 180 / M_PI, e[5] * 180 / M_PI, centre_moved_m,
+        s.last.held.translation, s.last.held.rotation);
+    if (hold) {
+      EXPECT_LT(e.tail<3>().cwiseAbs().maxCoeff(), kRotationBoundRad) << e.transpose();
+      EXPECT_LT(centre_moved_m, 0.002);  // measured 0.6 mm
+      EXPECT_EQ(s.last.held.translation, 3);
+      EXPECT_EQ(c.state().status, est::calib::ExtrinsicStatus::kUnobservableAxes);
+    } else {
+      EXPECT_GT(centre_moved_m, 0.02)
+          << "the stream does not exercise the hold";  // measured 8.3 cm
+    }
+  }
 }
 
 }  // namespace

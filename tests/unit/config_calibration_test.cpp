@@ -25,6 +25,8 @@ TEST(ConfigCalibration, LiveKeysHaveTheirDocumentedDefaults) {
   EXPECT_EQ(c.step_confirm_pairs, 2);
   EXPECT_EQ(c.step_translation_sigma_m, 0.03);
   EXPECT_EQ(c.step_rotation_sigma_deg, 0.2);
+  EXPECT_EQ(c.hold_translation_std_m, 0.05);
+  EXPECT_EQ(c.hold_rotation_std_deg, 1.0);
   EXPECT_FALSE(c.apply_to_fusion);
   EXPECT_TRUE(c.write_overlay);
   EXPECT_EQ(cfg.capacity.calibration_queue, 128);
@@ -35,7 +37,8 @@ TEST(ConfigCalibration, ReadsTheLiveKeys) {
       kMinimalConfig +
           "calibration: {online: false, window_pairs: 20, pair_span_s: 0.3, apply_to_fusion: true, "
           "overlay_at_s: 3, change_confirmations: 4, recent_change_pairs: 0, step_gate_deg: 0, "
-          "step_confirm_pairs: 3}\ncapacity: {calibration_queue: 16}\n",
+          "step_confirm_pairs: 3, hold_translation_std_m: 0, hold_rotation_std_deg: 2.5}\n"
+          "capacity: {calibration_queue: 16}\n",
       kTestSource, {});
   EXPECT_FALSE(cfg.calibration.online);
   EXPECT_EQ(cfg.calibration.window_pairs, 20);
@@ -46,6 +49,8 @@ TEST(ConfigCalibration, ReadsTheLiveKeys) {
   EXPECT_EQ(cfg.calibration.recent_change_pairs, 0);
   EXPECT_EQ(cfg.calibration.step_gate_deg, 0.0);
   EXPECT_EQ(cfg.calibration.step_confirm_pairs, 3);
+  EXPECT_EQ(cfg.calibration.hold_translation_std_m, 0.0);
+  EXPECT_EQ(cfg.calibration.hold_rotation_std_deg, 2.5);
   EXPECT_EQ(cfg.capacity.calibration_queue, 16);
 }
 
@@ -65,6 +70,12 @@ TEST(ConfigCalibration, BadLiveValuesNameTheKeyValueAndRange) {
                            {"calibration.step_confirm_pairs: out of range", "got '0'", "[1, 16]"}));
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig + "calibration: {step_gate_deg: -1}\n"),
                            {"calibration.step_gate_deg: out of range", "[0, 90]"}));
+  EXPECT_TRUE(
+      contains_all(load_error(kMinimalConfig + "calibration: {hold_translation_std_m: 11}\n"),
+                   {"calibration.hold_translation_std_m: out of range", "got '11'", "[0, 10]"}));
+  EXPECT_TRUE(
+      contains_all(load_error(kMinimalConfig + "calibration: {hold_rotation_std_deg: -0.5}\n"),
+                   {"calibration.hold_rotation_std_deg: out of range", "[0, 90]"}));
   EXPECT_TRUE(contains_all(load_error(kMinimalConfig, {"calibration.overlay_at_s=-1"}),
                            {"calibration.overlay_at_s: out of range", "[0, 86400]"}));
 }
