@@ -160,6 +160,9 @@ struct ExtrinsicSample {
   // The newest pairs' change test (recent_pairs_change_test.hpp): its statistic, against the gate
   // calibration.recent_change_gate_chi2; negative when it did not run.
   double recent_change_statistic = -1.0;
+  // Directions the update gave no information along because the window does not observe them
+  // (estimation/calibration/unobserved_direction_hold.hpp): held where the estimate had them.
+  std::uint8_t held_translation = 0, held_rotation = 0;
 };
 
 using OutputRecord = std::variant<std::monostate, TrajectorySample, HealthSample, TimingSample,

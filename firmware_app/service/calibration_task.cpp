@@ -121,6 +121,8 @@ class CalibrationRunner {
     s.changes_detected = static_cast<std::uint32_t>(u.state.changes_detected);
     s.solve_cpu_ms = static_cast<double>(cpu_ns) / kNsPerMs;
     s.recent_change_statistic = u.recent.tested ? u.recent.statistic : -1.0;
+    s.held_translation = static_cast<std::uint8_t>(u.held.translation);
+    s.held_rotation = static_cast<std::uint8_t>(u.held.rotation);
     p_.send_output(s);
   }
 

@@ -68,12 +68,15 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
     // The columns run_report_inputs.hpp reads (stamp_s, the pose, true_* when known), then the
     // calibration's own: status, slot version, window size, whether the solve succeeded, changes
     // detected, the tracked standard deviations, the solve's CPU time, the newest pairs' change
-    // statistic (blank when not tested) and the window's raw hand-eye solve (he_*, before the
-    // tracker's gate and smoothing).
+    // statistic (blank when not tested), the translation and rotation directions held as
+    // unobserved, and the window's raw hand-eye solve (he_*, before the tracker's gate and
+    // smoothing).
     const std::string header =
-        std::string("stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,changes_detected,") +
-        "std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,std_rz_rad,solve_cpu_ms,recent_change_statistic," +
-        "he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw" +
+        std::string(
+            "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,changes_detected,") +
+        "std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,std_rz_rad,solve_cpu_ms,recent_change_"
+        "statistic," +
+        "held_translation,held_rotation," + "he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw" +
         (true_extrinsic_ ? ",true_tx,true_ty,true_tz,true_qx,true_qy,true_qz,true_qw" : "");
     extrinsic_csv_ = open_csv(extrinsic_path_, header.c_str());
   }
@@ -149,11 +152,15 @@ void OutputTask::write_calibration_health(const ExtrinsicSample& e) {
                       : e.status == CalibrationStatus::kUnobservableAxes ? "degenerate"
                                                                          : "weak";
   constexpr double kCm = 100.0, kDeg = 180.0 / 3.14159265358979323846;
-  char text[160];
+  char text[224];
   std::snprintf(text, sizeof text,
-                "%s: %u motion pairs, 1-sigma %.1f/%.1f/%.1f cm %.2f/%.2f/%.2f deg (camera x/y/z), %u changes detected",
-                to_string(e.status), e.pairs, kCm * e.std_dev[0], kCm * e.std_dev[1], kCm * e.std_dev[2],
-                kDeg * e.std_dev[3], kDeg * e.std_dev[4], kDeg * e.std_dev[5], e.changes_detected);
+                "%s: %u motion pairs, 1-sigma %.1f/%.1f/%.1f cm %.2f/%.2f/%.2f deg (camera x/y/z), "
+                "%u changes detected, "
+                "held as unobserved: %d translation and %d rotation directions",
+                to_string(e.status), e.pairs, kCm * e.std_dev[0], kCm * e.std_dev[1],
+                kCm * e.std_dev[2], kDeg * e.std_dev[3], kDeg * e.std_dev[4], kDeg * e.std_dev[5],
+                e.changes_detected, static_cast<int>(e.held_translation),
+                static_cast<int>(e.held_rotation));
   write_health_row(e.stamp, "calibration", state, text);
 }
 
@@ -171,6 +178,7 @@ void OutputTask::write_extrinsic(const ExtrinsicSample& e) {
   for (double v : e.std_dev) f << ',' << v;
   f << ',' << std::setprecision(4) << e.solve_cpu_ms << ',';
   if (e.recent_change_statistic >= 0.0) f << e.recent_change_statistic;
+  f << ',' << static_cast<int>(e.held_translation) << ',' << static_cast<int>(e.held_rotation);
   f << std::setprecision(7);
   for (double v : e.hand_eye_T_camera_lidar.translation) f << ',' << v;
   for (double v : e.hand_eye_T_camera_lidar.quaternion_xyzw) f << ',' << v;

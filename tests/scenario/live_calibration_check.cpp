@@ -195,6 +195,15 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
     ok = fail("the camera's centre, unobserved, was not held");
   if (last.status != "unobservable_axes")
     ok = fail("the status does not say the axes are unobservable");
+  // health.csv says what is held (the rotation about the optical axis and the whole translation).
+  bool held_named = false;
+  for (const auto& r : deckloc::app::report::read_health_csv(out_dir + "/health.csv").rows) {
+    if (r.source == "calibration" && r.reason.rfind("unobservable_axes", 0) == 0)
+      held_named = r.reason.find("held as unobserved: 3 translation and 1 rotation directions") !=
+                   std::string::npos;
+  }
+  if (!held_named)
+    ok = fail("health.csv's unobservable_axes row does not name the held directions");
 
   const cv::Mat overlay = cv::imread(out_dir + "/overlay.png", cv::IMREAD_UNCHANGED);
   if (overlay.empty()) return fail("overlay.png missing or unreadable");
