@@ -25,7 +25,9 @@ enum class ExtrinsicStatus {
 const char* to_string(ExtrinsicStatus s);
 
 struct ExtrinsicTrackerConfig {
-  double process_translation_sigma_m = 0.0005;  // mount drift per update (1 sigma)
+  // Mount drift per update (1 sigma), of the camera's centre and of its orientation
+  // (mount_covariance() in extrinsic_estimate.hpp).
+  double process_translation_sigma_m = 0.0005;
   double process_rotation_sigma_rad = 0.0002;
   // chi-square gate on d^2, 6 degrees of freedom: 22.46 is the 99.9 % quantile.
   double change_gate_chi2 = 22.46;

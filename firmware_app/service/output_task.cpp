@@ -72,11 +72,10 @@ OutputTask::OutputTask(Pipeline& pipeline, const std::string& out_dir, TrueExtri
     // unobserved, and the window's raw hand-eye solve (he_*, before the tracker's gate and
     // smoothing).
     const std::string header =
-        std::string(
-            "stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,changes_detected,") +
-        "std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,std_rz_rad,solve_cpu_ms,recent_change_"
-        "statistic," +
-        "held_translation,held_rotation," + "he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw" +
+        std::string("stamp_s,tx,ty,tz,qx,qy,qz,qw,status,version,pairs,hand_eye_ok,") +
+        "changes_detected,std_tx_m,std_ty_m,std_tz_m,std_rx_rad,std_ry_rad,std_rz_rad," +
+        "solve_cpu_ms,recent_change_statistic,held_translation,held_rotation," +
+        "he_tx,he_ty,he_tz,he_qx,he_qy,he_qz,he_qw" +
         (true_extrinsic_ ? ",true_tx,true_ty,true_tz,true_qx,true_qy,true_qz,true_qw" : "");
     extrinsic_csv_ = open_csv(extrinsic_path_, header.c_str());
   }
@@ -153,14 +152,13 @@ void OutputTask::write_calibration_health(const ExtrinsicSample& e) {
                                                                          : "weak";
   constexpr double kCm = 100.0, kDeg = 180.0 / 3.14159265358979323846;
   char text[224];
-  std::snprintf(text, sizeof text,
-                "%s: %u motion pairs, 1-sigma %.1f/%.1f/%.1f cm %.2f/%.2f/%.2f deg (camera x/y/z), "
-                "%u changes detected, "
-                "held as unobserved: %d translation and %d rotation directions",
-                to_string(e.status), e.pairs, kCm * e.std_dev[0], kCm * e.std_dev[1],
-                kCm * e.std_dev[2], kDeg * e.std_dev[3], kDeg * e.std_dev[4], kDeg * e.std_dev[5],
-                e.changes_detected, static_cast<int>(e.held_translation),
-                static_cast<int>(e.held_rotation));
+  std::snprintf(
+      text, sizeof text,
+      "%s: %u motion pairs, 1-sigma %.1f/%.1f/%.1f cm %.2f/%.2f/%.2f deg (camera x/y/z), "
+      "%u changes detected, held as unobserved: %d translation and %d rotation directions",
+      to_string(e.status), e.pairs, kCm * e.std_dev[0], kCm * e.std_dev[1], kCm * e.std_dev[2],
+      kDeg * e.std_dev[3], kDeg * e.std_dev[4], kDeg * e.std_dev[5], e.changes_detected,
+      static_cast<int>(e.held_translation), static_cast<int>(e.held_rotation));
   write_health_row(e.stamp, "calibration", state, text);
 }
 
