@@ -10,13 +10,14 @@ Vector6 extrinsic_difference(const Isometry3& T, const Isometry3& T_ref) {
   return x;
 }
 
+Eigen::Vector3d camera_centre_in_lidar(const Isometry3& X) {
+  return -X.linear().transpose() * X.translation();
+}
+
 Matrix6 mount_covariance(const Isometry3& X, double position_sigma_m, double rotation_sigma_rad) {
-  const Eigen::Vector3d& t = X.translation();
-  Eigen::Matrix3d t_cross;
-  t_cross << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
   Matrix6 J = Matrix6::Zero();
   J.topLeftCorner<3, 3>() = -X.linear();
-  J.topRightCorner<3, 3>() = -t_cross;
+  J.topRightCorner<3, 3>() = -skew(X.translation());
   J.bottomRightCorner<3, 3>().setIdentity();
   Matrix6 S = Matrix6::Zero();
   S.diagonal() << Eigen::Vector3d::Constant(position_sigma_m * position_sigma_m),

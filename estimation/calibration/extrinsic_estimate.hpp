@@ -20,6 +20,9 @@ struct ExtrinsicEstimate {
 // x such that perturbed_extrinsic(T_ref, x) == T: [t - t_ref, log(R R_ref^T)].
 Vector6 extrinsic_difference(const Isometry3& T, const Isometry3& T_ref);
 
+// The camera's centre in the lidar frame, c = -R^T t, of X = T_camera_lidar.
+Eigen::Vector3d camera_centre_in_lidar(const Isometry3& X);
+
 // Covariance of [dt, dw] at X for a mount known to `position_sigma_m` in the camera's centre in
 // the lidar frame, c = -R^T t, and to `rotation_sigma_rad` in its orientation, independently per
 // axis. A turn of the camera by dw about its own centre moves t by dw x t = -[t]x dw, a move dc of

@@ -9,12 +9,6 @@
 namespace deckloc::est::calib {
 namespace {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // Eigen-decomposition of a 3x3 information block into directions, best observed first.
 std::array<ObservedDirection, 3> directions(const Eigen::Matrix3d& info, const Eigen::Matrix3d& R_lidar_camera,
                                             double weak_std) {

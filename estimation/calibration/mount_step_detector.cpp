@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include "estimation/calibration/extrinsic_estimate.hpp"
+
 namespace deckloc::est::calib {
 
 double pair_rotation_residual(const MotionPair& pair, const Isometry3& X) {
@@ -11,9 +13,7 @@ double pair_rotation_residual(const MotionPair& pair, const Isometry3& X) {
 }
 
 bool MountStepDetector::survivable(const Isometry3& X0, const Isometry3& X1) const {
-  // Camera positions in the lidar frame, -R^T t, before and after.
-  const Eigen::Vector3d moved =
-      X0.linear().transpose() * X0.translation() - X1.linear().transpose() * X1.translation();
+  const Eigen::Vector3d moved = camera_centre_in_lidar(X1) - camera_centre_in_lidar(X0);
   const double turned = Eigen::AngleAxisd(X1.linear() * X0.linear().transpose()).angle();
   return turned <= config_.max_rotation_rad && moved.norm() <= config_.max_translation_m;
 }
@@ -53,14 +53,14 @@ std::optional<MountStep> MountStepDetector::add(const MotionPair& pair, const Is
   // The span grown by one more pair must still disagree with the old mount (a frame that came back
   // does not) and give the same step (A X1 = X0 B over it: the pairs after the step fit X1; an
   // odometry whose rotation keeps straying does not).
-  MotionPair grown;
-  grown.A_camera = A_;
-  grown.B_lidar = B_;
+  // Over the grown span R_X1 = R_A^-1 R_X0 R_B, so its rotation residual under X0 is the angle
+  // between the stepped mount and X0.
   const Isometry3 X1_grown = stepped_mount();
+  const double off_old_mount =
+      Eigen::AngleAxisd(X1_grown.linear() * X0_.linear().transpose()).angle();
   const double step_change =
       Eigen::AngleAxisd(X1_grown.linear() * X1_.linear().transpose()).angle();
-  if (pair_rotation_residual(grown, X0_) <= config_.gate_rad ||
-      step_change > config_.fit_tolerance_rad) {
+  if (off_old_mount <= config_.gate_rad || step_change > config_.fit_tolerance_rad) {
     candidate_ = false;
     return std::nullopt;
   }

@@ -19,4 +19,7 @@ double rotation_angle(const Isometry3& T);
 // Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
 
+// [v]x: the matrix of v x . (cross product on the left).
+Eigen::Matrix3d skew(const Eigen::Vector3d& v);
+
 }  // namespace deckloc::est

@@ -167,11 +167,10 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
   bool ok = true;
   namespace ca = deckloc::est::calib;
   const auto centre_error = [](const deckloc::app::report::ExtrinsicRow& r) {
-    const auto centre = [](const Eigen::Isometry3d& X) -> Eigen::Vector3d {
-      return -X.linear().transpose() * X.translation();
-    };
-    return Eigen::Vector3d(centre(r.estimate) - centre(*r.truth));
+    return Eigen::Vector3d(ca::camera_centre_in_lidar(r.estimate) -
+                           ca::camera_centre_in_lidar(*r.truth));
   };
+
   const auto& first = loaded.rows.front();
   const auto& last = loaded.rows.back();
   const ca::Vector6 e0 = ca::extrinsic_difference(first.estimate, *first.truth);

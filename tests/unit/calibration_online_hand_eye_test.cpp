@@ -228,10 +228,6 @@ Eigen::Isometry3d turned_about_camera_centre(const Eigen::Isometry3d& X,
   return T;
 }
 
-Eigen::Vector3d camera_centre_in_lidar(const Eigen::Isometry3d& X) {
-  return -X.linear().transpose() * X.translation();
-}
-
 // An installation error of 0.5 degrees about the camera's x and y, the camera's centre where it
 // was configured, and a lidar odometry whose translations are 1 % long: taxiing finds the
 // rotations and holds the unobserved centre. Without the hold, the scale error's pull along the
@@ -250,7 +246,8 @@ TEST(OnlineHandEye, TaxiingFindsTheRotationAndHoldsTheUnobservedCentre) {
     s.run(c, 0.0, 90.0);
     const est::calib::Vector6 e = error_of(c, s.X);
     const double centre_moved_m =
-        (camera_centre_in_lidar(c.state().estimate.T_camera_lidar) - camera_centre_in_lidar(s.X))
+        (est::calib::camera_centre_in_lidar(c.state().estimate.T_camera_lidar) -
+         est::calib::camera_centre_in_lidar(s.X))
             .norm();
     std::printf(
         "hold %d: rotation error %.3f / %.3f / %.3f deg, centre moved %.4f m, held %d translation "

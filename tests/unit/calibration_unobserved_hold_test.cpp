@@ -74,8 +74,7 @@ TEST(MountCovariance, ARotationAboutTheCameraCentreKeepsTheCentre) {
   const ca::Matrix6 P = ca::mount_covariance(X, 0.0, 0.01);
   const Eigen::Vector3d t = X.translation();
   Eigen::Matrix<double, 3, 6> M;
-  M << Eigen::Matrix3d::Identity(),
-      (Eigen::Matrix3d() << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0).finished();
+  M << Eigen::Matrix3d::Identity(), est::skew(t);
   EXPECT_LT((M * P * M.transpose()).norm(), 1e-12);
   EXPECT_NEAR(P(3, 3), 1e-4, 1e-12);
   // A tracker starting from it and told the rotation alone turns the camera about its centre.
@@ -88,9 +87,8 @@ TEST(MountCovariance, ARotationAboutTheCameraCentreKeepsTheCentre) {
   z.covariance.topLeftCorner<3, 3>() *= 1e12;  // nothing known of the translation
   tracker.update(z);
   const Eigen::Isometry3d& T = tracker.state().estimate.T_camera_lidar;
-  const Eigen::Vector3d centre = -T.linear().transpose() * T.translation();
-  const Eigen::Vector3d centre0 = -X.linear().transpose() * X.translation();
-  EXPECT_LT((centre - centre0).norm(), 2e-4);  // second order: 5 m x (6.4 mrad)^2 / 2 = 0.1 mm
+  EXPECT_LT((ca::camera_centre_in_lidar(T) - ca::camera_centre_in_lidar(X)).norm(),
+            2e-4);  // second order: 5 m x (6.4 mrad)^2 / 2 = 0.1 mm
   EXPECT_NEAR(ca::extrinsic_difference(T, X)[3], 0.005, 1e-4);
 }
 
