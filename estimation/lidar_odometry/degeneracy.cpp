@@ -43,6 +43,7 @@ DegeneracyReport analyse_degeneracy(const Matrix6d& H, const DegeneracyConfig& c
     } else {
       Ps += v * v.transpose();
     }
+    if (r.eigenvalues(i) < config.unobserved_eigenvalue) ++r.unobserved_directions;
   }
   const Eigen::DiagonalMatrix<double, 6> S_inv(scale_of(config).cwiseInverse());
   r.projection = S * Ps * S_inv;

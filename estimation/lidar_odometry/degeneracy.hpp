@@ -5,7 +5,9 @@
 // as displacement at a lever arm; its eigenvalues measure how well each direction is constrained.
 // Directions below the threshold are degenerate: solution remapping projects the update onto the
 // well-constrained subspace, P = V^-1 V_u (V the eigenvectors as rows, V_u with the degenerate rows
-// zeroed), so a degenerate direction keeps its prediction instead of following noise.
+// zeroed), so a degenerate direction keeps its prediction instead of following noise. A solve with
+// a motion prior can instead be left to weigh the scene's weak pull there, unless some direction
+// is below a lower threshold (DegeneracyConfig::unobserved_eigenvalue, registration.hpp).
 #include <array>
 
 #include <Eigen/Core>
@@ -26,6 +28,7 @@ struct DegeneracyReport {
   Axis weakest_axis = Axis::kX;             // the dominant component of weakest_direction
   int degenerate_directions = 0;            // eigenvalues below the threshold
   Matrix6d projection = Matrix6d::Identity();  // P, acting on unscaled [dt; dtheta]
+  int unobserved_directions = 0;               // eigenvalues below config.unobserved_eigenvalue
   bool degenerate() const { return degenerate_directions > 0; }
 };
 

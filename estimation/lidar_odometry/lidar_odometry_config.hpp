@@ -111,6 +111,18 @@ struct DegeneracyConfig {
   // (solution remapping) and its variance is inflated. ~ the number of perfectly aligned
   // constraints needed along one direction.
   double min_eigenvalue = 2.0;
+  // A solve with a motion prior is remapped only when some direction is below this
+  // (<= min_eigenvalue); otherwise the solve's weighing of the scene's weak pull against the
+  // prediction stands along its degenerate directions. Measured, lidar alone: nominal's weakest
+  // deck (66-93 s, 0.47-2.0 scan-to-map) holds far better weighed (0.1 here: whole runs of seeds
+  // 1-10 0.45 m ATE on average, 1.15 m remapped; seed 3 0.39 against 4.53 m; lidar_degenerate
+  // 1.01 against 0.99 m), yet fused it was worse where the lidar carries alone (full size:
+  // camera_freeze 0.044 / 0.100 m against 0.035 / 0.091, visual_degraded 0.042 / 0.104 against
+  // 0.034 / 0.105); and the weak pull is also the nearest-neighbour association's toward the
+  // target's own pattern: in a corridor with two kerbs by its walls (0.3-2.0) the rig lagged
+  // 2.2 m behind a perfect IMU in 3 s, weighed, against 0.06 m remapped. Until the two can be
+  // told apart, every degenerate direction is remapped.
+  double unobserved_eigenvalue = 2.0;
   // Variance given to a degenerate direction, in the scaled coordinates (m^2; rotation as m^2 of
   // arc at rotation_lever_m).
   double degenerate_variance = 1.0e4;

@@ -159,9 +159,15 @@ RegistrationResult Registration::solve(const Matcher& matcher, const FeatureSet&
     return out;
   }
   normal_matrix(correspondences_, T, out);
-  // Solution remapping: degenerate directions keep the prediction (the guess when there is none).
+  // Solution remapping: the degenerate directions keep the guess, or with a motion prior the
+  // prediction. With a prior, only when some direction is below unobserved_eigenvalue (by default
+  // the degenerate threshold itself: always); above it the solve's own weighing of the scene's
+  // weak pull against the prediction stands (lidar_odometry_config.hpp has what each choice
+  // measured).
+  const bool remap =
+      prior == nullptr ? out.degeneracy.degenerate() : out.degeneracy.unobserved_directions > 0;
   const Eigen::Isometry3d& T_keep = prior != nullptr ? prior->T : T_guess;
-  out.T = out.degeneracy.degenerate() ? retract(T_keep, out.degeneracy.projection * tangent_between(T_keep, T)) : T;
+  out.T = remap ? retract(T_keep, out.degeneracy.projection * tangent_between(T_keep, T)) : T;
   out.status = out.rms_residual_m > degeneracy_.max_rms_residual_m ? SolveStatus::kLargeResidual : SolveStatus::kOk;
   return out;
 }

@@ -3,8 +3,8 @@
 //   {R, t} = argmin sum_{i in E_k} rho(d_e^2) + sum_{i in H_k} rho(d_H^2),
 // solved with Ceres on a quaternion x R^3 product manifold from an initial guess (the
 // constant-velocity prediction), re-associating a few times. Afterwards the normal matrix is
-// formed at the solution, its degeneracy analysed, the update from the guess remapped onto the
-// well-constrained directions, and the covariance reported.
+// formed at the solution, its degeneracy analysed, the covariance reported, and the update from
+// the guess (the prior's pose when there is one) remapped onto the well-constrained directions.
 #include <Eigen/Geometry>
 
 #include "estimation/lidar_odometry/correspondences.hpp"
@@ -39,7 +39,7 @@ class Registration {
   Registration(const MatchConfig& match, const DegeneracyConfig& degeneracy);
   // T_guess starts the solve; the prior, when given, pulls the solution toward the prediction as
   // firmly as the prediction is known. Degenerate directions keep the prior's pose (T_guess
-  // without a prior).
+  // without a prior); with a prior, only when one is below unobserved_eigenvalue.
   RegistrationResult solve(const Matcher& matcher, const FeatureSet& source, const Eigen::Isometry3d& T_guess,
                            const MotionPrior* prior);
   // The information the correspondences of a solve carry about its pose: result.information

@@ -268,6 +268,8 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   reader.read_number("paint_weight", lo.paint_weight, kLoEdgeWeight);
   reader.read_whole_number("max_iterations", lo.max_iterations, kLoIterations);
   reader.read_number("degenerate_eigenvalue", lo.degenerate_eigenvalue, kLoEigenvalue);
+  // The upper end is degenerate_eigenvalue; checked below once both are read.
+  reader.read_number("unobserved_eigenvalue", lo.unobserved_eigenvalue, kLoEigenvalue);
   reader.read_whole_number("map_keyframes", lo.map_keyframes, kLoKeyframes);
   reader.read_whole_number("map_points_per_keyframe", lo.map_points_per_keyframe, kLoPointsPerKeyframe);
   reader.read_number("map_voxel_m", lo.map_voxel_m, kLoVoxelM);
@@ -288,6 +290,11 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   if (!ranges.contains(lo.max_range_m)) {
     reader.fail(reader.path_of("max_range_m"), "must be above min_range_m and at most 1000",
                 format_number(lo.max_range_m), ranges.describe());
+  }
+  if (lo.unobserved_eigenvalue > lo.degenerate_eigenvalue) {
+    reader.fail(reader.path_of("unobserved_eigenvalue"), "must not exceed degenerate_eigenvalue",
+                format_number(lo.unobserved_eigenvalue),
+                "(0, " + format_number(lo.degenerate_eigenvalue) + "]");
   }
 }
 

@@ -176,8 +176,11 @@ struct LidarOdometryTaskConfig {
   double paint_weight = 1.0;
   int max_iterations = 10;            // [1, 100]; Ceres iterations per solve
   // Degeneracy: a direction with less information than this (scaled normal-matrix eigenvalue,
-  // ~ the number of perfectly aligned constraints) is degenerate and keeps its prediction.
+  // ~ the number of perfectly aligned constraints) is degenerate and keeps its prediction; with
+  // a motion prior only when some direction is below unobserved_eigenvalue, above which the
+  // solve weighs the scene's weak pull (estimation/lidar_odometry/lidar_odometry_config.hpp).
   double degenerate_eigenvalue = 2.0;     // (0, 1e6]
+  double unobserved_eigenvalue = 2.0;     // (0, degenerate_eigenvalue]
   int map_keyframes = 12;                 // [1, 200]; local map capacity, allocated at start-up
   int map_points_per_keyframe = 6000;     // [100, 200000]
   double map_voxel_m = 0.4;               // (0, 10]

@@ -204,6 +204,7 @@ void put_lidar_odometry(YAML::Emitter& out, const LidarOdometryTaskConfig& lo) {
   put_number(out, "paint_weight", lo.paint_weight);
   put_number(out, "max_iterations", lo.max_iterations);
   put_number(out, "degenerate_eigenvalue", lo.degenerate_eigenvalue);
+  put_number(out, "unobserved_eigenvalue", lo.unobserved_eigenvalue);
   put_number(out, "map_keyframes", lo.map_keyframes);
   put_number(out, "map_points_per_keyframe", lo.map_points_per_keyframe);
   put_number(out, "map_voxel_m", lo.map_voxel_m);

@@ -254,6 +254,7 @@ est::lo::LidarOdometryConfig lidar_odometry_config_of(const ServiceConfig& cfg, 
   c.match.paint_weight = t.paint_weight;
   c.match.max_iterations = t.max_iterations;
   c.degeneracy.min_eigenvalue = t.degenerate_eigenvalue;
+  c.degeneracy.unobserved_eigenvalue = t.unobserved_eigenvalue;
   c.map.keyframes = static_cast<std::size_t>(t.map_keyframes);
   c.map.max_points_per_keyframe = static_cast<std::size_t>(t.map_points_per_keyframe);
   c.map.voxel_size_m = t.map_voxel_m;

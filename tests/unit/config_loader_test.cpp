@@ -193,6 +193,16 @@ TEST(ConfigErrors, LidarMaxRangeMustExceedMinRange) {
             "(got '5'; allowed (5, 1000])");
 }
 
+TEST(ConfigErrors, LidarUnobservedEigenvalueMayNotExceedTheDegenerateOne) {
+  EXPECT_TRUE(contains_all(
+      load_error(kMinimalConfig +
+                 "lidar_odometry: {degenerate_eigenvalue: 1.5, unobserved_eigenvalue: 2}\n"),
+      {"lidar_odometry.unobserved_eigenvalue: must not exceed degenerate_eigenvalue",
+       "(got '2'; allowed (0, 1.5])"}));
+  EXPECT_EQ(ServiceConfig{}.lidar_odometry.unobserved_eigenvalue,
+            ServiceConfig{}.lidar_odometry.degenerate_eigenvalue);
+}
+
 TEST(ConfigErrors, ReplayNeedsSequenceDirAndSaysHowToPassIt) {
   const std::string replay =
       "backend: replay\n" + kMinimalConfig.substr(kMinimalConfig.find("threads"));

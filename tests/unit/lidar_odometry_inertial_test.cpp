@@ -1,9 +1,10 @@
 // The IMU-aided prediction of the lidar odometry: rotation and velocity change integrated from
 // samples, and the odometry following an accelerating rig along a corridor, whose scene leaves the
-// motion along it unconstrained.
+// motion along it unconstrained, or nearly so.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "estimation/lidar_odometry/inertial_prediction.hpp"
 #include "estimation/lidar_odometry/lidar_odometry.hpp"
@@ -222,6 +223,73 @@ TEST(LidarOdometryInertial, WithoutSamplesItPredictsAtConstantVelocity) {
     EXPECT_FALSE(a.inertial_prediction);
     EXPECT_TRUE(a.T_map_lidar.isApprox(b.T_map_lidar, 1e-12)) << "sweep " << k;
   }
+}
+
+// The corridor with two low kerbs by its walls: along the corridor only the kerbs' ends
+// constrain the motion, weakly (degenerate, but not unobserved). The rig speeds up as in
+// run_corridor and its IMU is perfect.
+struct WeakCorridorRun {
+  double along_error_m = 0;
+  double weakest_map_eigenvalue = std::numeric_limits<double>::infinity();  // from the 4th sweep
+  bool degenerate_throughout = true;                                        // from the 4th sweep
+};
+
+WeakCorridorRun run_weak_corridor(double unobserved_eigenvalue) {
+  test::Scene scene;
+  scene.walls_y = {-4.0, 4.0};
+  scene.boxes.push_back({{10.0, 3.0, 0.0}, {13.0, 4.0, 0.3}});
+  scene.boxes.push_back({{20.0, -4.0, 0.0}, {23.0, -3.0, 0.3}});
+  const test::LidarModel model;
+  const test::PoseAt rig = [](double t) {
+    const double s = t > kStartsMovingS ? t - kStartsMovingS : 0.0;
+    return test::pose_xyz_yaw(0.5 * kAccelerationMps2 * s * s, 0, kHeightM, 0);
+  };
+  InertialSamples imu;
+  for (double t = -0.2; t <= kSweeps * model.sweep_s + 1e-9; t += kImuPeriodS) {
+    InertialSample x;
+    x.t_s = t;
+    x.specific_force_mps2 = Eigen::Vector3d(t >= kStartsMovingS - 1e-9 ? kAccelerationMps2 : 0.0, 0,
+                                            kStandardGravityMps2);
+    imu.push_back(x);
+  }
+  LidarOdometryConfig config = test_config();
+  config.inertial.enabled = true;
+  config.degeneracy.unobserved_eigenvalue = unobserved_eigenvalue;
+  LidarOdometry lo(config);
+  WeakCorridorRun r;
+  for (int k = 0; k < kSweeps; ++k) {
+    const OdometryStep& step =
+        lo.process(test::cast_sweep(scene, model, k * model.sweep_s, rig), &imu);
+    if (k >= 3) {
+      r.degenerate_throughout =
+          r.degenerate_throughout && step.health.state == HealthState::kDegenerate;
+      if (step.map_refined) {
+        r.weakest_map_eigenvalue =
+            std::min(r.weakest_map_eigenvalue, step.map_result.degeneracy.eigenvalues(0));
+      }
+    }
+    r.along_error_m = step.T_map_lidar.translation().x() - rig(k * model.sweep_s).translation().x();
+  }
+  return r;
+}
+
+// Why every degenerate direction keeps its prediction (DegeneracyConfig::unobserved_eigenvalue):
+// the scene's weak pull along the corridor is the nearest-neighbour association's toward the
+// map's own pattern, and a solve left to weigh it against the prediction lags far behind.
+TEST(LidarOdometryInertial, AWeaklyConstrainedCorridorKeepsThePrediction) {
+  const DegeneracyConfig defaults;
+  EXPECT_EQ(defaults.unobserved_eigenvalue, defaults.min_eigenvalue);
+  const WeakCorridorRun kept = run_weak_corridor(defaults.unobserved_eigenvalue);
+  const WeakCorridorRun weighed = run_weak_corridor(0.1);
+  RecordProperty("along_error_m_kept", std::to_string(kept.along_error_m));
+  RecordProperty("along_error_m_weighed", std::to_string(weighed.along_error_m));
+  EXPECT_TRUE(kept.degenerate_throughout);
+  EXPECT_TRUE(weighed.degenerate_throughout);
+  // Degenerate, but above 0.1: the weighed solve did weigh the kerbs' pull.
+  EXPECT_GT(weighed.weakest_map_eigenvalue, 0.1);
+  EXPECT_LT(weighed.weakest_map_eigenvalue, defaults.min_eigenvalue);
+  EXPECT_LT(std::abs(kept.along_error_m), 0.1);  // measured 0.06 m
+  EXPECT_LT(weighed.along_error_m, -1.0);        // measured -2.2 m: it lags
 }
 
 }  // namespace
