@@ -3,12 +3,6 @@
 #include <Eigen/Cholesky>
 
 namespace deckloc::est::fusion {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
 Vector6d log_of(const Eigen::Isometry3d& T) {
   const Eigen::AngleAxisd aa(T.linear());
   Vector6d xi;

@@ -6,13 +6,12 @@
 // compositions (chaining visual frames into a lidar interval) and fractions of a motion.
 #include <Eigen/Geometry>
 
+#include "estimation/geometry/rigid_transform.hpp"  // est::skew, [v]x
+
 namespace deckloc::est::fusion {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
-
-// [v]×: the matrix of v × ·.
-Eigen::Matrix3d skew(const Eigen::Vector3d& v);
 
 // [t; rotation vector] of T: the translation as is and the rotation's axis-angle (a "pseudo-log",
 // exact for the rotation; adequate for the short motions between nodes).

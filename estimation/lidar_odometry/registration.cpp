@@ -6,6 +6,7 @@
 #include <ceres/manifold.h>
 #include <ceres/product_manifold.h>
 
+#include "estimation/geometry/rigid_transform.hpp"
 #include "estimation/lidar_odometry/residuals.hpp"
 #include "estimation/lidar_odometry/robust_correspondence_cost.hpp"
 
@@ -14,12 +15,6 @@ namespace {
 
 constexpr int kPoseSize = 7;  // [qx qy qz qw tx ty tz]
 constexpr double kDof = 6.0;
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 double huber_weight(double r, double delta) { return r <= delta ? 1.0 : delta / r; }
 
