@@ -80,9 +80,9 @@ lidar_odometry:
   # lidar alone hold nominal's weakest deck far better (whole runs of seeds 1-10: 0.45 m ATE on
   # average against 1.15), but fused was worse where the lidar carries alone (camera_freeze 0.044
   # / 0.100 m against 0.035 / 0.091), and in a corridor the weak pull is the association's toward
-  # what it matches against: the rig lagged 2.2 m in 3 s (unit tests). So every degenerate
-  # direction keeps its prediction.
-  unobserved_eigenvalue: 2.0
+  # what it matches against: the rig lagged 2.2 m in 3 s (unit tests). Unset, it is
+  # degenerate_eigenvalue: every degenerate direction keeps its prediction.
+  # unobserved_eigenvalue: 0.1
   # Bounded local map: a ring of this many keyframes, allocated at start-up. 24 (~48 m of deck)
   # made the lidar odometry alone better over whole runs (nominal 0.65 -> 0.32 m ATE, seed 2 1.18
   # -> 0.39 m, lidar_degenerate 2.00 -> 0.48 m; 36 gave 0.45 m) but fused lidar_degenerate worse

@@ -268,8 +268,11 @@ void read_lidar_odometry(FieldReader& top, LidarOdometryTaskConfig& lo) {
   reader.read_number("paint_weight", lo.paint_weight, kLoEdgeWeight);
   reader.read_whole_number("max_iterations", lo.max_iterations, kLoIterations);
   reader.read_number("degenerate_eigenvalue", lo.degenerate_eigenvalue, kLoEigenvalue);
-  // The upper end is degenerate_eigenvalue; checked below once both are read.
+  // Unset, it follows degenerate_eigenvalue (every degenerate direction keeps its prediction);
+  // set, its upper end is degenerate_eigenvalue, checked below once both are read.
+  const bool unobserved_set = reader.has("unobserved_eigenvalue");
   reader.read_number("unobserved_eigenvalue", lo.unobserved_eigenvalue, kLoEigenvalue);
+  if (!unobserved_set) lo.unobserved_eigenvalue = lo.degenerate_eigenvalue;
   reader.read_whole_number("map_keyframes", lo.map_keyframes, kLoKeyframes);
   reader.read_whole_number("map_points_per_keyframe", lo.map_points_per_keyframe, kLoPointsPerKeyframe);
   reader.read_number("map_voxel_m", lo.map_voxel_m, kLoVoxelM);

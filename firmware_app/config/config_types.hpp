@@ -180,7 +180,7 @@ struct LidarOdometryTaskConfig {
   // a motion prior only when some direction is below unobserved_eigenvalue, above which the
   // solve weighs the scene's weak pull (estimation/lidar_odometry/lidar_odometry_config.hpp).
   double degenerate_eigenvalue = 2.0;     // (0, 1e6]
-  double unobserved_eigenvalue = 2.0;     // (0, degenerate_eigenvalue]
+  double unobserved_eigenvalue = 2.0;  // (0, degenerate_eigenvalue]; unset: degenerate_eigenvalue
   int map_keyframes = 12;                 // [1, 200]; local map capacity, allocated at start-up
   int map_points_per_keyframe = 6000;     // [100, 200000]
   double map_voxel_m = 0.4;               // (0, 10]

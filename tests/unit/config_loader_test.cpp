@@ -201,6 +201,10 @@ TEST(ConfigErrors, LidarUnobservedEigenvalueMayNotExceedTheDegenerateOne) {
        "(got '2'; allowed (0, 1.5])"}));
   EXPECT_EQ(ServiceConfig{}.lidar_odometry.unobserved_eigenvalue,
             ServiceConfig{}.lidar_odometry.degenerate_eigenvalue);
+  // Unset, it follows degenerate_eigenvalue.
+  EXPECT_EQ(load_minimal_with("lidar_odometry: {degenerate_eigenvalue: 1.5}\n")
+                .lidar_odometry.unobserved_eigenvalue,
+            1.5);
 }
 
 TEST(ConfigErrors, ReplayNeedsSequenceDirAndSaysHowToPassIt) {
