@@ -62,18 +62,18 @@ bool fail(const std::string& what) {
   return false;
 }
 
+namespace report = deckloc::app::report;
+using ExtrinsicTable = report::LoadedRows<report::ExtrinsicRow>;
+using HealthTable = report::LoadedRows<report::HealthRow>;
+
 // Check 4: the statuses extrinsic.csv changes through, in order, are those of health.csv's
 // calibration rows (whose reason starts with the status).
-bool check_status_rows(const std::string& out_dir) {
-  namespace report = deckloc::app::report;
+bool check_status_rows(const ExtrinsicTable& extrinsic, const HealthTable& health) {
   std::vector<std::string> changes, rows;
-  const auto extrinsic = report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
-  if (!extrinsic.problems.empty()) return fail("extrinsic.csv: " + extrinsic.problems.front());
   for (const report::ExtrinsicRow& r : extrinsic.rows) {
     if (r.status.empty()) return fail("extrinsic.csv: a row without a status");
     if (changes.empty() || changes.back() != r.status) changes.push_back(r.status);
   }
-  const auto health = report::read_health_csv(out_dir + "/health.csv");
   if (!health.problems.empty()) return fail("health.csv: " + health.problems.front());
   for (const report::HealthRow& r : health.rows) {
     if (r.source != "calibration" || r.reason.find("no overlay.png") != std::string::npos) continue;
@@ -87,10 +87,9 @@ bool check_status_rows(const std::string& out_dir) {
 }
 
 // The stamp of the first extrinsic.csv row with a mount change taken (changes_detected > 0), -1
-// when there is none; false when the file or its changes_detected column cannot be read.
-bool first_change_s(const std::string& out_dir, double& stamp_s) {
-  const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
-  if (!loaded.problems.empty()) return fail("extrinsic.csv: " + loaded.problems.front());
+// when there is none; false when its changes_detected column cannot be read. `loaded` has been
+// checked for problems.
+bool first_change_s(const ExtrinsicTable& loaded, double& stamp_s) {
   stamp_s = -1;
   for (const auto& r : loaded.rows) {
     if (!r.changes_detected) return fail("extrinsic.csv: a row without changes_detected");
@@ -121,13 +120,14 @@ bool check_knock(const std::string& deckloc, const std::string& source_dir,
   if (!run_deckloc(deckloc, source_dir + "/config/scenarios/extrinsic_shift.yaml", args.str(),
                    out_dir))
     return false;
+  const ExtrinsicTable loaded = report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
+  if (!loaded.problems.empty()) return fail("extrinsic.csv: " + loaded.problems.front());
   double taken_at_s = -1;
-  if (!first_change_s(out_dir, taken_at_s)) return false;
+  if (!first_change_s(loaded, taken_at_s)) return false;
   std::cout << "knock at " << kKnockAtS << " s taken at " << taken_at_s << " s\n";
   if (taken_at_s < 0) return fail("the knock was not taken");
   if (taken_at_s <= kKnockAtS) return fail("a mount change before the knock");
   if (taken_at_s > kKnockAtS + kMaxKnockDelayS) return fail("the knock was taken too late");
-  const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
   if (loaded.rows.empty() || !loaded.rows.back().truth)
     return fail("extrinsic.csv: no row with the truth");
   const auto& last = loaded.rows.back();
@@ -154,7 +154,7 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
   if (!run_deckloc(deckloc, source_dir + "/config/scenarios/nominal.yaml", args.str(), out_dir))
     return false;
 
-  const auto loaded = deckloc::app::report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
+  const ExtrinsicTable loaded = report::read_extrinsic_csv(out_dir + "/extrinsic.csv");
   if (!loaded.present) return fail("no extrinsic.csv");
   if (!loaded.problems.empty()) return fail("extrinsic.csv: " + loaded.problems.front());
   if (loaded.rows.size() < kMinRows) {
@@ -166,7 +166,7 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
   }
   bool ok = true;
   namespace ca = deckloc::est::calib;
-  const auto centre_error = [](const deckloc::app::report::ExtrinsicRow& r) {
+  const auto centre_error = [](const report::ExtrinsicRow& r) {
     return Eigen::Vector3d(ca::camera_centre_in_lidar(r.estimate) -
                            ca::camera_centre_in_lidar(*r.truth));
   };
@@ -195,8 +195,9 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
   if (last.status != "unobservable_axes")
     ok = fail("the status does not say the axes are unobservable");
   // health.csv says what is held (the rotation about the optical axis and the whole translation).
+  const HealthTable health = report::read_health_csv(out_dir + "/health.csv");
   bool held_named = false;
-  for (const auto& r : deckloc::app::report::read_health_csv(out_dir + "/health.csv").rows) {
+  for (const auto& r : health.rows) {
     if (r.source == "calibration" && r.reason.rfind("unobservable_axes", 0) == 0)
       held_named = r.reason.find("held as unobserved: 3 translation and 1 rotation directions") !=
                    std::string::npos;
@@ -216,9 +217,9 @@ bool check(const std::string& deckloc, const std::string& source_dir, const std:
     ok = fail("config.yaml lacks the live calibration keys");
   }
   double change_s = -1;
-  if (!first_change_s(out_dir, change_s)) return false;
+  if (!first_change_s(loaded, change_s)) return false;
   if (change_s >= 0) ok = fail("a mount change on nominal, at " + std::to_string(change_s) + " s");
-  return check_status_rows(out_dir) && ok;
+  return check_status_rows(loaded, health) && ok;
 }
 
 }  // namespace

@@ -106,15 +106,16 @@ struct CorridorRun {
   bool degenerate_at_end = false;
 };
 
-// T_imu_lidar: the lidar's mount in the IMU frame; the samples are in the IMU's axes.
-CorridorRun run_corridor(bool with_imu, const Eigen::Isometry3d& T_imu_lidar = Eigen::Isometry3d::Identity()) {
-  test::Scene corridor;
-  corridor.walls_y = {-4.0, 4.0};
-  const test::LidarModel model;
-  const test::PoseAt rig = [](double t) {
-    const double s = t > kStartsMovingS ? t - kStartsMovingS : 0.0;
-    return test::pose_xyz_yaw(0.5 * kAccelerationMps2 * s * s, 0, kHeightM, 0);
-  };
+// The rig's lidar pose at t: at rest, then speeding up along x.
+Eigen::Isometry3d accelerating_rig(double t) {
+  const double s = t > kStartsMovingS ? t - kStartsMovingS : 0.0;
+  return test::pose_xyz_yaw(0.5 * kAccelerationMps2 * s * s, 0, kHeightM, 0);
+}
+
+// What a perfect IMU on that rig reads over the run, in its own axes (T_imu_lidar: the lidar's
+// mount in the IMU frame).
+InertialSamples accelerating_rig_samples(const test::LidarModel& model,
+                                         const Eigen::Isometry3d& T_imu_lidar) {
   InertialSamples imu;
   for (double t = -0.2; t <= kSweeps * model.sweep_s + 1e-9; t += kImuPeriodS) {
     InertialSample x;
@@ -124,6 +125,16 @@ CorridorRun run_corridor(bool with_imu, const Eigen::Isometry3d& T_imu_lidar = E
     x.specific_force_mps2 = T_imu_lidar.linear() * f_lidar;
     imu.push_back(x);
   }
+  return imu;
+}
+
+CorridorRun run_corridor(bool with_imu,
+                         const Eigen::Isometry3d& T_imu_lidar = Eigen::Isometry3d::Identity()) {
+  test::Scene corridor;
+  corridor.walls_y = {-4.0, 4.0};
+  const test::LidarModel model;
+  const test::PoseAt rig = accelerating_rig;
+  const InertialSamples imu = accelerating_rig_samples(model, T_imu_lidar);
   LidarOdometryConfig config = test_config();
   config.inertial.enabled = with_imu;  // the lidar frame is the map frame at the start: level
   config.inertial.T_imu_lidar = T_imu_lidar;
@@ -226,8 +237,8 @@ TEST(LidarOdometryInertial, WithoutSamplesItPredictsAtConstantVelocity) {
 }
 
 // The corridor with two low kerbs by its walls: along the corridor only the kerbs' ends
-// constrain the motion, weakly (degenerate, but not unobserved). The rig speeds up as in
-// run_corridor and its IMU is perfect.
+// constrain the motion, weakly (degenerate, but not unobserved). The rig and its perfect IMU
+// are run_corridor's.
 struct WeakCorridorRun {
   double along_error_m = 0;
   double weakest_map_eigenvalue = std::numeric_limits<double>::infinity();  // from the 4th sweep
@@ -240,18 +251,8 @@ WeakCorridorRun run_weak_corridor(double unobserved_eigenvalue) {
   scene.boxes.push_back({{10.0, 3.0, 0.0}, {13.0, 4.0, 0.3}});
   scene.boxes.push_back({{20.0, -4.0, 0.0}, {23.0, -3.0, 0.3}});
   const test::LidarModel model;
-  const test::PoseAt rig = [](double t) {
-    const double s = t > kStartsMovingS ? t - kStartsMovingS : 0.0;
-    return test::pose_xyz_yaw(0.5 * kAccelerationMps2 * s * s, 0, kHeightM, 0);
-  };
-  InertialSamples imu;
-  for (double t = -0.2; t <= kSweeps * model.sweep_s + 1e-9; t += kImuPeriodS) {
-    InertialSample x;
-    x.t_s = t;
-    x.specific_force_mps2 = Eigen::Vector3d(t >= kStartsMovingS - 1e-9 ? kAccelerationMps2 : 0.0, 0,
-                                            kStandardGravityMps2);
-    imu.push_back(x);
-  }
+  const test::PoseAt rig = accelerating_rig;
+  const InertialSamples imu = accelerating_rig_samples(model, Eigen::Isometry3d::Identity());
   LidarOdometryConfig config = test_config();
   config.inertial.enabled = true;
   config.degeneracy.unobserved_eigenvalue = unobserved_eigenvalue;
