@@ -195,20 +195,28 @@ fusion:
   # reported_walk_scale, its rotation's times reported_rotation_walk_scale: the lidar's per-sweep
   # errors are as large as it reports but persist (along the deck, lag-1 correlation 0.65-0.74;
   # over 10 sweeps 3-5 times the variance of independent errors).
-  # The lidar's heading as measured (full-size nominal, yawing ship: 1.0 / 1.2 / 2.6 / 3.7 mrad
-  # RMS over 0.1 / 1 / 10 / 16 s; rough_sea 1.7 / 2.0 / 4.3 / 6.1) is tighter than modelled here.
-  # Modelled as nominal's (pose_sigma_deg 0.05, drift_deg_per_sqrt_s 0.05, its reported rotation
-  # once), full-size camera_freeze went to 0.037 / 0.089 m from 0.083 / 0.166 (the fused heading
-  # no longer turned with the ship through the freeze), but rough_sea to 0.057 / 0.129 from
-  # 0.014 / 0.028 before the yaw (its heading drifted 0.4 deg from the camera's, leaning on the
-  # rougher lidar) and visual_degraded 0.049 / 0.145 from 0.042 / 0.140: not kept.
+  # The headings as measured (full size, the ship yawing; RMS error of the heading's change over
+  # 0.1 / 1 / 10 / 16 s): the camera's 0.11 / 0.21 / 0.60 / 0.72 mrad on nominal and 0.11 / 0.17 /
+  # 0.25 / 0.25 on rough_sea (at CI size, half the image: 0.30 / 0.52 / 1.23 / 1.78); the lidar's
+  # 1.0 / 1.2 / 2.6 / 3.7 on nominal and 1.8 / 2.5 / 5.4 / 8.3 on rough_sea. At CI size the
+  # camera reports 0.25 mrad about z per interval and the lidar 0.28; taken once per interval, the
+  # camera's would walk 2.5 mrad in 10 s, but it tracks against keyframes, so its errors do not
+  # add up frame by frame (reported_rotation_walk_scale 0.2: 1.1 mrad). Its walk of 0.01
+  # deg/sqrt(s) covers its drift over whole runs (lidar_degenerate: 3 mrad in 95 s; at 0.006 the
+  # heading's NEES there was 1.97). Modelled so (camera 1.3 mrad over 10 s, lidar ~4), the lidar
+  # beats the gyro through a camera outage (10.5 mrad over 10 s, above) and the camera keeps the
+  # heading when both are there. Modelled as before (camera ~3 mrad over 10 s, lidar ~10 with its
+  # reported rotation four times over), full-size camera_freeze's heading turned 4.6 mrad with the
+  # ship through its freeze (0.083 / 0.166 m, now 0.046 / 0.106); with only the lidar's as
+  # measured, its long-run drift leaked into rough_sea (0.057 / 0.129 m). README's table has the
+  # rest.
   # The walks' sizes, measured on whole full-size runs (nominal, rough_sea, lidar_degenerate): the
   # error of each trajectory's motion over 1-16 s, beyond its white noise, grows as 0.005-0.0064
   # m/sqrt(s) for the camera and 0.035-0.10 for the lidar (0.035 on nominal). The camera's was
   # 0.025, four times its measured walk: the fused covariance grew to 0.54 m by 90 s of nominal
   # while the error stayed under 0.1 m, and the fused path leaned on the lidar more than it should.
-  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.006, drift_deg_per_sqrt_s: 0.029, reported_walk_scale: 1, reported_rotation_walk_scale: 1}
-  lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.115, drift_m_per_sqrt_s: 0.035, drift_deg_per_sqrt_s: 0.15, reported_walk_scale: 4, reported_rotation_walk_scale: 4}
+  visual_error: {pose_sigma_m: 0.005, pose_sigma_deg: 0.017, drift_m_per_sqrt_s: 0.006, drift_deg_per_sqrt_s: 0.01, reported_walk_scale: 1, reported_rotation_walk_scale: 0.2}
+  lidar_error: {pose_sigma_m: 0.015, pose_sigma_deg: 0.06, drift_m_per_sqrt_s: 0.035, drift_deg_per_sqrt_s: 0.05, reported_walk_scale: 4, reported_rotation_walk_scale: 1}
   # The aircraft on the deck: each node's height (that of initial_pose) and tilt held softly.
   # Nothing else observes them; without it the fused pitch once stepped 1.2 deg on nominal and the
   # height fell 1.2 m. The simulated body stays within 3 mm and 0.2 deg of it.

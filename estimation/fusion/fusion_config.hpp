@@ -1,6 +1,7 @@
 #pragma once
 // Parameters of the sliding-window fusion (paper §4, Algorithm 1 and eq. 17). Every default is the
-// value the service uses when its `fusion:` section omits the key (config/base.yaml states them).
+// value the service uses when its `fusion:` section omits the key (config/base.yaml states them),
+// except the odometries' error models (FusionConfig::visual_error, lidar_error below).
 #include <cstddef>
 
 namespace deckloc::est::fusion {
@@ -38,8 +39,9 @@ struct OdometryErrorConfig {
   // correlated along the deck (lag-1 coefficient 0.65-0.74 on nominal and rough_sea), and their
   // sum over 10 sweeps has 3-5 times the variance of independent ones (1.7-2.5 across the deck).
   double reported_walk_scale = 1.0;
-  // The same for the reported rotation (the service's lidar: 4, as its translation; see
-  // config/base.yaml for what taking it once, with the heading modelled as measured, did).
+  // The same for the reported rotation. The service takes the lidar's once and the camera's a
+  // fifth: the camera tracks against keyframes, so its per-frame rotation errors do not add up
+  // (config/base.yaml has the headings as measured).
   double reported_rotation_walk_scale = 1.0;
 };
 
@@ -171,9 +173,11 @@ struct FusionConfig {
   // them over 55 s). With them the nominal deck is worse (20 s: 0.065 m against 0.025 m without;
   // visual alone 0.019 m): they pass the gates more often and carry the lidar's along-deck bias.
   bool use_lidar_map_factors = true;
-  // The odometries' error models (see OdometryErrorConfig).
-  // The drifts from nominal's whole run: the camera's heading wanders by ~0.2 degrees over 40 s,
-  // the lidar's by ±0.5 degrees within 10 s; both positions by 0.15-0.25 m over 45 s.
+  // The odometries' error models (see OdometryErrorConfig). The library's defaults, which the
+  // unit tests' synthetic streams assume; the service's, measured at full size with the ship
+  // yawing, are in config/base.yaml. The drifts from nominal's whole run when these were set: the
+  // camera's heading wandered by ~0.2 degrees over 40 s, the lidar's by ±0.5 degrees within 10 s;
+  // both positions by 0.15-0.25 m over 45 s.
   OdometryErrorConfig visual_error{0.005, 0.0003, 0.025, 0.0005};
   OdometryErrorConfig lidar_error{0.015, 0.002, 0.035, 0.0026, 4.0};
   // A sensor's trajectory starts (first use, or use again after it was left out) at the fused

@@ -291,9 +291,9 @@ struct OdometryErrorTaskConfig {
   double pose_sigma_m = 0.005;           // (0, 10]; white position noise per node
   double pose_sigma_deg = 0.017;         // (0, 90]; white attitude noise per node
   double drift_m_per_sqrt_s = 0.006;     // (0, 10]; random walk of the trajectory's frame
-  double drift_deg_per_sqrt_s = 0.029;   // (0, 90]
+  double drift_deg_per_sqrt_s = 0.01;    // (0, 90]
   double reported_walk_scale = 1.0;  // (0, 1e6]; on the reported translation covariance in the walk
-  double reported_rotation_walk_scale = 1.0;  // (0, 1e6]; on the reported rotation covariance in it
+  double reported_rotation_walk_scale = 0.2;  // (0, 1e6]; on the reported rotation covariance in it
 };
 
 // The body on the deck, for fusion (estimation/fusion/fusion_config.hpp DeckContactConfig).
@@ -331,8 +331,8 @@ struct FusionTaskConfig {
   double visual_covariance_scale = 1.0;   // (0, 1e6]; on the visual odometry's covariances
   double lidar_covariance_scale = 1.0;    // (0, 1e6]; on the lidar odometry's covariances
   bool lidar_map_factors = true;          // scan-to-map motions as factors (fusion_config.hpp)
-  OdometryErrorTaskConfig visual_error;   // measured on nominal (fusion_config.hpp)
-  OdometryErrorTaskConfig lidar_error{0.015, 0.115, 0.035, 0.15, 4.0, 4.0};
+  OdometryErrorTaskConfig visual_error;   // measured (config/base.yaml, fusion_config.hpp)
+  OdometryErrorTaskConfig lidar_error{0.015, 0.06, 0.035, 0.05, 4.0, 1.0};
   DeckContactTaskConfig deck_contact;
   int max_iterations = 10;                // [1, 100]; Ceres iterations per node
 };

@@ -21,7 +21,10 @@ set(overrides "sim.camera_scale=0.5" "sim.duration_s=${CI_DURATION_S}")
 # 0.055/0.114 with the camera's walk at 0.025, four times the measured; of the 28 CI-size and
 # full-size figures the measured walk makes 25 better and these two and extrinsic_shift's
 # full-size ATE worse), extrinsic_shift 0.033/0.071 (the gyro blames the
-# knocked camera and its mount's step is followed), lidar_degenerate 0.040/0.076.
+# knocked camera and its mount's step is followed), lidar_degenerate 0.040/0.076. With the ship
+# yawing and the headings modelled as measured (config/base.yaml fusion.*_error): nominal
+# 0.016/0.042, rough_sea 0.025/0.053, visual_degraded 0.029/0.071, lidar_dropout 0.020/0.057,
+# camera_freeze 0.048/0.104, extrinsic_shift 0.032/0.068, lidar_degenerate 0.039/0.075.
 set(max_ate_m 0.05)
 set(max_error_m 0.10)
 if(SCENARIO STREQUAL "camera_freeze")
@@ -59,7 +62,7 @@ endif()
 # must not be optimistic: the aircraft's other computers would trust a bad pose. Of the
 # horizontal errors (unaligned, as the covariance describes them) at least min_inside_95 inside
 # their 95 % ellipse (0.95 when honest). Measured at this size: 1.000 on all seven (mean NEES
-# 0.13-0.84, pessimistic: 2 is honest); with the camera's walk taken from its measured drift alone
+# 0.13-0.50, pessimistic: 2 is honest); with the camera's walk taken from its measured drift alone
 # (fusion.visual_error.reported_walk_scale 0.01) 0.49 on rough_sea and 0.59 on lidar_degenerate.
 set(min_inside_95 0.90)
 file(READ ${out}/metrics.json metrics)

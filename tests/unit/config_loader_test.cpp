@@ -257,14 +257,15 @@ TEST(ConfigFusion, DisagreementWindowIsReadAndBoundedByItsStorage) {
 TEST(ConfigFusion, ReportedWalkScalesAreReadApartAndRangeChecked) {
   const FusionTaskConfig defaults = load_config_from_string(kMinimalConfig, "test.yaml", {}).fusion;
   EXPECT_DOUBLE_EQ(defaults.lidar_error.reported_walk_scale, 4.0);
-  EXPECT_DOUBLE_EQ(defaults.lidar_error.reported_rotation_walk_scale, 4.0);
+  EXPECT_DOUBLE_EQ(defaults.lidar_error.reported_rotation_walk_scale, 1.0);
+  EXPECT_DOUBLE_EQ(defaults.visual_error.reported_rotation_walk_scale, 0.2);
   const FusionTaskConfig set =
       load_minimal_with(
           "fusion:\n  lidar_error: {reported_walk_scale: 3, reported_rotation_walk_scale: 2}\n")
           .fusion;
   EXPECT_DOUBLE_EQ(set.lidar_error.reported_walk_scale, 3.0);
   EXPECT_DOUBLE_EQ(set.lidar_error.reported_rotation_walk_scale, 2.0);
-  EXPECT_DOUBLE_EQ(set.visual_error.reported_rotation_walk_scale, 1.0);
+  EXPECT_DOUBLE_EQ(set.visual_error.reported_rotation_walk_scale, 0.2);
   EXPECT_TRUE(contains_all(
       load_error(kMinimalConfig + "fusion:\n  visual_error: {reported_rotation_walk_scale: 0}\n"),
       {"fusion.visual_error.reported_rotation_walk_scale: out of range", "got '0'"}));
