@@ -88,8 +88,8 @@ struct CameraMountStepConfig {
 
 // The gyro's rotation between consecutive nodes as a factor of its own, besides its part as a
 // witness. The odometries' headings wander (the lidar's 0.15 / 0.24 degrees RMS over 10 s on the
-// full-size nominal / rough_sea runs, the camera's ~0.04); the gyro's, against the deck, by the ship's yaw and its own bias and
-// noise. The ship's yaw dominates and is not white: the simulator's moderate sea swings the hull
+// full-size nominal / rough_sea runs, the camera's ~0.04); the gyro's, against the deck, by the
+// ship's yaw and its own bias and noise. The ship's yaw dominates and is not white: the simulator's moderate sea swings the hull
 // 0.3 degrees at 15 s, so the gyro's heading against the deck errs by 0.16 / 1.5 / 6.4 mrad RMS
 // over 0.1 / 1 / 10 s, the rough sea's by 0.47 / 4.6 / 19 mrad (before the ship yawed, the
 // simulator's errors were 0.11-0.15 mrad per 0.1 s and 0.4-1.0 mrad over 1 s, and 0.2 degrees/s
