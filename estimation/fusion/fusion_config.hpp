@@ -89,18 +89,18 @@ struct CameraMountStepConfig {
 // The gyro's rotation between consecutive nodes as a factor of its own, besides its part as a
 // witness. The odometries' headings wander (the lidar's 0.15 / 0.24 degrees RMS over 10 s on the
 // full-size nominal / rough_sea runs, the camera's ~0.04); the gyro's, against the deck, by the
-// ship's yaw and its own bias and noise. The ship's yaw dominates and is not white: the simulator's moderate sea swings the hull
-// 0.3 degrees at 15 s, so the gyro's heading against the deck errs by 0.16 / 1.5 / 6.4 mrad RMS
-// over 0.1 / 1 / 10 s, the rough sea's by 0.47 / 4.6 / 19 mrad (before the ship yawed, the
-// simulator's errors were 0.11-0.15 mrad per 0.1 s and 0.4-1.0 mrad over 1 s, and 0.2 degrees/s
-// was the white noise that fitted). Weighed as white noise of 0.6 degrees/s (1.05 mrad per
-// 0.1 s, 3.3 mrad over 1 s): the moderate sea's yaw over the window's 1 s inside it, the rough
-// sea's at 0.7 sigma. Measured at CI size with the yawing ship: 0.2 degrees/s left the fused
-// heading following the rough sea's yaw (+-0.4 degrees at its 15 s period, heading NEES 6.1,
-// 84 % inside the 95 % ellipse, 0.057 / 0.102 m); 0.4 / 0.6 / 1.2 degrees/s gave rough_sea 0.032
-// / 0.030 / 0.031 m ATE with heading NEES 0.73 / 0.26 / 0.12, camera_freeze 0.042 / 0.046 /
-// 0.053 m. About the body's horizontal axes the ship's roll and pitch are in it (2-3 mrad per
-// 0.1 s), which the deck does not show: weighed by that, it adds little there.
+// ship's yaw and its own bias and noise. The ship's yaw dominates and is not white: the simulator's
+// moderate sea swings the hull 0.3 degrees at 15 s, so the gyro's heading against the deck errs by
+// 0.16 / 1.5 / 6.4 mrad RMS over 0.1 / 1 / 10 s, the rough sea's by 0.47 / 4.6 / 19 mrad (before
+// the ship yawed, the simulator's errors were 0.11-0.15 mrad per 0.1 s and 0.4-1.0 mrad over 1 s,
+// and 0.2 degrees/s was the white noise that fitted). Weighed as white noise of 0.6 degrees/s (1.05
+// mrad per 0.1 s, 3.3 mrad over 1 s): the moderate sea's yaw over the window's 1 s inside it, the
+// rough sea's at 0.7 sigma. Measured at CI size with the yawing ship: 0.2 degrees/s left the fused
+// heading following the rough sea's yaw (+-0.4 degrees at its 15 s period, heading NEES 6.1, 84 %
+// inside the 95 % ellipse, 0.057 / 0.102 m); 0.4 / 0.6 / 1.2 degrees/s gave rough_sea 0.032 / 0.030
+// / 0.031 m ATE with heading NEES 0.73 / 0.26 / 0.12, camera_freeze 0.042 / 0.046 / 0.053 m. About
+// the body's horizontal axes the ship's roll and pitch are in it (2-3 mrad per 0.1 s), which the
+// deck does not show: weighed by that, it adds little there.
 struct GyroFactorConfig {
   bool enabled = true;
   double rate_error_horizontal_radps = 0.035;  // 1 sigma about body x and y (2 degrees/s)
