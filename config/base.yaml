@@ -68,9 +68,11 @@ lidar_odometry:
   huber_loss_m: 0.05         # robust loss scale on each point-to-line / point-to-plane distance
   edge_weight: 1.0           # point-to-line weight (edges carry the along-deck constraint)
   # Paint points: returns this many times brighter than their ring's surroundings (deck markings,
-  # 0 = off), matched point-to-line against the map's painted lines with this weight.
+  # 0 = off), matched point-to-line against the map's painted lines with this weight (1.0 before:
+  # lidar alone on nominal, seeds 1-12, first 60 s, 0.073 m ATE at 2.0 against 0.096 at 1.0;
+  # estimation/lidar_odometry/lidar_odometry_config.hpp).
   paint_contrast: 2.5
-  paint_weight: 1.0
+  paint_weight: 2.0
   max_iterations: 10         # Ceres iterations per solve (3 re-associations)
   # A direction whose normal-matrix eigenvalue (rotation scaled at a 10 m lever) is below this is
   # degenerate: it keeps its prediction and the health says "degenerate along deck <axis>".

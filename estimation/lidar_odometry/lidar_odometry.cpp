@@ -277,7 +277,7 @@ void LidarOdometry::run_scan_to_map(const Eigen::Isometry3d& T_previous, const E
                                     const Matrix6d* guess_covariance) {
   if (map_.empty()) return;
   const FeatureSet& cur = features_[current_];
-  voxel_filter_.apply(cur.edge_targets, config_.map_source_voxel_m, map_source_.edges);
+  voxel_filter_.apply(cur.edge_targets, config_.map_source_edge_voxel_m, map_source_.edges);
   voxel_filter_.apply(cur.plane_targets, config_.map_source_voxel_m, map_source_.planes);
   voxel_filter_.apply(cur.paint_targets, config_.map_source_voxel_m, map_source_.paint_targets);
   // The prediction T_previous * guess, its covariance carried from the previous lidar frame into

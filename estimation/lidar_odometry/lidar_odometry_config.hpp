@@ -78,8 +78,11 @@ struct MatchConfig {
   // its residual spreads more than an edge's; the Huber loss already caps what a far one pulls.
   // Measured on the nominal run (with the tracked motion prior): 1.0 gives 0.04 m ATE over the
   // first 20 s, 0.3 gives 0.07 m and leaves a painted floor without other structure degenerate
-  // along the deck (the unit test of a painted floor).
-  double paint_weight = 1.0;
+  // along the deck (the unit test of a painted floor). Lidar alone on nominal, seeds 1-12, first
+  // 60 s, ATE / the largest translation error within 10 s (with map_source_edge_voxel_m 0.7):
+  // 2.0 gives 0.073 / 0.095 m, 1.0 0.096 / 0.100; 3.0 (with 0.1 m edges) 0.050 / 0.087 against
+  // 2.0's 0.057 / 0.088, but whole nominal runs (seeds 1-6) 0.65 m on average against 0.55.
+  double paint_weight = 2.0;
   // Paint lines in the map are fitted through this many nearest paint points within this reach:
   // one keyframe holds one point per ring crossing of a stripe, and deck rings lie 1-4 m apart
   // within 30 m of a 3 m high lidar (closer where keyframes overlap).
@@ -157,8 +160,19 @@ struct LidarOdometryConfig {
   int map_every_n_scans = 1;      // scan-to-map refinement rate (1 = every scan)
   // Scan-to-map matches every edge and planar candidate of the sweep, not only E_k and H_k (on a
   // flight deck the few surfaces facing along the deck are otherwise crowded out by the deck),
-  // thinned to one per voxel of this size.
+  // thinned to one per voxel of this size (the planar candidates and the paint points)...
   double map_source_voxel_m = 1.0;
+  // ...and the edge candidates to one per voxel of this size. On the deck the edges carry what
+  // its plane and its lines along it leave open (the along-deck motion), and they are few: the
+  // rings cross a mast or a parked aircraft's edge 0.2-0.7 m apart within 40 m, so a 1 m grid
+  // dropped one of every two or three. Lidar alone on nominal, seeds 1-12, first 60 s, ATE / the
+  // largest translation error within 10 s (mean over the windows), with paint_weight 2: 0.7 m
+  // 0.073 / 0.095 m, 1 m 0.092 / 0.106, 0.2 m 0.057 / 0.089 (paint_weight 1 and 1 m: 0.110 /
+  // 0.112). Below 0.7 the weakly constrained corridor of the unit tests is no longer degenerate:
+  // more points on its kerbs' ends lift the information above the threshold while their pull is
+  // the association's toward the map's own pattern, and the solve lagged 2.0-2.3 m behind a
+  // perfect IMU in 3 s (lidar_odometry_inertial_test). Time per sweep unchanged (~7 ms CPU).
+  double map_source_edge_voxel_m = 0.7;
   std::size_t max_points = 140000;  // the largest sweep; buffers are allocated for it once
   int max_rings = 256;            // the largest beam count
 };

@@ -173,7 +173,7 @@ struct LidarOdometryTaskConfig {
   // Paint points (deck markings seen in the intensity): [0, 100], 0 switches them off; and the
   // weight of their point-to-line residuals, (0, 10].
   double paint_contrast = 2.5;
-  double paint_weight = 1.0;
+  double paint_weight = 2.0;
   int max_iterations = 10;            // [1, 100]; Ceres iterations per solve
   // Degeneracy: a direction with less information than this (scaled normal-matrix eigenvalue,
   // ~ the number of perfectly aligned constraints) is degenerate and keeps its prediction; with
