@@ -24,7 +24,11 @@ set(overrides "sim.camera_scale=0.5" "sim.duration_s=${CI_DURATION_S}")
 # knocked camera and its mount's step is followed), lidar_degenerate 0.040/0.076. With the ship
 # yawing and the headings modelled as measured (config/base.yaml fusion.*_error): nominal
 # 0.016/0.042, rough_sea 0.025/0.053, visual_degraded 0.029/0.071, lidar_dropout 0.020/0.057,
-# camera_freeze 0.048/0.104, extrinsic_shift 0.032/0.068, lidar_degenerate 0.039/0.075.
+# camera_freeze 0.048/0.104, extrinsic_shift 0.032/0.068, lidar_degenerate 0.039/0.075. With
+# the lidar odometry's edges on a 0.7 m grid and paint weight 2 (lidar_odometry_config.hpp):
+# nominal 0.016/0.041, rough_sea 0.025/0.057, visual_degraded 0.031/0.069, lidar_dropout
+# 0.019/0.052, camera_freeze 0.026/0.062, extrinsic_shift 0.019/0.052, lidar_degenerate
+# 0.036/0.070.
 set(max_ate_m 0.05)
 set(max_error_m 0.10)
 if(SCENARIO STREQUAL "camera_freeze")
