@@ -81,7 +81,8 @@ struct MatchConfig {
   // along the deck (the unit test of a painted floor). Lidar alone on nominal, seeds 1-12, first
   // 60 s, ATE / the largest translation error within 10 s (with map_source_edge_voxel_m 0.7):
   // 2.0 gives 0.073 / 0.095 m, 1.0 0.096 / 0.100; 3.0 (with 0.1 m edges) 0.050 / 0.087 against
-  // 2.0's 0.057 / 0.088, but whole nominal runs (seeds 1-6) 0.65 m on average against 0.55.
+  // 2.0's 0.057 / 0.088, but whole nominal runs (seeds 1-6, 0.2 m edges) 0.65 m on average
+  // against 0.55.
   double paint_weight = 2.0;
   // Paint lines in the map are fitted through this many nearest paint points within this reach:
   // one keyframe holds one point per ring crossing of a stripe, and deck rings lie 1-4 m apart
